@@ -1,0 +1,127 @@
+//! `drillstring_sim`: the offline command line (no DDS): simulate a params
+//! file to CSV or a bag, benchmark, modal analysis, Campbell diagram, plots.
+
+use std::io::{BufWriter, IsTerminal, Write};
+
+use anyhow::{bail, Context, Result};
+use clap::{Parser, Subcommand};
+use drillstring_sim::output::{csv_header, Sample};
+use drillstring_sim::{Params, Simulator};
+
+#[derive(Parser)]
+#[command(
+    name = "drillstring_sim",
+    version,
+    about = "Coupled axial-lateral-torsional drillstring simulator (offline tools)"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run the physics core on a params file and write the sampled series.
+    Simulate {
+        /// ROS 2 params YAML file.
+        #[arg(long, default_value = "params/default.yaml")]
+        params: String,
+        /// Override a parameter: key=value (YAML syntax for the value).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+        /// Sim time to run (s).
+        #[arg(long)]
+        duration: f64,
+        /// Output file: .csv
+        #[arg(long)]
+        output: String,
+        /// Sample rate in sim-time Hz (default: every step).
+        #[arg(long)]
+        rate: Option<f64>,
+    },
+}
+
+fn main() {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Simulate {
+            params,
+            set,
+            duration,
+            output,
+            rate,
+        } => simulate(&params, &set, duration, &output, rate),
+    };
+    if let Err(e) = result {
+        eprintln!("error: {e:#}");
+        std::process::exit(2);
+    }
+}
+
+fn simulate(
+    path: &str,
+    set: &[String],
+    duration: f64,
+    output: &str,
+    rate: Option<f64>,
+) -> Result<()> {
+    if !(duration.is_finite() && duration >= 0.0) {
+        bail!("--duration {duration} must be a finite, non-negative number of seconds");
+    }
+    let (params, _) = Params::load(path, set)?;
+    let h = params.simulation.time_step;
+    let every = match rate {
+        Some(r) if r.is_finite() && r > 0.0 => {
+            let k = (1.0 / (r * h)).round();
+            if k < 1.0 {
+                bail!(
+                    "--rate {r} Hz is faster than the time step allows (at most {} Hz)",
+                    1.0 / h
+                );
+            }
+            k as u64
+        }
+        Some(r) => bail!("--rate {r} must be a positive number of Hz"),
+        None => 1,
+    };
+    let mut sim = Simulator::new(&params).context("building the simulator")?;
+    let total = (duration / h).round() as u64;
+    let file = std::fs::File::create(output).with_context(|| format!("creating {output}"))?;
+    let mut out = BufWriter::new(file);
+    let chain = sim.chain();
+    writeln!(out, "{}", csv_header(chain.bodies, chain.stabilizers.len()))?;
+    writeln!(out, "{}", Sample::capture(&sim).csv_row())?;
+    let bar = progress(total);
+    for k in 1..=total {
+        sim.step().with_context(|| format!("step {k}"))?;
+        if k % every == 0 {
+            writeln!(out, "{}", Sample::capture(&sim).csv_row())?;
+        }
+        if k % 1000 == 0 {
+            bar.set_position(k);
+        }
+    }
+    bar.finish_and_clear();
+    out.flush()?;
+    let st = sim.stats();
+    eprintln!(
+        "simulated {duration} s in {total} steps of {h} s; {:.2} Newton iterations per step, {} unconverged",
+        st.iterations as f64 / st.steps.max(1) as f64,
+        st.unconverged_steps
+    );
+    Ok(())
+}
+
+fn progress(total: u64) -> indicatif::ProgressBar {
+    if std::io::stderr().is_terminal() {
+        let bar = indicatif::ProgressBar::new(total);
+        if let Ok(style) = indicatif::ProgressStyle::with_template(
+            "{elapsed_precise} [{bar:40}] {pos}/{len} steps ({eta} left)",
+        ) {
+            bar.set_style(style);
+        }
+        bar
+    } else {
+        indicatif::ProgressBar::hidden()
+    }
+}

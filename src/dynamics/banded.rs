@@ -1,0 +1,253 @@
+//! O(N) direct solvers for the chain's iteration matrix: a scalar
+//! tridiagonal system (axial, torsional) and a 2x2-block tridiagonal system
+//! (each lateral plane: displacement and tilt of every body).
+//!
+//! nalgebra has dense and sparse-free factorizations only; a serial chain in
+//! maximal coordinates has a (block-)tridiagonal symmetric positive definite
+//! matrix, for which block Thomas elimination (no pivoting needed) is O(N)
+//! and exact. It is written here for that reason.
+
+use nalgebra::{Matrix2, Vector2};
+
+/// Symmetric tridiagonal matrix: `diag[i]`, and `off[i]` coupling i and i+1.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Tridiagonal {
+    pub diag: Vec<f64>,
+    pub off: Vec<f64>,
+}
+
+impl Tridiagonal {
+    pub fn zeros(n: usize) -> Self {
+        Tridiagonal {
+            diag: vec![0.0; n],
+            off: vec![0.0; n.saturating_sub(1)],
+        }
+    }
+
+    /// Adds `s * [1 -1; -1 1]` between i and i+1.
+    pub fn add_link(&mut self, i: usize, s: f64) {
+        self.diag[i] += s;
+        self.diag[i + 1] += s;
+        self.off[i] -= s;
+    }
+
+    /// Factorizes (top to bottom), so that a change to the last diagonal
+    /// entry alone changes only the last pivot.
+    pub fn factor(&self) -> Option<TridiagonalLu> {
+        let n = self.diag.len();
+        let mut pivot = vec![0.0; n];
+        let mut lower = vec![0.0; n];
+        pivot[0] = self.diag[0];
+        for i in 1..n {
+            if pivot[i - 1].abs() <= f64::MIN_POSITIVE {
+                return None;
+            }
+            lower[i] = self.off[i - 1] / pivot[i - 1];
+            pivot[i] = self.diag[i] - lower[i] * self.off[i - 1];
+        }
+        if pivot
+            .iter()
+            .any(|p| !(p.is_finite() && p.abs() > f64::MIN_POSITIVE))
+        {
+            return None;
+        }
+        Some(TridiagonalLu {
+            inv_pivot: pivot.iter().map(|p| 1.0 / p).collect(),
+            pivot,
+            lower,
+            off: self.off.clone(),
+            last_extra: 0.0,
+        })
+    }
+}
+
+/// LDU factors of a [`Tridiagonal`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct TridiagonalLu {
+    pivot: Vec<f64>,
+    inv_pivot: Vec<f64>,
+    lower: Vec<f64>,
+    off: Vec<f64>,
+    last_extra: f64,
+}
+
+impl TridiagonalLu {
+    /// Sets an extra term on the last diagonal entry (a bit-rock contact or
+    /// bit torque tangent): O(1), only the last pivot changes.
+    pub fn set_last_extra(&mut self, extra: f64) {
+        let n = self.pivot.len();
+        self.last_extra = extra;
+        self.inv_pivot[n - 1] = 1.0 / (self.pivot[n - 1] + extra);
+    }
+
+    pub fn last_extra(&self) -> f64 {
+        self.last_extra
+    }
+
+    /// Solves in place.
+    pub fn solve(&self, b: &mut [f64]) {
+        let n = b.len();
+        for i in 1..n {
+            b[i] -= self.lower[i] * b[i - 1];
+        }
+        b[n - 1] *= self.inv_pivot[n - 1];
+        for i in (0..n - 1).rev() {
+            b[i] = (b[i] - self.off[i] * b[i + 1]) * self.inv_pivot[i];
+        }
+    }
+}
+
+/// Symmetric block tridiagonal matrix with 2x2 blocks: `diag[i]`, and
+/// `off[i]` the block in row i, column i+1 (row i+1, column i is its transpose).
+#[derive(Debug, Clone, PartialEq)]
+pub struct BlockTridiagonal {
+    pub diag: Vec<Matrix2<f64>>,
+    pub off: Vec<Matrix2<f64>>,
+}
+
+impl BlockTridiagonal {
+    pub fn zeros(n: usize) -> Self {
+        BlockTridiagonal {
+            diag: vec![Matrix2::zeros(); n],
+            off: vec![Matrix2::zeros(); n.saturating_sub(1)],
+        }
+    }
+
+    /// Adds `s * g g^T` for a coupling vector g = (ga on body i, gb on body i+1).
+    pub fn add_link(&mut self, i: usize, ga: Vector2<f64>, gb: Vector2<f64>, s: f64) {
+        self.diag[i] += s * ga * ga.transpose();
+        self.diag[i + 1] += s * gb * gb.transpose();
+        self.off[i] += s * ga * gb.transpose();
+    }
+
+    /// Adds `s * g g^T` on one body.
+    pub fn add_local(&mut self, i: usize, g: Vector2<f64>, s: f64) {
+        self.diag[i] += s * g * g.transpose();
+    }
+
+    /// Block Thomas factorization.
+    pub fn factor(&self) -> Option<BlockTridiagonalLu> {
+        let n = self.diag.len();
+        let mut inv = Vec::with_capacity(n);
+        let mut lower = vec![Matrix2::zeros(); n];
+        let mut pivot = self.diag[0];
+        inv.push(pivot.try_inverse()?);
+        for i in 1..n {
+            lower[i] = self.off[i - 1].transpose() * inv[i - 1];
+            pivot = self.diag[i] - lower[i] * self.off[i - 1];
+            inv.push(pivot.try_inverse()?);
+        }
+        if inv.iter().any(|m| m.iter().any(|x| !x.is_finite())) {
+            return None;
+        }
+        Some(BlockTridiagonalLu {
+            inv,
+            lower,
+            off: self.off.clone(),
+        })
+    }
+}
+
+/// Factors of a [`BlockTridiagonal`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct BlockTridiagonalLu {
+    inv: Vec<Matrix2<f64>>,
+    lower: Vec<Matrix2<f64>>,
+    off: Vec<Matrix2<f64>>,
+}
+
+impl BlockTridiagonalLu {
+    /// Solves in place.
+    pub fn solve(&self, b: &mut [Vector2<f64>]) {
+        let n = b.len();
+        for i in 1..n {
+            let prev = b[i - 1];
+            b[i] -= self.lower[i] * prev;
+        }
+        b[n - 1] = self.inv[n - 1] * b[n - 1];
+        for i in (0..n - 1).rev() {
+            let next = b[i + 1];
+            b[i] = self.inv[i] * (b[i] - self.off[i] * next);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::{DMatrix, DVector};
+
+    #[test]
+    fn tridiagonal_solve_matches_dense_solve() {
+        let n = 7;
+        let mut t = Tridiagonal::zeros(n);
+        for i in 0..n {
+            t.diag[i] = 3.0 + i as f64 * 0.1;
+        }
+        for i in 0..n - 1 {
+            t.add_link(i, 0.7 + 0.05 * i as f64);
+        }
+        let mut dense = DMatrix::zeros(n, n);
+        for i in 0..n {
+            dense[(i, i)] = t.diag[i];
+        }
+        for i in 0..n - 1 {
+            dense[(i, i + 1)] = t.off[i];
+            dense[(i + 1, i)] = t.off[i];
+        }
+        dense[(n - 1, n - 1)] += 2.5;
+        let b: Vec<f64> = (0..n).map(|i| (i as f64).sin() + 1.0).collect();
+        let expected = dense.lu().solve(&DVector::from_vec(b.clone())).unwrap();
+        let mut lu = t.factor().unwrap();
+        lu.set_last_extra(2.5);
+        let mut x = b;
+        lu.solve(&mut x);
+        for i in 0..n {
+            // Both are backward-stable solves of a well-conditioned system:
+            // agreement to a few ulps times the condition number (~10).
+            assert!(
+                (x[i] - expected[i]).abs() < 1e-13,
+                "{i}: {} {}",
+                x[i],
+                expected[i]
+            );
+        }
+    }
+
+    #[test]
+    fn block_tridiagonal_solve_matches_dense_solve() {
+        let n = 6;
+        let mut m = BlockTridiagonal::zeros(n);
+        for i in 0..n {
+            m.diag[i] = Matrix2::new(4.0 + i as f64, 0.3, 0.3, 2.0);
+        }
+        for i in 0..n - 1 {
+            m.add_link(i, Vector2::new(-1.0, 0.5), Vector2::new(1.0, 0.5), 0.8);
+        }
+        let mut dense = DMatrix::zeros(2 * n, 2 * n);
+        for i in 0..n {
+            dense
+                .fixed_view_mut::<2, 2>(2 * i, 2 * i)
+                .copy_from(&m.diag[i]);
+        }
+        for i in 0..n - 1 {
+            dense
+                .fixed_view_mut::<2, 2>(2 * i, 2 * i + 2)
+                .copy_from(&m.off[i]);
+            dense
+                .fixed_view_mut::<2, 2>(2 * i + 2, 2 * i)
+                .copy_from(&m.off[i].transpose());
+        }
+        let b: Vec<f64> = (0..2 * n).map(|i| (i as f64 * 0.7).cos()).collect();
+        let expected = dense.lu().solve(&DVector::from_vec(b.clone())).unwrap();
+        let lu = m.factor().unwrap();
+        let mut x: Vec<Vector2<f64>> = (0..n)
+            .map(|i| Vector2::new(b[2 * i], b[2 * i + 1]))
+            .collect();
+        lu.solve(&mut x);
+        for i in 0..n {
+            assert!((x[i][0] - expected[2 * i]).abs() < 1e-13);
+            assert!((x[i][1] - expected[2 * i + 1]).abs() < 1e-13);
+        }
+    }
+}

@@ -1,0 +1,568 @@
+//! Forces and torques on every body for a given configuration and velocity:
+//! the parasitic spring-dampers between bodies and to the anchors, gravity,
+//! mud drag and hydraulic end forces, stabilizers, rig inputs, VARD, scripted
+//! loads and the bit-rock interaction. Also the stored energy, which uses the
+//! same joint geometry.
+
+use nalgebra::{Matrix3, UnitQuaternion, Vector3};
+
+use crate::inputs::Inputs;
+use crate::loads::rock::{thesis_torque, BitRock, BitRockState};
+use crate::loads::scripted::AppliedLoad;
+use crate::model::{Chain, Joint};
+use crate::params::{BitAxial, Params, ThesisTorque, TopAxial, TopTorsional};
+
+/// The fixed load configuration, resolved once from the parameters.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LoadSetup {
+    pub gravity: f64,
+    pub top_driven: bool,
+    pub top_on_hook: bool,
+    pub bit_axial: BitAxial,
+    pub bit_load: f64,
+    pub bit_rock: Option<BitRock>,
+    pub thesis_torque: Option<ThesisTorque>,
+    pub regularization_speed: f64,
+    pub loads: Vec<AppliedLoad>,
+    pub stabilizer_stiffness: f64,
+    pub stabilizer_damping: f64,
+    pub stabilizer_clearance: f64,
+}
+
+impl LoadSetup {
+    pub fn new(p: &Params, chain: &Chain) -> LoadSetup {
+        LoadSetup {
+            gravity: p.gravity,
+            top_driven: p.top.torsional == TopTorsional::Driven,
+            top_on_hook: p.top.axial == TopAxial::HookLoad,
+            bit_axial: p.bit.axial,
+            bit_load: p.bit.axial_load,
+            bit_rock: (p.bit.axial == BitAxial::Rock).then(|| BitRock::new(&p.rock, p.bit.radius)),
+            thesis_torque: p.rock.thesis_torque.clone(),
+            regularization_speed: p.rock.regularization_speed,
+            loads: p
+                .loads
+                .iter()
+                .map(|l| {
+                    let body = chain.body_at(l.depth);
+                    AppliedLoad {
+                        load: l.clone(),
+                        body,
+                        axial_offset: chain.body_depth(body) - l.depth,
+                    }
+                })
+                .collect(),
+            stabilizer_stiffness: p.stabilizers.stiffness,
+            stabilizer_damping: p.stabilizers.damping,
+            stabilizer_clearance: p.stabilizers.clearance,
+        }
+    }
+}
+
+/// A configuration with velocities: where the forces are evaluated.
+#[derive(Debug, Clone, Copy)]
+pub struct Config<'a> {
+    pub position: &'a [Vector3<f64>],
+    pub velocity: &'a [Vector3<f64>],
+    pub orientation: &'a [UnitQuaternion<f64>],
+    /// Angular velocity in the body frame.
+    pub omega: &'a [Vector3<f64>],
+}
+
+/// Time-dependent context of one evaluation.
+#[derive(Debug, Clone, Copy)]
+pub struct StepContext {
+    /// Start of the step and its length (s).
+    pub t0: f64,
+    pub h: f64,
+    /// VARD phase at the evaluation time (rad).
+    pub vard_phase: f64,
+    /// Hole bottom at the start of the step (m).
+    pub hole_bottom: f64,
+    /// Unwrapped rotation angle of the bit (rad) at the evaluation time.
+    pub bit_angle: f64,
+}
+
+/// Reaction of one stabilizer.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct StabilizerForce {
+    /// Force of the stabilizer on the string (N, inertial x and y).
+    pub fx: f64,
+    pub fy: f64,
+    pub in_contact: bool,
+}
+
+/// Forces of one evaluation, and the by-products the outputs report.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ForceEval {
+    /// Net force on each body's centre of gravity (N, inertial).
+    pub force: Vec<Vector3<f64>>,
+    /// Net torque on each body about its centre of gravity (N m, inertial).
+    pub torque: Vec<Vector3<f64>>,
+    /// Rotation matrix of each body (body to inertial).
+    pub rotation: Vec<Matrix3<f64>>,
+    /// Axial force in each hinge (N, compression positive).
+    pub hinge_compression: Vec<f64>,
+    /// Torque transmitted by each hinge to the body below (N m).
+    pub hinge_torque: Vec<f64>,
+    pub stabilizers: Vec<StabilizerForce>,
+    pub bit: BitRockState,
+    /// Torque on bit from the thesis's resistant torque (N m) and its slope.
+    pub thesis_tob: f64,
+    pub thesis_tob_slope: f64,
+    /// Upward force on the string at the top: anchor reaction or hook (N).
+    pub top_axial_force: f64,
+    /// Upward force of a held bit's anchor on the string (N).
+    pub bottom_axial_force: f64,
+    /// Torque of a held top's anchor on the string about the axis (N m).
+    pub top_anchor_torque: f64,
+    /// Torque applied at the top (N m).
+    pub surface_torque: f64,
+}
+
+impl ForceEval {
+    pub fn new(chain: &Chain) -> ForceEval {
+        let n = chain.bodies;
+        ForceEval {
+            force: vec![Vector3::zeros(); n],
+            torque: vec![Vector3::zeros(); n],
+            rotation: vec![Matrix3::identity(); n],
+            hinge_compression: vec![0.0; n - 1],
+            hinge_torque: vec![0.0; n - 1],
+            stabilizers: vec![StabilizerForce::default(); chain.stabilizers.len()],
+            bit: BitRockState::default(),
+            thesis_tob: 0.0,
+            thesis_tob_slope: 0.0,
+            top_axial_force: 0.0,
+            bottom_axial_force: 0.0,
+            top_anchor_torque: 0.0,
+            surface_torque: 0.0,
+        }
+    }
+
+    /// Total torque on bit (N m).
+    pub fn tob(&self) -> f64 {
+        self.bit.tob + self.thesis_tob
+    }
+}
+
+/// One side of a joint: the hinge point, its velocity, the body's axis,
+/// rotation and angular velocity (all inertial).
+struct Side {
+    p: Vector3<f64>,
+    u: Vector3<f64>,
+    n: Vector3<f64>,
+    r: Matrix3<f64>,
+    q: UnitQuaternion<f64>,
+    w: Vector3<f64>,
+}
+
+impl Side {
+    fn ground(p: Vector3<f64>) -> Side {
+        Side {
+            p,
+            u: Vector3::zeros(),
+            n: Vector3::z(),
+            r: Matrix3::identity(),
+            q: UnitQuaternion::identity(),
+            w: Vector3::zeros(),
+        }
+    }
+}
+
+/// What a joint does to its two sides.
+struct JointOut {
+    /// Force on side b at its hinge point (side a gets the opposite).
+    f_b: Vector3<f64>,
+    /// Torques on each side besides the moment of the hinge force.
+    t_a: Vector3<f64>,
+    t_b: Vector3<f64>,
+    compression: f64,
+    torque: f64,
+}
+
+/// The parasitic element between side a (above) and side b (below).
+///
+/// Translational energy 1/2 [k_t |d|^2 + (k_a - k_t) (n.d)^2] with d the
+/// hinge gap and n the mean axis; rotational energy
+/// 1/2 [k_b |th|^2 + (k_tor - k_b) th_z^2] with th = 2 vec(q_a^-1 q_b), which
+/// is the relative rotation vector to third order and has the same
+/// coordinates in both bodies' frames. Forces and torques are the exact
+/// gradients (so the joint conserves energy); the dampers act on the
+/// objective relative velocities (gap rate in the hinge's rotating frame,
+/// relative angular velocity) with the same axis split, so rigid rotation of
+/// a deformed hinge dissipates nothing.
+fn joint(j: &Joint, a: &Side, b: &Side) -> JointOut {
+    let n = (a.n + b.n) * 0.5;
+    let d = b.p - a.p;
+    // Rate of the gap seen in the hinge's own rotating frame (objective):
+    // a preloaded hinge that only turns with the string does not damp.
+    let u = b.u - a.u - ((a.w + b.w) * 0.5).cross(&d);
+    let nd = n.dot(&d);
+    let nu = n.dot(&u);
+    let dk = j.k_axial - j.k_transverse;
+    let spring = d * j.k_transverse + n * (dk * nd);
+    let damper = u * j.c_transverse + n * ((j.c_axial - j.c_transverse) * nu);
+    let f_b = -(spring + damper);
+    // Gradient of the axis-dependent energy with respect to each body's
+    // rotation (dn = (dtheta x n_side) / 2).
+    let mut t_a = a.n.cross(&d) * (-0.5 * dk * nd);
+    let mut t_b = b.n.cross(&d) * (-0.5 * dk * nd);
+    let mut axial_torque = 0.0;
+    if j.k_bending != 0.0 || j.k_torsional != 0.0 {
+        let mut q = (a.q.inverse() * b.q).into_inner();
+        if q.w < 0.0 {
+            q = -q;
+        }
+        let s = q.imag();
+        let th = s * 2.0;
+        let mut g = th * j.k_bending;
+        g.z += (j.k_torsional - j.k_bending) * th.z;
+        let gxs = g.cross(&s);
+        let ta_body = g * q.w - gxs;
+        let tb_body = -(g * q.w + gxs);
+        t_a += a.r * ta_body;
+        let tb_world = b.r * tb_body;
+        axial_torque += tb_world.dot(&n);
+        t_b += tb_world;
+    }
+    if j.c_bending != 0.0 || j.c_torsional != 0.0 {
+        let wr = b.w - a.w;
+        let tb = -(wr * j.c_bending + n * ((j.c_torsional - j.c_bending) * n.dot(&wr)));
+        axial_torque += tb.dot(&n);
+        t_b += tb;
+        t_a -= tb;
+    }
+    JointOut {
+        f_b,
+        t_a,
+        t_b,
+        compression: j.k_axial * nd + j.c_axial * nu,
+        torque: axial_torque,
+    }
+}
+
+/// Per-body kinematic quantities of an evaluation.
+struct BodyKinematics {
+    r: Matrix3<f64>,
+    w: Vector3<f64>,
+    arm_top: Vector3<f64>,
+    arm_bot: Vector3<f64>,
+}
+
+/// The force evaluator: owns its scratch space so a step allocates nothing.
+#[derive(Debug, Clone)]
+pub struct Forces {
+    pub eval: ForceEval,
+    omega_world: Vec<Vector3<f64>>,
+    arm_top: Vec<Vector3<f64>>,
+    arm_bot: Vec<Vector3<f64>>,
+}
+
+impl Forces {
+    pub fn new(chain: &Chain) -> Forces {
+        let n = chain.bodies;
+        Forces {
+            eval: ForceEval::new(chain),
+            omega_world: vec![Vector3::zeros(); n],
+            arm_top: vec![Vector3::zeros(); n],
+            arm_bot: vec![Vector3::zeros(); n],
+        }
+    }
+
+    fn kin(&self, i: usize) -> BodyKinematics {
+        BodyKinematics {
+            r: self.eval.rotation[i],
+            w: self.omega_world[i],
+            arm_top: self.arm_top[i],
+            arm_bot: self.arm_bot[i],
+        }
+    }
+
+    fn side(&self, cfg: &Config, i: usize, top: bool) -> Side {
+        let k = self.kin(i);
+        let arm = if top { k.arm_top } else { k.arm_bot };
+        Side {
+            p: cfg.position[i] + arm,
+            u: cfg.velocity[i] + k.w.cross(&arm),
+            n: k.r.column(2).into_owned(),
+            r: k.r,
+            q: cfg.orientation[i],
+            w: k.w,
+        }
+    }
+
+    /// Evaluates every force and torque for `cfg` at the context `ctx`.
+    pub fn evaluate(
+        &mut self,
+        chain: &Chain,
+        setup: &LoadSetup,
+        inputs: &Inputs,
+        ctx: &StepContext,
+        cfg: &Config,
+    ) {
+        let n = chain.bodies;
+        let seg = &chain.segment;
+        // Body kinematics, gravity and drag.
+        for i in 0..n {
+            let r = cfg.orientation[i].to_rotation_matrix().into_inner();
+            let w = r * cfg.omega[i];
+            let (at, ab) = chain.hinge_arms(i);
+            self.eval.rotation[i] = r;
+            self.omega_world[i] = w;
+            self.arm_top[i] = r * at;
+            self.arm_bot[i] = r * ab;
+            let v = cfg.velocity[i];
+            self.eval.force[i] = Vector3::new(
+                -chain.drag_lateral * v.x,
+                -chain.drag_lateral * v.y,
+                -chain.drag_axial * v.z - seg.mass * setup.gravity,
+            );
+            self.eval.torque[i] = Vector3::new(0.0, 0.0, -chain.drag_torsional * w.z);
+        }
+        // Parasitic elements between consecutive bodies.
+        for j in 0..n - 1 {
+            let a = self.side(cfg, j, false);
+            let b = self.side(cfg, j + 1, true);
+            let out = joint(&chain.hinge, &a, &b);
+            self.apply_joint(j, Some(j + 1), &out);
+            self.eval.hinge_compression[j] = out.compression;
+            self.eval.hinge_torque[j] = out.torque;
+        }
+        // Anchors to the ground.
+        self.eval.top_axial_force = 0.0;
+        self.eval.bottom_axial_force = 0.0;
+        self.eval.top_anchor_torque = 0.0;
+        if !chain.top_anchor.is_empty() {
+            let a = Side::ground(Vector3::zeros());
+            let b = self.side(cfg, 0, true);
+            let out = joint(&chain.top_anchor, &a, &b);
+            let arm = self.arm_top[0];
+            self.eval.force[0] += out.f_b;
+            self.eval.torque[0] += arm.cross(&out.f_b) + out.t_b;
+            self.eval.top_axial_force = out.f_b.z;
+            self.eval.top_anchor_torque = out.torque;
+        }
+        if !chain.bottom_anchor.is_empty() {
+            let a = self.side(cfg, n - 1, false);
+            let b = Side::ground(Vector3::new(0.0, 0.0, -chain.length()));
+            let out = joint(&chain.bottom_anchor, &a, &b);
+            let arm = self.arm_bot[n - 1];
+            self.eval.force[n - 1] -= out.f_b;
+            self.eval.torque[n - 1] += arm.cross(&(-out.f_b)) + out.t_a;
+            self.eval.bottom_axial_force = -out.f_b.z;
+        }
+        // Mud pressure: on the exposed end faces (normal to them) and on
+        // each body's lateral surface (see `Chain::lateral_pressure`).
+        if chain.hydraulic_top != 0.0 || chain.hydraulic_bottom != 0.0 {
+            let n0 = self.eval.rotation[0].column(2).into_owned();
+            self.point_force(0, true, n0 * -chain.hydraulic_top);
+            let nb = self.eval.rotation[n - 1].column(2).into_owned();
+            self.point_force(n - 1, false, nb * chain.hydraulic_bottom);
+        }
+        if chain.lateral_pressure != 0.0 {
+            for i in 0..n {
+                let axis = self.eval.rotation[i].column(2).into_owned();
+                let f = (Vector3::z() - axis * axis.z) * chain.lateral_pressure;
+                let arm = -(self.eval.rotation[i] * chain.cg_offset[i]);
+                self.eval.force[i] += f;
+                self.eval.torque[i] += arm.cross(&f);
+            }
+        }
+        // Rig inputs at the top.
+        if setup.top_on_hook {
+            self.point_force(0, true, Vector3::new(0.0, 0.0, inputs.hook_load));
+            self.eval.top_axial_force += inputs.hook_load;
+        }
+        self.eval.surface_torque = if setup.top_driven {
+            inputs.surface_torque
+        } else {
+            0.0
+        };
+        self.eval.torque[0].z += self.eval.surface_torque;
+        // Boundary loads at the bit.
+        let mut bit_force = 0.0;
+        if setup.bit_axial == BitAxial::Load {
+            bit_force += setup.bit_load;
+        }
+        let bit_omega = cfg.omega[n - 1].z;
+        self.eval.bit = match &setup.bit_rock {
+            Some(law) => {
+                let arm = self.arm_bot[n - 1];
+                let z_bit = cfg.position[n - 1].z + arm.z;
+                let v_bit = cfg.velocity[n - 1].z + self.omega_world[n - 1].cross(&arm).z;
+                law.evaluate(z_bit, v_bit, bit_omega, ctx.hole_bottom, ctx.h)
+            }
+            None => BitRockState::default(),
+        };
+        bit_force += self.eval.bit.wob;
+        self.point_force(n - 1, false, Vector3::new(0.0, 0.0, bit_force));
+        let (tt, tt_slope) = match &setup.thesis_torque {
+            Some(tt) => thesis_torque(
+                tt,
+                setup.regularization_speed,
+                ctx.t0 + ctx.h / 2.0,
+                ctx.bit_angle,
+                bit_omega,
+            ),
+            None => (0.0, 0.0),
+        };
+        self.eval.thesis_tob = tt;
+        self.eval.thesis_tob_slope = tt_slope;
+        self.eval.torque[n - 1].z -= self.eval.bit.tob + tt;
+        // VARD tool: axial force along the tool body's axis.
+        if inputs.vard.enabled && inputs.vard.amplitude != 0.0 {
+            let k = chain.vard_body;
+            let axis = self.eval.rotation[k].column(2).into_owned();
+            self.eval.force[k] += axis * (inputs.vard.amplitude * ctx.vard_phase.sin());
+        }
+        // Scripted loads.
+        for l in &setup.loads {
+            let value = l.value_over_step(ctx.t0, ctx.h);
+            if value != 0.0 {
+                let i = l.body;
+                if l.is_torque() {
+                    self.eval.torque[i][l.load.axis] += value;
+                } else {
+                    let mut f = Vector3::zeros();
+                    f[l.load.axis] = value;
+                    let local = Vector3::new(0.0, 0.0, l.axial_offset) - chain.cg_offset[i];
+                    let arm = self.eval.rotation[i] * local;
+                    self.eval.force[i] += f;
+                    self.eval.torque[i] += arm.cross(&f);
+                }
+            }
+        }
+        // Stabilizers: lateral spring-dampers to the hole axis.
+        for (s, att) in chain.stabilizers.iter().enumerate() {
+            let i = att.body;
+            let local = Vector3::new(0.0, 0.0, att.axial_offset) - chain.cg_offset[i];
+            let arm = self.eval.rotation[i] * local;
+            let p = cfg.position[i] + arm;
+            let u = cfg.velocity[i] + self.omega_world[i].cross(&arm);
+            let (k, c, gap) = (
+                setup.stabilizer_stiffness,
+                setup.stabilizer_damping,
+                setup.stabilizer_clearance,
+            );
+            let (fx, fy, in_contact) = if gap == 0.0 {
+                (-(k * p.x + c * u.x), -(k * p.y + c * u.y), true)
+            } else {
+                let r = p.x.hypot(p.y);
+                if r > gap {
+                    let (nx, ny) = (p.x / r, p.y / r);
+                    let push = (k * (r - gap) + c * (nx * u.x + ny * u.y)).max(0.0);
+                    (-push * nx, -push * ny, push > 0.0)
+                } else {
+                    (0.0, 0.0, false)
+                }
+            };
+            let f = Vector3::new(fx, fy, 0.0);
+            self.eval.force[i] += f;
+            self.eval.torque[i] += arm.cross(&f);
+            self.eval.stabilizers[s] = StabilizerForce { fx, fy, in_contact };
+        }
+    }
+
+    fn apply_joint(&mut self, a: usize, b: Option<usize>, out: &JointOut) {
+        let arm_a = self.arm_bot[a];
+        self.eval.force[a] -= out.f_b;
+        self.eval.torque[a] += arm_a.cross(&(-out.f_b)) + out.t_a;
+        if let Some(b) = b {
+            let arm_b = self.arm_top[b];
+            self.eval.force[b] += out.f_b;
+            self.eval.torque[b] += arm_b.cross(&out.f_b) + out.t_b;
+        }
+    }
+
+    /// A force at body i's top (or bottom) hinge point.
+    fn point_force(&mut self, i: usize, top: bool, f: Vector3<f64>) {
+        let arm = if top {
+            self.arm_top[i]
+        } else {
+            self.arm_bot[i]
+        };
+        self.eval.force[i] += f;
+        self.eval.torque[i] += arm.cross(&f);
+    }
+}
+
+/// Elastic energy stored in one joint (J), consistent with [`joint`].
+fn joint_energy(j: &Joint, a: &Side, b: &Side) -> f64 {
+    let n = (a.n + b.n) * 0.5;
+    let d = b.p - a.p;
+    let nd = n.dot(&d);
+    let mut e = 0.5 * (j.k_transverse * d.norm_squared() + (j.k_axial - j.k_transverse) * nd * nd);
+    if j.k_bending != 0.0 || j.k_torsional != 0.0 {
+        let mut q = (a.q.inverse() * b.q).into_inner();
+        if q.w < 0.0 {
+            q = -q;
+        }
+        let th = q.imag() * 2.0;
+        e += 0.5 * (j.k_bending * th.norm_squared() + (j.k_torsional - j.k_bending) * th.z * th.z);
+    }
+    e
+}
+
+/// Energy of a state: kinetic, elastic (joints, stabilizers, bit contact),
+/// gravitational and that of a constant bit load (J). Work done by inputs,
+/// dampers and mud pressure is not included.
+pub fn energy(chain: &Chain, setup: &LoadSetup, cfg: &Config, hole_bottom: f64) -> f64 {
+    let n = chain.bodies;
+    let seg = &chain.segment;
+    let mut f = Forces::new(chain);
+    let mut e = 0.0;
+    for i in 0..n {
+        let r = cfg.orientation[i].to_rotation_matrix().into_inner();
+        let (at, ab) = chain.hinge_arms(i);
+        f.eval.rotation[i] = r;
+        f.omega_world[i] = r * cfg.omega[i];
+        f.arm_top[i] = r * at;
+        f.arm_bot[i] = r * ab;
+        let w = cfg.omega[i];
+        e += 0.5 * seg.mass * cfg.velocity[i].norm_squared()
+            + 0.5
+                * (seg.transverse_inertia * (w.x * w.x + w.y * w.y)
+                    + seg.polar_inertia * w.z * w.z)
+            + seg.mass * setup.gravity * cfg.position[i].z;
+    }
+    for j in 0..n - 1 {
+        e += joint_energy(
+            &chain.hinge,
+            &f.side(cfg, j, false),
+            &f.side(cfg, j + 1, true),
+        );
+    }
+    if !chain.top_anchor.is_empty() {
+        e += joint_energy(
+            &chain.top_anchor,
+            &Side::ground(Vector3::zeros()),
+            &f.side(cfg, 0, true),
+        );
+    }
+    if !chain.bottom_anchor.is_empty() {
+        let g = Side::ground(Vector3::new(0.0, 0.0, -chain.length()));
+        e += joint_energy(&chain.bottom_anchor, &f.side(cfg, n - 1, false), &g);
+    }
+    for att in &chain.stabilizers {
+        let i = att.body;
+        let local = Vector3::new(0.0, 0.0, att.axial_offset) - chain.cg_offset[i];
+        let p = cfg.position[i] + f.eval.rotation[i] * local;
+        let r = p.x.hypot(p.y);
+        let over = (r - setup.stabilizer_clearance).max(0.0);
+        e += 0.5 * setup.stabilizer_stiffness * over * over;
+    }
+    if let Some(law) = &setup.bit_rock {
+        let z_bit = cfg.position[n - 1].z + f.arm_bot[n - 1].z;
+        let pen = (hole_bottom - z_bit).max(0.0);
+        e += 0.5 * law.contact_stiffness * pen * pen;
+    }
+    // A constant vertical end force has potential -F z. (Mud pressure is
+    // left out: the lumped lateral-surface pressure is conservative only to
+    // second order in the hinge angles.)
+    let bot_z = cfg.position[n - 1].z + f.arm_bot[n - 1].z;
+    if setup.bit_axial == BitAxial::Load {
+        e -= setup.bit_load * bot_z;
+    }
+    e
+}

@@ -1,0 +1,448 @@
+//! The simulator: parameters in, state out, `step()`. Integrates the chain
+//! with the implicit midpoint rule on the rotation group, solved by a
+//! modified Newton iteration with the constant O(N) iteration matrix.
+//!
+//! One step from t to t + h, with unknown end velocities v1 (inertial) and
+//! w1 (body frame):
+//!
+//! vm = (v + v1)/2,  wm = (w + w1)/2,
+//! xm = x + h/2 vm,  qm = q cay(h wm / 2)                 (midpoint configuration)
+//! m (v1 - v) = h F(xm, qm, vm, wm)
+//! J (w1 - w) + h wm x J wm = h Rm^T T(xm, qm, vm, wm)    (Euler's equations)
+//! x1 = x + h vm,    q1 = qm cay(h wm / 2)
+//!
+//! with cay the Cayley map (a unit quaternion, no trigonometry). The scheme
+//! is second order, symmetric (time-reversible), unconditionally stable for
+//! the stiff linear part and has no numerical damping, so energy oscillates
+//! without drift when the dampers are off.
+
+use nalgebra::{Quaternion, UnitQuaternion, Vector3};
+use thiserror::Error;
+
+use super::forces::{Config, ForceEval, Forces, LoadSetup, StepContext};
+use super::iteration_matrix::{IterationMatrix, Scales, Singular};
+use super::state::{count_wraps, State};
+use crate::inputs::Inputs;
+use crate::loads::scripted::vard_phase;
+use crate::model::Chain;
+use crate::params::Params;
+
+/// Why a step failed. The state is left as it was before the step.
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum StepError {
+    #[error("the state became non-finite at t = {time} s (step {step})")]
+    NonFinite { time: f64, step: u64 },
+    #[error(transparent)]
+    Singular(#[from] Singular),
+    #[error("no static equilibrium: {0}")]
+    NoEquilibrium(String),
+}
+
+/// Counters of the Newton solver.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct SolverStats {
+    pub steps: u64,
+    pub iterations: u64,
+    /// Steps that used all iterations without meeting the tolerance.
+    pub unconverged_steps: u64,
+    /// Largest final correction seen in an unconverged step.
+    pub worst_correction: f64,
+}
+
+/// Cayley map: the unit quaternion of rotation vector `th` to second order.
+#[inline]
+pub fn cayley(th: Vector3<f64>) -> UnitQuaternion<f64> {
+    UnitQuaternion::new_normalize(Quaternion::new(1.0, 0.5 * th.x, 0.5 * th.y, 0.5 * th.z))
+}
+
+/// The drillstring simulator.
+#[derive(Debug, Clone)]
+pub struct Simulator {
+    params: Params,
+    chain: Chain,
+    setup: LoadSetup,
+    state: State,
+    initial_state: State,
+    inputs: Inputs,
+    forces: Forces,
+    matrix: IterationMatrix,
+    stats: SolverStats,
+    // Scratch space of the step.
+    v1: Vec<Vector3<f64>>,
+    w1: Vec<Vector3<f64>>,
+    xm: Vec<Vector3<f64>>,
+    vm: Vec<Vector3<f64>>,
+    qm: Vec<UnitQuaternion<f64>>,
+    wm: Vec<Vector3<f64>>,
+    rv: Vec<Vector3<f64>>,
+    rw: Vec<Vector3<f64>>,
+}
+
+impl Simulator {
+    /// Builds the simulator in its initial state (static equilibrium first
+    /// if the parameters ask for it).
+    pub fn new(params: &Params) -> Result<Simulator, StepError> {
+        let chain = Chain::new(params);
+        let setup = LoadSetup::new(params, &chain);
+        let h = params.simulation.time_step;
+        let matrix = IterationMatrix::new(
+            &chain,
+            Scales::midpoint(h),
+            params.stabilizers.stiffness,
+            params.stabilizers.damping,
+        )?;
+        let n = chain.bodies;
+        let mut state = State::initial(&chain, 0.0);
+        if params.initial.static_equilibrium {
+            state = super::statics::equilibrium(params, &chain, &setup, &state)?;
+        }
+        set_spin(&chain, &mut state, params.initial.angular_velocity);
+        let forces = Forces::new(&chain);
+        let mut sim = Simulator {
+            params: params.clone(),
+            setup,
+            inputs: Inputs::initial(params),
+            initial_state: state.clone(),
+            state,
+            forces,
+            matrix,
+            stats: SolverStats::default(),
+            v1: vec![Vector3::zeros(); n],
+            w1: vec![Vector3::zeros(); n],
+            xm: vec![Vector3::zeros(); n],
+            vm: vec![Vector3::zeros(); n],
+            qm: vec![UnitQuaternion::identity(); n],
+            wm: vec![Vector3::zeros(); n],
+            rv: vec![Vector3::zeros(); n],
+            rw: vec![Vector3::zeros(); n],
+            chain,
+        };
+        sim.refresh_outputs();
+        Ok(sim)
+    }
+
+    pub fn params(&self) -> &Params {
+        &self.params
+    }
+
+    pub fn chain(&self) -> &Chain {
+        &self.chain
+    }
+
+    pub fn setup(&self) -> &LoadSetup {
+        &self.setup
+    }
+
+    pub fn state(&self) -> &State {
+        &self.state
+    }
+
+    /// The state the simulator started from (and resets to).
+    pub fn initial_state(&self) -> &State {
+        &self.initial_state
+    }
+
+    pub fn inputs(&self) -> &Inputs {
+        &self.inputs
+    }
+
+    /// The forces of the last step (evaluated at its midpoint).
+    pub fn last_forces(&self) -> &ForceEval {
+        &self.forces.eval
+    }
+
+    pub fn stats(&self) -> SolverStats {
+        self.stats
+    }
+
+    pub fn time_step(&self) -> f64 {
+        self.params.simulation.time_step
+    }
+
+    pub fn lateral_refactorizations(&self) -> u64 {
+        self.matrix.refactorizations
+    }
+
+    /// Latches inputs: they apply from the next step on.
+    pub fn set_inputs(&mut self, inputs: Inputs) {
+        self.inputs = inputs;
+    }
+
+    /// Back to the initial state (inputs back to the parameters' values).
+    pub fn reset(&mut self) {
+        self.state = self.initial_state.clone();
+        self.inputs = Inputs::initial(&self.params);
+        self.stats = SolverStats::default();
+        self.refresh_outputs();
+    }
+
+    /// Replaces the state (e.g. a snapshot).
+    pub fn set_state(&mut self, state: State) {
+        self.state = state;
+        self.refresh_outputs();
+    }
+
+    /// Energy of the current state (J): kinetic, elastic, gravitational and
+    /// the potential of constant end forces.
+    pub fn energy(&self) -> f64 {
+        let b = &self.state.bodies;
+        let pos: Vec<_> = b.iter().map(|x| x.position).collect();
+        let vel: Vec<_> = b.iter().map(|x| x.velocity).collect();
+        let ori: Vec<_> = b.iter().map(|x| x.orientation).collect();
+        let om: Vec<_> = b.iter().map(|x| x.omega).collect();
+        let cfg = Config {
+            position: &pos,
+            velocity: &vel,
+            orientation: &ori,
+            omega: &om,
+        };
+        super::forces::energy(&self.chain, &self.setup, &cfg, self.state.hole_bottom)
+    }
+
+    /// Evaluates the forces at the current state without stepping, so that
+    /// the outputs describe the initial state too.
+    fn refresh_outputs(&mut self) {
+        let n = self.chain.bodies;
+        for i in 0..n {
+            let b = &self.state.bodies[i];
+            self.xm[i] = b.position;
+            self.vm[i] = b.velocity;
+            self.qm[i] = b.orientation;
+            self.wm[i] = b.omega;
+        }
+        let ctx = StepContext {
+            t0: self.state.time,
+            h: self.params.simulation.time_step,
+            vard_phase: self.state.vard_phase,
+            hole_bottom: self.state.hole_bottom,
+            bit_angle: self.state.spin_angle(n - 1),
+        };
+        let cfg = Config {
+            position: &self.xm,
+            velocity: &self.vm,
+            orientation: &self.qm,
+            omega: &self.wm,
+        };
+        self.forces
+            .evaluate(&self.chain, &self.setup, &self.inputs, &ctx, &cfg);
+    }
+
+    /// Midpoint configuration for the current end-velocity guesses.
+    fn midpoint(&mut self, h: f64) {
+        for (i, b) in self.state.bodies.iter().enumerate() {
+            let vm = (b.velocity + self.v1[i]) * 0.5;
+            let wm = (b.omega + self.w1[i]) * 0.5;
+            self.vm[i] = vm;
+            self.wm[i] = wm;
+            self.xm[i] = b.position + vm * (0.5 * h);
+            self.qm[i] = b.orientation * cayley(wm * (0.5 * h));
+        }
+    }
+
+    /// Evaluates the forces at the midpoint of the current end-velocity
+    /// guesses, updates the matrix's contact terms, and fills `rv`, `rw`
+    /// with the step residual (inertial components).
+    fn residual(&mut self, ctx: &StepContext) -> Result<(), StepError> {
+        let h = ctx.h;
+        let n = self.chain.bodies;
+        let seg = self.chain.segment;
+        let (jt, jp) = (seg.transverse_inertia, seg.polar_inertia);
+        self.midpoint(h);
+        let cfg = Config {
+            position: &self.xm,
+            velocity: &self.vm,
+            orientation: &self.qm,
+            omega: &self.wm,
+        };
+        self.forces
+            .evaluate(&self.chain, &self.setup, &self.inputs, ctx, &cfg);
+        let eval = &self.forces.eval;
+        self.matrix
+            .set_stabilizer_contacts(eval.stabilizers.iter().map(|s| s.in_contact))?;
+        let eb = eval.rotation[n - 1] * self.chain.cg_offset[n - 1];
+        self.matrix.set_bit_offset_direction(eb.x, eb.y);
+        let sc = self.matrix.scales();
+        self.matrix.set_bit_terms(
+            sc.stiffness * eval.bit.contact_stiffness + sc.damping * eval.bit.contact_damping,
+            sc.damping * (eval.bit.tob_slope + eval.thesis_tob_slope),
+        );
+        for i in 0..n {
+            let b = &self.state.bodies[i];
+            let r = &eval.rotation[i];
+            self.rv[i] = (self.v1[i] - b.velocity) * seg.mass - eval.force[i] * h;
+            let wm = self.wm[i];
+            let jwm = Vector3::new(jt * wm.x, jt * wm.y, jp * wm.z);
+            let dw = self.w1[i] - b.omega;
+            let body_res = Vector3::new(jt * dw.x, jt * dw.y, jp * dw.z) + wm.cross(&jwm) * h
+                - r.transpose() * eval.torque[i] * h;
+            self.rw[i] = r * body_res;
+        }
+        Ok(())
+    }
+
+    /// Advances one fixed step.
+    pub fn step(&mut self) -> Result<(), StepError> {
+        let h = self.params.simulation.time_step;
+        let n = self.chain.bodies;
+        let tol = self.params.simulation.tolerance;
+        let max_iter = self.params.simulation.max_iterations;
+        let vard_f = if self.inputs.vard.enabled {
+            self.inputs.vard.frequency
+        } else {
+            0.0
+        };
+        let (phase_mid, phase_end) = vard_phase(self.state.vard_phase, vard_f, h);
+        let bit = &self.state.bodies[n - 1];
+        let ctx = StepContext {
+            t0: self.state.time,
+            h,
+            vard_phase: phase_mid,
+            hole_bottom: self.state.hole_bottom,
+            bit_angle: self.state.spin_angle(n - 1) + 0.5 * h * bit.omega.z,
+        };
+        for i in 0..n {
+            let b = &self.state.bodies[i];
+            self.v1[i] = b.velocity + self.state.last_dv[i];
+            self.w1[i] = b.omega + self.state.last_dw[i];
+        }
+        let mut converged = false;
+        let mut correction = 0.0;
+        for _ in 0..max_iter {
+            self.residual(&ctx)?;
+            self.stats.iterations += 1;
+            self.matrix.solve(&mut self.rv, &mut self.rw);
+            correction = 0.0_f64;
+            for i in 0..n {
+                let r = &self.forces.eval.rotation[i];
+                self.v1[i] += self.rv[i];
+                self.w1[i] += r.transpose() * self.rw[i];
+                correction = correction.max(self.rv[i].amax()).max(self.rw[i].amax());
+            }
+            if correction.is_nan() {
+                break;
+            }
+            if correction < tol {
+                converged = true;
+                break;
+            }
+        }
+        self.midpoint(h);
+        // Commit, unless something became non-finite.
+        let finite = self
+            .v1
+            .iter()
+            .chain(&self.w1)
+            .all(|v| v.iter().all(|x| x.is_finite()));
+        if !finite || correction.is_nan() {
+            return Err(StepError::NonFinite {
+                time: self.state.time,
+                step: self.state.steps,
+            });
+        }
+        for i in 0..n {
+            let b = &mut self.state.bodies[i];
+            let q1 = self.qm[i] * cayley(self.wm[i] * (0.5 * h));
+            let q1 = UnitQuaternion::new_normalize(q1.into_inner());
+            count_wraps(
+                b.orientation.quaternion(),
+                q1.quaternion(),
+                &mut self.state.half_turn_wraps[i],
+            );
+            self.state.last_dv[i] = self.v1[i] - b.velocity;
+            self.state.last_dw[i] = self.w1[i] - b.omega;
+            b.position += self.vm[i] * h;
+            b.velocity = self.v1[i];
+            b.orientation = q1;
+            b.omega = self.w1[i];
+        }
+        self.state.hole_bottom -= h * self.forces.eval.bit.rop;
+        self.state.vard_phase = phase_end;
+        self.state.steps += 1;
+        self.state.time = self.state.steps as f64 * h;
+        self.stats.steps += 1;
+        if !converged {
+            self.stats.unconverged_steps += 1;
+            self.stats.worst_correction = self.stats.worst_correction.max(correction);
+        }
+        Ok(())
+    }
+
+    /// Steps until sim time reaches `t` (to the nearest step).
+    pub fn run_until(&mut self, t: f64) -> Result<(), StepError> {
+        let h = self.time_step();
+        let target = (t / h).round() as u64;
+        while self.state.steps < target {
+            self.step()?;
+        }
+        Ok(())
+    }
+}
+
+/// Sets every body spinning about the string axis at `spin` rad/s.
+pub fn set_spin(chain: &Chain, state: &mut State, spin: f64) {
+    if spin == 0.0 {
+        return;
+    }
+    for (i, b) in state.bodies.iter_mut().enumerate() {
+        b.omega = Vector3::new(0.0, 0.0, spin);
+        let e = b.orientation * chain.cg_offset[i];
+        b.velocity = (b.orientation * b.omega).cross(&e);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The modified Newton iteration converges as fast as the iteration
+    /// matrix S approximates the true Jacobian J of the step residual. For
+    /// each unknown of the bit body (the body with the most couplings: CG
+    /// offset, stabilizer, follower mud force), S^-1 J e_k must be close to
+    /// e_k: within 0.05, so that each iteration gains at least a factor 20.
+    #[test]
+    fn iteration_matrix_inverts_the_step_jacobian_at_the_bit() {
+        let (p, _) = Params::load("params/default.yaml", &[]).unwrap();
+        let mut sim = Simulator::new(&p).unwrap();
+        sim.run_until(2.0).unwrap();
+        let n = sim.chain.bodies;
+        let h = p.simulation.time_step;
+        let ctx = StepContext {
+            t0: sim.state.time,
+            h,
+            vard_phase: 0.0,
+            hole_bottom: sim.state.hole_bottom,
+            bit_angle: sim.state.spin_angle(n - 1),
+        };
+        for i in 0..n {
+            sim.v1[i] = sim.state.bodies[i].velocity + sim.state.last_dv[i];
+            sim.w1[i] = sim.state.bodies[i].omega + sim.state.last_dw[i];
+        }
+        sim.residual(&ctx).unwrap();
+        let (r0v, r0w) = (sim.rv.clone(), sim.rw.clone());
+        let r = sim.forces.eval.rotation[n - 1];
+        for dof in 0..6 {
+            // Perturb one unknown by eps (rotations in the inertial frame).
+            let eps = 1e-6;
+            let mut unit = [Vector3::zeros(), Vector3::zeros()];
+            unit[dof / 3][dof % 3] = 1.0;
+            sim.v1[n - 1] += unit[0] * eps;
+            sim.w1[n - 1] += r.transpose() * unit[1] * eps;
+            sim.residual(&ctx).unwrap();
+            let mut dv: Vec<_> = (0..n).map(|i| (sim.rv[i] - r0v[i]) / eps).collect();
+            let mut dw: Vec<_> = (0..n).map(|i| (sim.rw[i] - r0w[i]) / eps).collect();
+            sim.matrix.solve(&mut dv, &mut dw);
+            // solve() returns -S^-1 J e_k.
+            for i in 0..n {
+                for (got, want) in [(dv[i], unit[0]), (dw[i], unit[1])] {
+                    let want = if i == n - 1 { -want } else { Vector3::zeros() };
+                    assert!(
+                        (got - want).amax() < 0.05,
+                        "unknown {dof}, body {i}: {got:?} vs {want:?}"
+                    );
+                }
+            }
+            sim.v1[n - 1] -= unit[0] * eps;
+            sim.w1[n - 1] -= r.transpose() * unit[1] * eps;
+        }
+    }
+}

@@ -1,0 +1,111 @@
+//! The dynamic state of the chain: per body the centre-of-gravity position
+//! and velocity (inertial frame), the orientation as a unit quaternion and
+//! the angular velocity in the body frame, plus the few scalar states of the
+//! loads (hole bottom, VARD phase) and the counters that unwrap rotation.
+
+use nalgebra::{Quaternion, UnitQuaternion, Vector3};
+
+use crate::model::Chain;
+
+/// One rigid body's state.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BodyState {
+    /// Centre of gravity, inertial frame (m).
+    pub position: Vector3<f64>,
+    /// Velocity of the centre of gravity, inertial frame (m/s).
+    pub velocity: Vector3<f64>,
+    /// Body-to-inertial rotation.
+    pub orientation: UnitQuaternion<f64>,
+    /// Angular velocity in the body frame (rad/s).
+    pub omega: Vector3<f64>,
+}
+
+/// Full simulator state. Everything the next step depends on is here, so a
+/// copy of it is a snapshot that replays bit for bit.
+#[derive(Debug, Clone, PartialEq)]
+pub struct State {
+    /// Sim time (s) = steps * time_step, computed, never accumulated.
+    pub time: f64,
+    pub steps: u64,
+    pub bodies: Vec<BodyState>,
+    /// Per body, the number of times the quaternion's half-angle
+    /// atan2(q_z, q_w) has wrapped past +-pi: rotation about the axis is
+    /// 2 atan2(q_z, q_w) + 4 pi * wraps, exact however many turns.
+    pub half_turn_wraps: Vec<i64>,
+    /// Height of the hole bottom (m, inertial Z) for the bit-rock contact.
+    pub hole_bottom: f64,
+    /// Phase of the VARD oscillation (rad, kept in [0, 2 pi)).
+    pub vard_phase: f64,
+    /// Velocity change of the last step per body (translational, angular),
+    /// the predictor of the next Newton solve.
+    pub last_dv: Vec<Vector3<f64>>,
+    pub last_dw: Vec<Vector3<f64>>,
+}
+
+impl State {
+    /// The straight, unloaded string at rest, spinning at `spin` rad/s.
+    pub fn initial(chain: &Chain, spin: f64) -> State {
+        let n = chain.bodies;
+        let bodies = (0..n)
+            .map(|i| {
+                let centre = Vector3::new(0.0, 0.0, -chain.body_depth(i));
+                let omega = Vector3::new(0.0, 0.0, spin);
+                let e = chain.cg_offset[i];
+                BodyState {
+                    position: centre + e,
+                    velocity: omega.cross(&e),
+                    orientation: UnitQuaternion::identity(),
+                    omega,
+                }
+            })
+            .collect();
+        State {
+            time: 0.0,
+            steps: 0,
+            bodies,
+            half_turn_wraps: vec![0; n],
+            hole_bottom: -chain.length(),
+            vard_phase: 0.0,
+            last_dv: vec![Vector3::zeros(); n],
+            last_dw: vec![Vector3::zeros(); n],
+        }
+    }
+
+    /// True when every number in the state is finite.
+    pub fn is_finite(&self) -> bool {
+        self.time.is_finite()
+            && self.hole_bottom.is_finite()
+            && self.vard_phase.is_finite()
+            && self.bodies.iter().all(|b| {
+                b.position.iter().all(|x| x.is_finite())
+                    && b.velocity.iter().all(|x| x.is_finite())
+                    && b.orientation.coords.iter().all(|x| x.is_finite())
+                    && b.omega.iter().all(|x| x.is_finite())
+            })
+    }
+
+    /// Unwrapped rotation of body i about its axis (rad).
+    pub fn spin_angle(&self, i: usize) -> f64 {
+        let q = self.bodies[i].orientation.quaternion();
+        2.0 * q.k.atan2(q.w) + 4.0 * std::f64::consts::PI * self.half_turn_wraps[i] as f64
+    }
+
+    /// Geometric centre of body i (m, inertial).
+    pub fn centre(&self, chain: &Chain, i: usize) -> Vector3<f64> {
+        let b = &self.bodies[i];
+        b.position - b.orientation * chain.cg_offset[i]
+    }
+}
+
+/// Updates the half-turn wrap counter after a step from quaternion `old` to
+/// `new`: the half-angle atan2(z, w) jumps by about 2 pi when it passes the
+/// negative-w half plane with z changing sign.
+pub fn count_wraps(old: &Quaternion<f64>, new: &Quaternion<f64>, wraps: &mut i64) {
+    if new.w < 0.0 && old.w < 0.0 {
+        if old.k >= 0.0 && new.k < 0.0 {
+            *wraps += 1;
+        } else if old.k < 0.0 && new.k >= 0.0 {
+            *wraps -= 1;
+        }
+    }
+}

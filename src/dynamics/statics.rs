@@ -1,0 +1,109 @@
+//! Static equilibrium of the chain under gravity, mud and constant end
+//! loads (no torques, no VARD, no scripted loads, no rotation), found by a
+//! modified Newton iteration whose matrix is the chain's stiffness K plus a
+//! small mass term that keeps free rigid-body directions regular.
+
+use nalgebra::Vector3;
+
+use super::forces::{Config, Forces, LoadSetup, StepContext};
+use super::iteration_matrix::{IterationMatrix, Scales};
+use super::simulator::{cayley, StepError};
+use super::state::State;
+use crate::inputs::{Inputs, VardCommand};
+use crate::model::Chain;
+use crate::params::Params;
+
+/// Largest number of iterations before giving up.
+const MAX_ITERATIONS: usize = 400;
+
+/// Solves for the equilibrium closest to `start`; fails if there is none
+/// (a string free to fall, or a buckled one).
+pub fn equilibrium(
+    params: &Params,
+    chain: &Chain,
+    setup: &LoadSetup,
+    start: &State,
+) -> Result<State, StepError> {
+    let n = chain.bodies;
+    // The mass term is a regularisation: (2 pi * 0.01 Hz)^2 m is far below
+    // every hinge stiffness, so it changes only how fast free directions
+    // converge, not where the iteration ends.
+    let eps = (2.0 * std::f64::consts::PI * 0.01_f64).powi(2);
+    let scales = Scales {
+        mass: eps,
+        damping: 0.0,
+        stiffness: 1.0,
+    };
+    let mut matrix = IterationMatrix::new(
+        chain,
+        scales,
+        params.stabilizers.stiffness,
+        params.stabilizers.damping,
+    )?;
+    let mut static_setup = setup.clone();
+    static_setup.thesis_torque = None;
+    static_setup.loads.clear();
+    let inputs = Inputs {
+        surface_torque: 0.0,
+        hook_load: params.top.hook_load,
+        vard: VardCommand {
+            enabled: false,
+            amplitude: 0.0,
+            frequency: 0.0,
+        },
+    };
+    let mut state = start.clone();
+    let mut forces = Forces::new(chain);
+    let zeros = vec![Vector3::zeros(); n];
+    let mut pos: Vec<_> = state.bodies.iter().map(|b| b.position).collect();
+    let mut ori: Vec<_> = state.bodies.iter().map(|b| b.orientation).collect();
+    let mut rv = vec![Vector3::zeros(); n];
+    let mut rw = vec![Vector3::zeros(); n];
+    let length_scale = chain.segment.length;
+    for _ in 0..MAX_ITERATIONS {
+        let ctx = StepContext {
+            t0: 0.0,
+            h: params.simulation.time_step,
+            vard_phase: 0.0,
+            hole_bottom: state.hole_bottom,
+            bit_angle: 0.0,
+        };
+        let cfg = Config {
+            position: &pos,
+            velocity: &zeros,
+            orientation: &ori,
+            omega: &zeros,
+        };
+        forces.evaluate(chain, &static_setup, &inputs, &ctx, &cfg);
+        matrix.set_stabilizer_contacts(forces.eval.stabilizers.iter().map(|s| s.in_contact))?;
+        matrix.set_bit_terms(forces.eval.bit.contact_stiffness, 0.0);
+        for i in 0..n {
+            rv[i] = -forces.eval.force[i];
+            rw[i] = -forces.eval.torque[i];
+        }
+        matrix.solve(&mut rv, &mut rw);
+        let mut largest = 0.0_f64;
+        for i in 0..n {
+            pos[i] += rv[i];
+            let r = forces.eval.rotation[i];
+            ori[i] *= cayley(r.transpose() * rw[i]);
+            largest = largest.max(rv[i].amax()).max(rw[i].amax() * length_scale);
+        }
+        if !largest.is_finite() || largest > 1.0e3 * chain.length() {
+            break;
+        }
+        if largest < 1.0e-13 * chain.length() {
+            for i in 0..n {
+                state.bodies[i].position = pos[i];
+                state.bodies[i].orientation = ori[i];
+                state.bodies[i].velocity = Vector3::zeros();
+                state.bodies[i].omega = Vector3::zeros();
+            }
+            return Ok(state);
+        }
+    }
+    Err(StepError::NoEquilibrium(format!(
+        "the static iteration did not converge in {MAX_ITERATIONS} iterations \
+         (a string free to move axially with unbalanced loads, or one loaded beyond buckling)"
+    )))
+}

@@ -1,0 +1,119 @@
+//! Run-time inputs of the simulator (what a rig actuates and what the VARD
+//! tool is told) and their validation: a rejected command names the field,
+//! the value and the allowed range, and leaves the last good input in force.
+
+use thiserror::Error;
+
+use crate::params::Params;
+
+/// The VARD tool command.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct VardCommand {
+    pub enabled: bool,
+    /// Force amplitude (N).
+    pub amplitude: f64,
+    /// Frequency (Hz).
+    pub frequency: f64,
+}
+
+/// Inputs latched by the simulator and applied from the next step on.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Inputs {
+    /// Surface torque about +Z (N m), used when the top is driven.
+    pub surface_torque: f64,
+    /// Hook load (N), used when the top hangs on the hook.
+    pub hook_load: f64,
+    pub vard: VardCommand,
+}
+
+impl Inputs {
+    /// The inputs a parameter set starts with.
+    pub fn initial(p: &Params) -> Inputs {
+        Inputs {
+            surface_torque: p.top.surface_torque,
+            hook_load: p.top.hook_load,
+            vard: VardCommand {
+                enabled: p.vard.enabled,
+                amplitude: p.vard.amplitude,
+                frequency: p.vard.frequency,
+            },
+        }
+    }
+}
+
+/// A command refused by validation.
+#[derive(Debug, Error, Clone, PartialEq)]
+#[error("rejected {field} = {value}: allowed is {allowed}")]
+pub struct InputError {
+    /// The message field, e.g. `surface_torque.torque`.
+    pub field: String,
+    pub value: String,
+    pub allowed: String,
+}
+
+/// Limits that commands are checked against (rated capacities).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct InputLimits {
+    pub max_surface_torque: f64,
+    pub max_hook_load: f64,
+    pub max_vard_amplitude: f64,
+    pub max_vard_frequency: f64,
+}
+
+impl InputLimits {
+    pub fn new(p: &Params) -> InputLimits {
+        InputLimits {
+            max_surface_torque: p.top.max_surface_torque,
+            max_hook_load: p.top.max_hook_load,
+            max_vard_amplitude: p.vard.max_amplitude,
+            max_vard_frequency: p.vard.max_frequency,
+        }
+    }
+
+    /// Checks a surface torque command (N m).
+    pub fn surface_torque(&self, field: &str, torque: f64) -> Result<f64, InputError> {
+        within(
+            field,
+            torque,
+            -self.max_surface_torque,
+            self.max_surface_torque,
+            "N m",
+        )
+    }
+
+    /// Checks a hook load command (N): a cable pulls, it cannot push.
+    pub fn hook_load(&self, field: &str, load: f64) -> Result<f64, InputError> {
+        within(field, load, 0.0, self.max_hook_load, "N")
+    }
+
+    /// Checks a VARD command.
+    pub fn vard(&self, prefix: &str, cmd: VardCommand) -> Result<VardCommand, InputError> {
+        within(
+            &format!("{prefix}.amplitude"),
+            cmd.amplitude,
+            0.0,
+            self.max_vard_amplitude,
+            "N",
+        )?;
+        within(
+            &format!("{prefix}.frequency"),
+            cmd.frequency,
+            0.0,
+            self.max_vard_frequency,
+            "Hz",
+        )?;
+        Ok(cmd)
+    }
+}
+
+fn within(field: &str, x: f64, lo: f64, hi: f64, unit: &str) -> Result<f64, InputError> {
+    if x.is_finite() && x >= lo && x <= hi {
+        Ok(x)
+    } else {
+        Err(InputError {
+            field: field.to_string(),
+            value: format!("{x:?}"),
+            allowed: format!("a finite value in [{lo:?}, {hi:?}] {unit}"),
+        })
+    }
+}

@@ -1,0 +1,16 @@
+//! drillstring_sim: a coupled axial-lateral-torsional multibody model of a
+//! drillstring (after the thesis in `shared/reference`), a pure deterministic
+//! physics core with an offline command line and a ROS 2 node around it.
+//!
+//! Layers, bottom up: [`params`] -> [`model`] -> [`dynamics`] (stepping) and
+//! [`output`] -> messages, node, recorder and plots -> binaries.
+
+pub mod dynamics;
+pub mod inputs;
+pub mod loads;
+pub mod model;
+pub mod output;
+pub mod params;
+
+pub use dynamics::Simulator;
+pub use params::Params;

@@ -1,0 +1,149 @@
+//! Rock-bit interaction at the bit: the thesis's resistant torque with a
+//! harmonic of the bit angle (4.2.8), and a unilateral bit-rock contact with
+//! the Detournay & Defourny (1992) cutting/friction law as used by Richard,
+//! Germay & Detournay (2007):
+//!
+//! W = W_c + W_f,  T = T_c + T_f,
+//! W_c = zeta eps a d,  T_c = eps a^2 d / 2      (cutting, d = depth of cut per revolution)
+//! W_f <= sigma a l,    T_f = mu gamma a W_f / 2  (friction at the wear flats)
+//!
+//! The wear flats carry the weight on bit up to sigma a l; the rest cuts, at
+//! depth of cut d = W_c / (zeta eps a), and the hole bottom advances at
+//! ROP = d Omega / (2 pi). The weight on bit is the force of a stiff,
+//! damped, unilateral contact between the bit face and the hole bottom.
+
+use crate::params::{Rock, ThesisTorque};
+
+/// Bit-rock law parameters, in the units of [`Rock`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct BitRock {
+    pub radius: f64,
+    pub epsilon: f64,
+    pub zeta: f64,
+    pub sigma: f64,
+    pub wearflat: f64,
+    pub mu: f64,
+    pub gamma: f64,
+    pub contact_stiffness: f64,
+    pub contact_damping: f64,
+    pub regularization_speed: f64,
+}
+
+/// What the bit-rock law gives for one step (evaluated at the step's midpoint).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct BitRockState {
+    /// Weight on bit (N, upward force of the rock on the bit, >= 0).
+    pub wob: f64,
+    /// Torque on bit (N m, resisting positive rotation when positive).
+    pub tob: f64,
+    /// Rate of penetration (m/s, hole bottom moving down when positive).
+    pub rop: f64,
+    /// Depth of cut per revolution (m).
+    pub depth_of_cut: f64,
+    /// Hole bottom height at the step's midpoint (m).
+    pub hole_bottom_mid: f64,
+    pub in_contact: bool,
+    /// d WOB / d(bit height), negative of the contact stiffness, for the
+    /// iteration matrix (N/m, >= 0 as a stiffness).
+    pub contact_stiffness: f64,
+    pub contact_damping: f64,
+    /// d TOB / d Omega (N m s/rad).
+    pub tob_slope: f64,
+}
+
+impl BitRock {
+    pub fn new(rock: &Rock, radius: f64) -> BitRock {
+        BitRock {
+            radius,
+            epsilon: rock.intrinsic_specific_energy,
+            zeta: rock.cutting_force_ratio,
+            sigma: rock.contact_strength,
+            wearflat: rock.wearflat_length,
+            mu: rock.friction_coefficient,
+            gamma: rock.bit_geometry,
+            contact_stiffness: rock.contact_stiffness,
+            contact_damping: rock.contact_damping,
+            regularization_speed: rock.regularization_speed,
+        }
+    }
+
+    /// Largest force the wear flats carry, sigma a l (N).
+    pub fn friction_capacity(&self) -> f64 {
+        self.sigma * self.radius * self.wearflat
+    }
+
+    /// Contact, cutting and friction over one step of length `h`.
+    ///
+    /// `z_bit`, `v_bit`: height and vertical velocity of the bit face at the
+    /// midpoint; `omega`: bit rotation speed; `hole_bottom`: hole bottom at
+    /// the start of the step. The hole bottom's advance over the step is
+    /// solved implicitly with the contact (the cutting process is a stiff
+    /// dashpot in series with the contact spring at high speed).
+    pub fn evaluate(
+        &self,
+        z_bit: f64,
+        v_bit: f64,
+        omega: f64,
+        hole_bottom: f64,
+        h: f64,
+    ) -> BitRockState {
+        let (k, c) = (self.contact_stiffness, self.contact_damping);
+        let wf_max = self.friction_capacity();
+        let cut_coeff = self.zeta * self.epsilon * self.radius;
+        // ROP = alpha (W - W_f,max) while cutting, alpha = Omega / (2 pi zeta eps a).
+        let alpha = if omega > 0.0 {
+            omega / (2.0 * std::f64::consts::PI * cut_coeff)
+        } else {
+            0.0
+        };
+        let rop = if alpha > 0.0 {
+            let drive = alpha * (k * (hole_bottom - z_bit) - c * v_bit - wf_max);
+            (drive / (1.0 + alpha * (k * h / 2.0 + c))).max(0.0)
+        } else {
+            0.0
+        };
+        let hole_mid = hole_bottom - h / 2.0 * rop;
+        let penetration = hole_mid - z_bit;
+        let penetration_rate = -rop - v_bit;
+        let raw = k * penetration + c * penetration_rate;
+        let in_contact = penetration > 0.0 && raw > 0.0;
+        let wob = if in_contact { raw } else { 0.0 };
+        let rop = if in_contact { rop } else { 0.0 };
+        let hole_mid = hole_bottom - h / 2.0 * rop;
+        let w_friction = wob.min(wf_max);
+        let w_cut = wob - w_friction;
+        let depth_of_cut = if omega > 0.0 { w_cut / cut_coeff } else { 0.0 };
+        let (sign, dsign) = smooth_sign(omega, self.regularization_speed);
+        let t_cut = self.epsilon * self.radius * self.radius * depth_of_cut / 2.0;
+        let t_friction = self.mu * self.gamma * self.radius * w_friction / 2.0;
+        BitRockState {
+            wob,
+            tob: t_cut + t_friction * sign,
+            rop,
+            depth_of_cut,
+            hole_bottom_mid: hole_mid,
+            in_contact,
+            contact_stiffness: if in_contact { k } else { 0.0 },
+            contact_damping: if in_contact { c } else { 0.0 },
+            tob_slope: t_friction * dsign,
+        }
+    }
+}
+
+/// tanh(omega / w0) and its derivative: a friction sign that is smooth
+/// through zero speed.
+pub fn smooth_sign(omega: f64, w0: f64) -> (f64, f64) {
+    let s = (omega / w0).tanh();
+    (s, (1.0 - s * s) / w0)
+}
+
+/// The thesis's resistant torque (N m) and its slope d T / d Omega at sim
+/// time `t`, bit angle `phi` and speed `omega`.
+pub fn thesis_torque(tt: &ThesisTorque, w0: f64, t: f64, phi: f64, omega: f64) -> (f64, f64) {
+    if t < tt.start_time {
+        return (0.0, 0.0);
+    }
+    let magnitude = tt.mean + tt.amplitude * (tt.harmonic as f64 * phi).sin();
+    let (sign, dsign) = smooth_sign(omega, w0);
+    (magnitude * sign, magnitude.abs() * dsign)
+}

@@ -1,0 +1,236 @@
+//! What the simulator reports at a sample time: per-body lateral position,
+//! axial displacement, rotation and spin, hinge forces, bit and surface
+//! quantities and stabilizer reactions, plus the CSV contract of
+//! `drillstring_sim simulate` (column names and order are stable).
+
+use std::fmt::Write as _;
+
+use crate::dynamics::Simulator;
+
+/// One body at a sample time.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct BodySample {
+    /// Lateral position of the geometric centre relative to the hole axis (m).
+    pub x: f64,
+    pub y: f64,
+    /// Axial displacement of the geometric centre from its position at t = 0 (m, up positive).
+    pub z: f64,
+    /// Rotation about the string axis, unwrapped (rad).
+    pub phi: f64,
+    /// Angular velocity about the string axis (rad/s).
+    pub omega: f64,
+}
+
+/// One stabilizer at a sample time.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct StabilizerSample {
+    pub depth: f64,
+    /// Reaction force of the stabilizer on the string (N).
+    pub fx: f64,
+    pub fy: f64,
+    pub in_contact: bool,
+}
+
+/// Everything reported at one sample time (SI units, inertial frame, Z up,
+/// bodies from 0 at the top).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Sample {
+    pub time: f64,
+    pub bodies: Vec<BodySample>,
+    /// Axial force in hinge j between bodies j and j+1 (N, compression positive).
+    pub hinge_axial_force: Vec<f64>,
+    /// Torque transmitted by hinge j (N m).
+    pub hinge_torque: Vec<f64>,
+    /// Weight on bit: upward force of the rock (or the bit boundary) (N).
+    pub wob: f64,
+    /// Torque on bit, resisting positive rotation (N m).
+    pub tob: f64,
+    /// Rate of penetration (m/s).
+    pub rop: f64,
+    /// Torque applied at the top (N m).
+    pub surface_torque: f64,
+    /// Upward force holding the string at the top (N).
+    pub hook_load: f64,
+    pub stabilizers: Vec<StabilizerSample>,
+    /// Height of the bit face (m, inertial Z) and its velocity (m/s).
+    pub bit_height: f64,
+    pub bit_velocity: f64,
+    /// Depth of the hole bottom below the top's reference (m).
+    pub hole_depth: f64,
+    /// Height of the top hinge (m) and its axial velocity (m/s).
+    pub top_height: f64,
+    pub top_velocity: f64,
+}
+
+impl Sample {
+    /// Captures the simulator's current state (forces from its last step).
+    pub fn capture(sim: &Simulator) -> Sample {
+        let chain = sim.chain();
+        let state = sim.state();
+        let initial = sim.initial_state();
+        let eval = sim.last_forces();
+        let n = chain.bodies;
+        let bodies = (0..n)
+            .map(|i| {
+                let c = state.centre(chain, i);
+                let c0 = initial.centre(chain, i);
+                BodySample {
+                    x: c.x,
+                    y: c.y,
+                    z: c.z - c0.z,
+                    phi: state.spin_angle(i),
+                    omega: state.bodies[i].omega.z,
+                }
+            })
+            .collect();
+        let stabilizers = chain
+            .stabilizers
+            .iter()
+            .zip(&eval.stabilizers)
+            .map(|(a, f)| StabilizerSample {
+                depth: a.depth,
+                fx: f.fx,
+                fy: f.fy,
+                in_contact: f.in_contact,
+            })
+            .collect();
+        let (top_arm, _) = chain.hinge_arms(0);
+        let (_, bot_arm) = chain.hinge_arms(n - 1);
+        let top = &state.bodies[0];
+        let bit = &state.bodies[n - 1];
+        let top_arm_w = top.orientation * top_arm;
+        let bot_arm_w = bit.orientation * bot_arm;
+        let top_w = top.orientation * top.omega;
+        let bit_w = bit.orientation * bit.omega;
+        let setup = sim.setup();
+        let wob = match setup.bit_axial {
+            crate::params::BitAxial::Rock => eval.bit.wob,
+            crate::params::BitAxial::Load => setup.bit_load,
+            crate::params::BitAxial::Held => eval.bottom_axial_force,
+            crate::params::BitAxial::Free => 0.0,
+        };
+        let surface_torque = if setup.top_driven {
+            eval.surface_torque
+        } else {
+            eval.top_anchor_torque
+        };
+        Sample {
+            time: state.time,
+            bodies,
+            hinge_axial_force: eval.hinge_compression.clone(),
+            hinge_torque: eval.hinge_torque.clone(),
+            wob,
+            tob: eval.tob(),
+            rop: eval.bit.rop,
+            surface_torque,
+            hook_load: eval.top_axial_force,
+            stabilizers,
+            bit_height: bit.position.z + bot_arm_w.z,
+            bit_velocity: bit.velocity.z + bit_w.cross(&bot_arm_w).z,
+            hole_depth: -state.hole_bottom,
+            top_height: top.position.z + top_arm_w.z,
+            top_velocity: top.velocity.z + top_w.cross(&top_arm_w).z,
+        }
+    }
+
+    /// True when every reported number is finite.
+    pub fn is_finite(&self) -> bool {
+        let scalars = [
+            self.time,
+            self.wob,
+            self.tob,
+            self.rop,
+            self.surface_torque,
+            self.hook_load,
+            self.bit_height,
+            self.bit_velocity,
+            self.hole_depth,
+            self.top_height,
+            self.top_velocity,
+        ];
+        scalars.iter().all(|x| x.is_finite())
+            && self.bodies.iter().all(|b| {
+                [b.x, b.y, b.z, b.phi, b.omega]
+                    .iter()
+                    .all(|x| x.is_finite())
+            })
+            && self.hinge_axial_force.iter().all(|x| x.is_finite())
+            && self.hinge_torque.iter().all(|x| x.is_finite())
+            && self
+                .stabilizers
+                .iter()
+                .all(|s| s.fx.is_finite() && s.fy.is_finite())
+    }
+}
+
+/// The CSV header for `bodies` bodies and `stabilizers` stabilizers.
+pub fn csv_header(bodies: usize, stabilizers: usize) -> String {
+    let mut cols = vec!["time".to_string()];
+    for i in 0..bodies {
+        for q in ["x", "y", "z", "phi", "omega"] {
+            cols.push(format!("{q}_{i}"));
+        }
+    }
+    for j in 0..bodies.saturating_sub(1) {
+        cols.push(format!("axial_force_{j}"));
+        cols.push(format!("torque_{j}"));
+    }
+    for c in ["wob", "tob", "rop", "surface_torque", "hook_load"] {
+        cols.push(c.to_string());
+    }
+    for k in 0..stabilizers {
+        cols.push(format!("stab_{k}_fx"));
+        cols.push(format!("stab_{k}_fy"));
+    }
+    cols.join(",")
+}
+
+/// Formats a number so that it reads back to the same bits (shortest
+/// round-trip digits), in plain notation where that is short.
+pub fn fmt_num(out: &mut String, x: f64) {
+    let a = x.abs();
+    if x == 0.0 {
+        out.push('0');
+    } else if (1e-4..1e15).contains(&a) {
+        let _ = write!(out, "{x}");
+    } else {
+        let _ = write!(out, "{x:e}");
+    }
+}
+
+impl Sample {
+    /// One CSV row matching [`csv_header`].
+    pub fn csv_row(&self) -> String {
+        let mut s = String::with_capacity(32 * (6 * self.bodies.len() + 8));
+        fmt_num(&mut s, self.time);
+        for b in &self.bodies {
+            for v in [b.x, b.y, b.z, b.phi, b.omega] {
+                s.push(',');
+                fmt_num(&mut s, v);
+            }
+        }
+        for (f, t) in self.hinge_axial_force.iter().zip(&self.hinge_torque) {
+            s.push(',');
+            fmt_num(&mut s, *f);
+            s.push(',');
+            fmt_num(&mut s, *t);
+        }
+        for v in [
+            self.wob,
+            self.tob,
+            self.rop,
+            self.surface_torque,
+            self.hook_load,
+        ] {
+            s.push(',');
+            fmt_num(&mut s, v);
+        }
+        for st in &self.stabilizers {
+            s.push(',');
+            fmt_num(&mut s, st.fx);
+            s.push(',');
+            fmt_num(&mut s, st.fy);
+        }
+        s
+    }
+}

@@ -1,0 +1,400 @@
+//! Reading parameters: ROS 2 params YAML files (`<node>:` or `/**:` then
+//! `ros__parameters:`, nested keys flattened with dots) and per-key overrides,
+//! each checked against the schema as it arrives.
+
+use std::collections::BTreeMap;
+
+use super::error::ParamError;
+use super::spec::{self, Kind, Spec};
+use super::value::Value;
+
+/// The node name whose section of a params file is read.
+pub const NODE_NAME: &str = "drillstring_sim";
+
+/// Parameters given explicitly (file and overrides), each already checked
+/// for key, type and range. Absent keys take the schema default.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct ParamSet {
+    values: BTreeMap<String, Value>,
+}
+
+impl ParamSet {
+    /// An empty set: every parameter at its default.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Reads a params file. `node_names` are the section names that apply
+    /// (besides `/**`), e.g. `drillstring_sim` and `/drillstring/drillstring_sim`.
+    pub fn from_file(path: &str, node_names: &[String]) -> Result<Self, ParamError> {
+        let text = std::fs::read_to_string(path).map_err(|e| ParamError::File {
+            path: path.to_string(),
+            reason: e.to_string(),
+        })?;
+        let mut set = ParamSet::new();
+        set.merge_yaml(&text, path, node_names)?;
+        Ok(set)
+    }
+
+    /// Merges the applicable sections of a params YAML text into this set.
+    pub fn merge_yaml(
+        &mut self,
+        text: &str,
+        path: &str,
+        node_names: &[String],
+    ) -> Result<(), ParamError> {
+        let doc: serde_yaml::Value = serde_yaml::from_str(text).map_err(|e| ParamError::Yaml {
+            path: path.to_string(),
+            reason: e.to_string(),
+        })?;
+        let layout = |reason: String| ParamError::Layout {
+            path: path.to_string(),
+            reason,
+        };
+        let top = doc
+            .as_mapping()
+            .ok_or_else(|| layout("the top level must be a mapping of node names".into()))?;
+        let mut sections = Vec::new();
+        // `/**` applies first, then the node's own sections, so that the
+        // node-specific values win as in rcl.
+        let wanted: Vec<String> = std::iter::once("/**".to_string())
+            .chain(node_names.iter().cloned())
+            .collect();
+        for name in &wanted {
+            for (k, v) in top {
+                if k.as_str() == Some(name.as_str()) {
+                    sections.push((name.clone(), v));
+                }
+            }
+        }
+        if sections.is_empty() {
+            let found: Vec<String> = top
+                .keys()
+                .filter_map(|k| k.as_str().map(str::to_string))
+                .collect();
+            return Err(layout(format!(
+                "no section for this node: expected one of {} with `ros__parameters:` below it, found {:?}",
+                wanted.join(", "),
+                found
+            )));
+        }
+        for (name, section) in sections {
+            let params = section
+                .as_mapping()
+                .and_then(|m| m.get("ros__parameters"))
+                .ok_or_else(|| layout(format!("section `{name}` has no `ros__parameters:`")))?;
+            let mut flat = Vec::new();
+            flatten(params, String::new(), &mut flat).map_err(layout)?;
+            for (key, value) in flat {
+                self.set(&key, value)?;
+            }
+        }
+        Ok(())
+    }
+
+    /// Applies `key=value` (or ROS's `key:=value`); the value uses YAML syntax.
+    pub fn apply_override(&mut self, text: &str) -> Result<(), ParamError> {
+        let (key, raw) = text
+            .split_once(":=")
+            .or_else(|| text.split_once('='))
+            .ok_or_else(|| ParamError::BadOverride { text: text.into() })?;
+        let key = key.trim();
+        if key.is_empty() {
+            return Err(ParamError::BadOverride { text: text.into() });
+        }
+        let value = Value::parse_override(raw.trim()).ok_or_else(|| ParamError::WrongType {
+            key: key.to_string(),
+            value: raw.trim().to_string(),
+            given: "unparseable text".into(),
+            allowed: allowed_for_key(key),
+        })?;
+        self.set(key, value)
+    }
+
+    /// Sets one parameter after checking key, type and range.
+    pub fn set(&mut self, key: &str, value: Value) -> Result<(), ParamError> {
+        let spec = lookup(key)?;
+        let value = check(key, spec, value)?;
+        self.values.insert(key.to_string(), value);
+        Ok(())
+    }
+
+    /// The explicitly given value of a key, if any.
+    pub fn given(&self, key: &str) -> Option<&Value> {
+        self.values.get(key)
+    }
+
+    /// Every key explicitly given.
+    pub fn given_keys(&self) -> impl Iterator<Item = &String> {
+        self.values.keys()
+    }
+
+    /// The value of a key: given, or the schema default.
+    pub fn value(&self, key: &str) -> Value {
+        if let Some(v) = self.values.get(key) {
+            return v.clone();
+        }
+        match lookup(key) {
+            Ok(s) => default_value(s),
+            Err(_) => Value::Str(String::new()),
+        }
+    }
+
+    /// All parameters with their effective values (fixed keys, then each
+    /// scripted load's fields), as the ROS parameter services list them.
+    pub fn effective(&self) -> Vec<(String, Value)> {
+        let mut out: Vec<(String, Value)> = spec::SPECS
+            .iter()
+            .map(|s| (s.key.to_string(), self.value(s.key)))
+            .collect();
+        for name in self.names() {
+            for f in spec::LOAD_FIELDS {
+                let key = format!("loads.{name}.{}", f.key);
+                let v = self.value(&key);
+                out.push((key, v));
+            }
+        }
+        out
+    }
+
+    /// Names of the scripted loads.
+    pub fn names(&self) -> Vec<String> {
+        match self.value("loads.names") {
+            Value::StrList(v) => v,
+            _ => Vec::new(),
+        }
+    }
+
+    pub(crate) fn f64(&self, key: &str) -> f64 {
+        match self.value(key) {
+            Value::Float(x) => x,
+            Value::Int(i) => i as f64,
+            _ => f64::NAN,
+        }
+    }
+
+    pub(crate) fn i64(&self, key: &str) -> i64 {
+        match self.value(key) {
+            Value::Int(i) => i,
+            _ => 0,
+        }
+    }
+
+    pub(crate) fn bool(&self, key: &str) -> bool {
+        matches!(self.value(key), Value::Bool(true))
+    }
+
+    pub(crate) fn str(&self, key: &str) -> String {
+        match self.value(key) {
+            Value::Str(s) => s,
+            _ => String::new(),
+        }
+    }
+
+    pub(crate) fn f64_list(&self, key: &str) -> Vec<f64> {
+        match self.value(key) {
+            Value::FloatList(v) => v,
+            _ => Vec::new(),
+        }
+    }
+}
+
+fn flatten(
+    v: &serde_yaml::Value,
+    prefix: String,
+    out: &mut Vec<(String, Value)>,
+) -> Result<(), String> {
+    match v {
+        serde_yaml::Value::Mapping(m) => {
+            for (k, child) in m {
+                let k = k
+                    .as_str()
+                    .ok_or_else(|| format!("key {k:?} under `{prefix}` is not a string"))?;
+                let key = if prefix.is_empty() {
+                    k.to_string()
+                } else {
+                    format!("{prefix}.{k}")
+                };
+                flatten(child, key, out)?;
+            }
+            Ok(())
+        }
+        other => {
+            let value = Value::from_yaml(other).ok_or_else(|| {
+                format!("`{prefix}` has no usable value (null, or a list mixing types)")
+            })?;
+            out.push((prefix, value));
+            Ok(())
+        }
+    }
+}
+
+/// The spec governing a key: a fixed key or a scripted-load field.
+pub fn lookup(key: &str) -> Result<&'static Spec, ParamError> {
+    if let Some(s) = spec::find(key) {
+        return Ok(s);
+    }
+    if let Some(rest) = key.strip_prefix("loads.") {
+        if let Some((name, field)) = rest.split_once('.') {
+            if valid_name(name) {
+                if let Some(s) = spec::find_load_field(field) {
+                    return Ok(s);
+                }
+                return Err(ParamError::UnknownKey {
+                    key: key.into(),
+                    hint: format!(
+                        " (a scripted load has the fields {})",
+                        spec::LOAD_FIELDS
+                            .iter()
+                            .map(|s| s.key)
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    ),
+                });
+            }
+        }
+    }
+    Err(ParamError::UnknownKey {
+        key: key.into(),
+        hint: suggestion(key),
+    })
+}
+
+fn allowed_for_key(key: &str) -> String {
+    lookup(key)
+        .map(|s| spec::allowed(&s.kind))
+        .unwrap_or_else(|_| "a known key".into())
+}
+
+fn suggestion(key: &str) -> String {
+    let best = spec::SPECS
+        .iter()
+        .map(|s| (edit_distance(key, s.key), s.key))
+        .min_by_key(|(d, _)| *d);
+    match best {
+        Some((d, k)) if d <= 4 => format!(" (did you mean `{k}`?)"),
+        _ => " (see docs/parameters.md for the accepted keys)".into(),
+    }
+}
+
+fn edit_distance(a: &str, b: &str) -> usize {
+    let a: Vec<char> = a.chars().collect();
+    let b: Vec<char> = b.chars().collect();
+    let mut prev: Vec<usize> = (0..=b.len()).collect();
+    for i in 1..=a.len() {
+        let mut cur = vec![i; b.len() + 1];
+        for j in 1..=b.len() {
+            let sub = prev[j - 1] + usize::from(a[i - 1] != b[j - 1]);
+            cur[j] = sub.min(prev[j] + 1).min(cur[j - 1] + 1);
+        }
+        prev = cur;
+    }
+    prev[b.len()]
+}
+
+fn valid_name(name: &str) -> bool {
+    let mut chars = name.chars();
+    matches!(chars.next(), Some(c) if c.is_ascii_alphabetic())
+        && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
+}
+
+fn default_value(s: &Spec) -> Value {
+    match s.default {
+        spec::DefaultValue::Float(x) => Value::Float(x),
+        spec::DefaultValue::Int(i) => Value::Int(i),
+        spec::DefaultValue::Bool(b) => Value::Bool(b),
+        spec::DefaultValue::Str(t) => Value::Str(t.to_string()),
+        spec::DefaultValue::FloatList(v) => Value::FloatList(v.to_vec()),
+        spec::DefaultValue::NameList => Value::StrList(Vec::new()),
+    }
+}
+
+/// Checks a value against its spec, converting integers given for doubles.
+pub fn check(key: &str, spec: &Spec, value: Value) -> Result<Value, ParamError> {
+    let wrong = |v: &Value| ParamError::WrongType {
+        key: key.into(),
+        value: v.to_string(),
+        given: v.type_name().into(),
+        allowed: spec::allowed(&spec.kind),
+    };
+    let out_of_range = |v: &Value| ParamError::OutOfRange {
+        key: key.into(),
+        value: v.to_string(),
+        allowed: spec::allowed(&spec.kind),
+    };
+    match spec.kind {
+        Kind::Float {
+            min,
+            max,
+            min_open,
+            max_open,
+        } => {
+            let x = match value {
+                Value::Float(x) => x,
+                Value::Int(i) => i as f64,
+                ref v => return Err(wrong(v)),
+            };
+            let v = Value::Float(x);
+            let below = if min_open { x <= min } else { x < min };
+            let above = if max_open { x >= max } else { x > max };
+            if !x.is_finite() || below || above {
+                return Err(out_of_range(&v));
+            }
+            Ok(v)
+        }
+        Kind::Int { min, max } => match value {
+            Value::Int(i) if (min..=max).contains(&i) => Ok(Value::Int(i)),
+            Value::Int(_) => Err(out_of_range(&value)),
+            ref v => Err(wrong(v)),
+        },
+        Kind::Bool => match value {
+            Value::Bool(_) => Ok(value),
+            ref v => Err(wrong(v)),
+        },
+        Kind::Choice(choices) => match value {
+            Value::Str(ref s) if choices.contains(&s.as_str()) => Ok(value),
+            Value::Str(_) => Err(out_of_range(&value)),
+            ref v => Err(wrong(v)),
+        },
+        Kind::Text => match value {
+            Value::Str(_) => Ok(value),
+            ref v => Err(wrong(v)),
+        },
+        Kind::FloatList { min, max } => {
+            let list = match value {
+                Value::FloatList(v) => v,
+                Value::IntList(v) => v.into_iter().map(|i| i as f64).collect(),
+                Value::StrList(ref v) if v.is_empty() => Vec::new(),
+                ref v => return Err(wrong(v)),
+            };
+            let v = Value::FloatList(list.clone());
+            if list.iter().any(|x| !x.is_finite() || *x < min || *x > max) {
+                return Err(out_of_range(&v));
+            }
+            Ok(v)
+        }
+        Kind::NameList => match value {
+            Value::StrList(ref names) => {
+                if let Some(bad) = names.iter().find(|n| !valid_name(n)) {
+                    return Err(ParamError::Invalid {
+                        key: key.into(),
+                        value: value.to_string(),
+                        reason: format!("`{bad}` is not a name ([A-Za-z][A-Za-z0-9_]*)"),
+                    });
+                }
+                let mut sorted = names.clone();
+                sorted.sort();
+                sorted.dedup();
+                if sorted.len() != names.len() {
+                    return Err(ParamError::Invalid {
+                        key: key.into(),
+                        value: value.to_string(),
+                        reason: "names must be unique".into(),
+                    });
+                }
+                Ok(value)
+            }
+            ref v => Err(wrong(v)),
+        },
+    }
+}

@@ -1,0 +1,294 @@
+//! The parameter schema: every key the simulator accepts, with its type,
+//! unit, default, allowed range and meaning. Parsing, validation, the ROS
+//! parameter services and `docs/parameters.md` are all generated from it.
+
+/// Allowed values of a parameter.
+#[derive(Debug, Clone, Copy)]
+pub enum Kind {
+    /// A double in [min, max] (`min_open`/`max_open` exclude the bound).
+    Float {
+        min: f64,
+        max: f64,
+        min_open: bool,
+        max_open: bool,
+    },
+    /// An integer in [min, max].
+    Int {
+        min: i64,
+        max: i64,
+    },
+    Bool,
+    /// One of the listed strings.
+    Choice(&'static [&'static str]),
+    /// A list of doubles, each in [min, max].
+    FloatList {
+        min: f64,
+        max: f64,
+    },
+    /// A list of names (identifiers).
+    NameList,
+    /// Any string.
+    Text,
+}
+
+/// A default value, in the parameter's own type.
+#[derive(Debug, Clone, Copy)]
+pub enum DefaultValue {
+    Float(f64),
+    Int(i64),
+    Bool(bool),
+    Str(&'static str),
+    FloatList(&'static [f64]),
+    NameList,
+}
+
+/// One parameter of the schema.
+#[derive(Debug, Clone, Copy)]
+pub struct Spec {
+    pub key: &'static str,
+    pub kind: Kind,
+    pub default: DefaultValue,
+    pub unit: &'static str,
+    pub doc: &'static str,
+}
+
+const INF: f64 = f64::INFINITY;
+
+const fn pos(max: f64) -> Kind {
+    Kind::Float {
+        min: 0.0,
+        max,
+        min_open: true,
+        max_open: false,
+    }
+}
+
+const fn nonneg(max: f64) -> Kind {
+    Kind::Float {
+        min: 0.0,
+        max,
+        min_open: false,
+        max_open: false,
+    }
+}
+
+const fn range(min: f64, max: f64) -> Kind {
+    Kind::Float {
+        min,
+        max,
+        min_open: false,
+        max_open: false,
+    }
+}
+
+const fn spec(
+    key: &'static str,
+    kind: Kind,
+    default: DefaultValue,
+    unit: &'static str,
+    doc: &'static str,
+) -> Spec {
+    Spec {
+        key,
+        kind,
+        default,
+        unit,
+        doc,
+    }
+}
+
+use DefaultValue as D;
+
+/// Every fixed key of the schema. Scripted loads are a named group, see
+/// [`LOAD_FIELDS`].
+pub const SPECS: &[Spec] = &[
+    // --- the string (thesis Table 2) ---
+    spec("string.length", pos(1.0e5), D::Float(60.0), "m", "Length of the modelled string (the thesis's drill collar)."),
+    spec("string.segments", Kind::Int { min: 2, max: 5000 }, D::Int(30), "-", "Number of rigid bodies N the string is cut into (thesis: 30)."),
+    spec("string.outer_diameter", pos(5.0), D::Float(0.2), "m", "Outer diameter of the collar."),
+    spec("string.inner_diameter", nonneg(5.0), D::Float(0.08), "m", "Inner (bore) diameter; must be smaller than the outer diameter."),
+    spec("string.density", pos(1.0e5), D::Float(7860.0), "kg/m^3", "Density of the steel."),
+    spec("string.youngs_modulus", pos(1.0e13), D::Float(210.0e9), "Pa", "Young's modulus E."),
+    spec("string.poisson_ratio", Kind::Float { min: -1.0, max: 0.5, min_open: true, max_open: true }, D::Float(0.3), "-", "Poisson's ratio; gives G = E/(2(1+nu)) and the shear coefficient (thesis eq 57)."),
+    spec("string.shear_modulus", nonneg(1.0e13), D::Float(0.0), "Pa", "Shear modulus G; 0 derives it from E and nu (the thesis's Table 2 used 81 GPa)."),
+    // --- internal (hinge) damping ---
+    spec("hinge_damping.mode", Kind::Choice(&["ratio", "coefficients"]), D::Str("ratio"), "-", "ratio: derive the four hinge damping coefficients from damping ratios (stiffness-proportional, see docs/model.md); coefficients: use the *_coefficient values."),
+    spec("hinge_damping.axial_ratio", range(0.0, 2.0), D::Float(0.10), "-", "Damping ratio of the first fixed-free axial mode (thesis: about 10 %)."),
+    spec("hinge_damping.torsional_ratio", range(0.0, 2.0), D::Float(0.10), "-", "Damping ratio of the first fixed-free torsional mode."),
+    spec("hinge_damping.lateral_ratio", range(0.0, 2.0), D::Float(0.01), "-", "Damping ratio of lateral (bending and shear) hinge damping at hinge_damping.lateral_reference_frequency. Internal damping: it destabilises whirl above a critical speed."),
+    spec("hinge_damping.lateral_reference_frequency", Kind::Float { min: 0.0, max: 1.0e4, min_open: true, max_open: false }, D::Float(10.0), "Hz", "Frequency at which lateral hinge damping has hinge_damping.lateral_ratio (stiffness-proportional: the ratio grows in proportion to frequency)."),
+    spec("hinge_damping.axial_coefficient", nonneg(INF), D::Float(0.0), "N s/m", "Axial hinge damper c_a (mode = coefficients)."),
+    spec("hinge_damping.transverse_coefficient", nonneg(INF), D::Float(0.0), "N s/m", "Transverse (shear) hinge damper c_t (mode = coefficients)."),
+    spec("hinge_damping.bending_coefficient", nonneg(INF), D::Float(0.0), "N m s/rad", "Bending hinge damper c_b (mode = coefficients)."),
+    spec("hinge_damping.torsional_coefficient", nonneg(INF), D::Float(0.0), "N m s/rad", "Torsional hinge damper c_tor (mode = coefficients)."),
+    // --- gravity and mud ---
+    spec("gravity.enabled", Kind::Bool, D::Bool(true), "-", "Gravity -m g Z on every body."),
+    spec("gravity.acceleration", nonneg(100.0), D::Float(9.81), "m/s^2", "Gravitational acceleration g."),
+    spec("mud.hydraulic_forces", Kind::Bool, D::Bool(false), "-", "Mud pressure end forces (thesis 4.2.7): F_top = rho_mud g l_pipe (A_collar - A_pipe) down at the top, F_bottom = rho_mud g (l_pipe + L) A_collar up at the bit."),
+    spec("mud.density", nonneg(5.0e3), D::Float(1500.0), "kg/m^3", "Mud density rho_mud."),
+    spec("mud.pipe_length", nonneg(2.0e4), D::Float(700.0), "m", "Length of drill pipe above the modelled collar (thesis: 700 m)."),
+    spec("mud.pipe_area", nonneg(1.0), D::Float(0.004712), "m^2", "Steel cross-section of that drill pipe; the default reproduces the thesis's F_top = 223284 N."),
+    spec("mud.lateral_drag", nonneg(INF), D::Float(0.0), "N s/m per m", "External viscous drag on lateral motion relative to the hole, per metre of string. Stabilises whirl."),
+    spec("mud.axial_drag", nonneg(INF), D::Float(0.0), "N s/m per m", "External viscous drag on axial motion, per metre."),
+    spec("mud.torsional_drag", nonneg(INF), D::Float(0.0), "N m s/rad per m", "External viscous drag on rotation about the string axis, per metre (mud and wall contact, lumped)."),
+    // --- top boundary ---
+    spec("top.axial", Kind::Choice(&["held", "free", "hook_load"]), D::Str("held"), "-", "Top axial condition: held (anchor spring k_a, thesis), free, or carried by the hook load."),
+    spec("top.lateral", Kind::Choice(&["pinned", "free", "clamped"]), D::Str("pinned"), "-", "Top lateral condition: pinned (position held, tilt free), free, or clamped (position and tilt held)."),
+    spec("top.torsional", Kind::Choice(&["driven", "held", "free"]), D::Str("driven"), "-", "Top torsional condition: driven by the surface torque, held (anchor spring k_tor) or free."),
+    spec("top.surface_torque", range(-1.0e7, 1.0e7), D::Float(0.0), "N m", "Initial surface (rotary table / top drive) torque about +Z, applied when top.torsional = driven."),
+    spec("top.hook_load", nonneg(1.0e8), D::Float(0.0), "N", "Initial hook load (upward force at the top) when top.axial = hook_load."),
+    spec("top.max_surface_torque", pos(1.0e7), D::Float(60000.0), "N m", "Rated torque of the top drive: larger commands are rejected."),
+    spec("top.max_hook_load", pos(1.0e8), D::Float(5.0e6), "N", "Rated hook load: larger commands are rejected."),
+    // --- bit boundary ---
+    spec("bit.axial", Kind::Choice(&["free", "held", "load", "rock"]), D::Str("free"), "-", "Bit axial condition: free, held (anchor spring), load (constant upward force bit.axial_load, e.g. a WOB), or rock (unilateral contact with the hole bottom and the Detournay bit-rock law)."),
+    spec("bit.lateral", Kind::Choice(&["free", "pinned"]), D::Str("free"), "-", "Bit lateral condition: free or pinned to the hole axis."),
+    spec("bit.torsional", Kind::Choice(&["free", "held"]), D::Str("free"), "-", "Bit torsional condition: free or held."),
+    spec("bit.axial_load", range(-1.0e8, 1.0e8), D::Float(0.0), "N", "Constant upward force on the bit when bit.axial = load (the thesis's 50 kN WOB)."),
+    spec("bit.cg_offset", range(-0.5, 0.5), D::Float(0.0), "m", "Lateral offset of the bit body's centre of gravity from the string axis (unbalance; thesis 4.2.3: 0.005)."),
+    spec("bit.radius", pos(2.0), D::Float(0.108), "m", "Bit radius a (Detournay law)."),
+    // --- rock-bit interaction ---
+    spec("rock.thesis_torque.enabled", Kind::Bool, D::Bool(false), "-", "The thesis's resistant torque at the bit (4.2.8): T = (mean + amplitude sin(harmonic * phi_bit)) opposing rotation."),
+    spec("rock.thesis_torque.start_time", nonneg(INF), D::Float(2.0), "s", "Sim time at which the thesis torque switches on."),
+    spec("rock.thesis_torque.mean", nonneg(1.0e7), D::Float(5000.0), "N m", "Mean resistant torque."),
+    spec("rock.thesis_torque.amplitude", nonneg(1.0e7), D::Float(1000.0), "N m", "Amplitude of its harmonic part."),
+    spec("rock.thesis_torque.harmonic", Kind::Int { min: 0, max: 100 }, D::Int(3), "-", "Harmonic of the bit's rotation angle (3 for a tri-cone bit)."),
+    spec("rock.regularization_speed", pos(100.0), D::Float(0.2), "rad/s", "Speed below which friction-type bit torques fade to zero as tanh(omega/this) (makes reversal smooth)."),
+    spec("rock.intrinsic_specific_energy", pos(1.0e10), D::Float(60.0e6), "Pa", "Detournay: intrinsic specific energy epsilon of the rock."),
+    spec("rock.cutting_force_ratio", pos(10.0), D::Float(0.6), "-", "Detournay: zeta, ratio of vertical to horizontal cutting force."),
+    spec("rock.contact_strength", nonneg(1.0e10), D::Float(60.0e6), "Pa", "Detournay: contact strength sigma under the wear flats."),
+    spec("rock.wearflat_length", nonneg(1.0), D::Float(0.001), "m", "Detournay: total wear-flat length l (frictional contact force W_f = sigma a l)."),
+    spec("rock.friction_coefficient", nonneg(10.0), D::Float(0.6), "-", "Detournay: friction coefficient mu at the wear flats."),
+    spec("rock.bit_geometry", pos(10.0), D::Float(1.0), "-", "Detournay: bit geometry number gamma (T_f = mu gamma a W_f / 2)."),
+    spec("rock.contact_stiffness", pos(1.0e13), D::Float(1.0e9), "N/m", "Stiffness of the unilateral bit-rock contact."),
+    spec("rock.contact_damping", nonneg(1.0e12), D::Float(1.0e6), "N s/m", "Damping of the bit-rock contact (acts only in contact, never pulls)."),
+    // --- stabilizers ---
+    spec("stabilizers.depths", Kind::FloatList { min: 0.0, max: 1.0e5 }, D::FloatList(&[20.0, 30.0, 59.0]), "m", "Depths below the top of the string of the stabilizers (empty: none). Increasing, within (0, string.length]."),
+    spec("stabilizers.stiffness", pos(1.0e13), D::Float(1.0e9), "N/m", "Lateral contact stiffness of each stabilizer to the hole axis."),
+    spec("stabilizers.damping", nonneg(1.0e12), D::Float(2.0e5), "N s/m", "Lateral damping of each stabilizer (in contact)."),
+    spec("stabilizers.clearance", nonneg(1.0), D::Float(0.0), "m", "Radial clearance: contact only beyond it (0: the thesis's always-engaged spring)."),
+    // --- VARD tool ---
+    spec("vard.enabled", Kind::Bool, D::Bool(false), "-", "VARD tool on at start (also commanded at run time)."),
+    spec("vard.amplitude", nonneg(1.0e7), D::Float(10000.0), "N", "Axial force amplitude A of A sin(2 pi f t) (thesis: 10 kN)."),
+    spec("vard.frequency", nonneg(1.0e4), D::Float(100.0), "Hz", "Frequency f (thesis: 100 Hz)."),
+    spec("vard.depth", nonneg(1.0e5), D::Float(59.0), "m", "Depth of the tool; the force acts on the body containing it, along its axis."),
+    spec("vard.max_amplitude", pos(1.0e8), D::Float(100000.0), "N", "Largest amplitude a command may ask for."),
+    spec("vard.max_frequency", pos(1.0e5), D::Float(250.0), "Hz", "Largest frequency a command may ask for; must stay below 0.2/time_step (5 steps per period)."),
+    // --- scripted experiment loads ---
+    spec("loads.names", Kind::NameList, D::NameList, "-", "Names of scripted loads; each name has its own group loads.<name>.* (see below)."),
+    // --- initial state ---
+    spec("initial.angular_velocity", range(-1.0e4, 1.0e4), D::Float(0.0), "rad/s", "Initial rotation speed of the whole string about its axis."),
+    spec("initial.static_equilibrium", Kind::Bool, D::Bool(false), "-", "Start from the static equilibrium under gravity, mud and end loads (otherwise from the unloaded straight string, as the thesis)."),
+    // --- numerics ---
+    spec("simulation.time_step", Kind::Float { min: 1.0e-7, max: 0.01, min_open: false, max_open: false }, D::Float(0.0005), "s", "Fixed integration step (implicit midpoint rule; chosen for accuracy, see docs/performance.md)."),
+    spec("simulation.max_iterations", Kind::Int { min: 1, max: 50 }, D::Int(8), "-", "Largest number of Newton iterations per step."),
+    spec("simulation.tolerance", pos(1.0), D::Float(1.0e-9), "m/s, rad/s", "Newton iterations stop when the largest velocity correction is below this."),
+    // --- ROS node ---
+    spec("node.publish_rate", Kind::Float { min: 0.0, max: 1.0e5, min_open: true, max_open: false }, D::Float(100.0), "Hz (sim time)", "Rate of bit_state, span_lateral_displacement, stabilizer_reactions and surface_state."),
+    spec("node.clock_rate", Kind::Float { min: 0.0, max: 1.0e5, min_open: true, max_open: false }, D::Float(100.0), "Hz (sim time)", "Rate of /clock."),
+    spec("node.diagnostics_rate", Kind::Float { min: 0.0, max: 1.0e3, min_open: true, max_open: false }, D::Float(1.0), "Hz (wall time)", "Rate of /diagnostics."),
+    spec("node.real_time_factor", nonneg(1.0e6), D::Float(1.0), "-", "Sim seconds per wall second: 1 paces to the wall clock, 0 runs as fast as possible."),
+    spec("node.start_paused", Kind::Bool, D::Bool(false), "-", "Start paused (step with the step service)."),
+    spec("node.frame_id", Kind::Choice(&["hole"]), D::Str("hole"), "-", "frame_id in the headers: the inertial hole frame, Z up along the hole axis."),
+    spec("node.record", Kind::Bool, D::Bool(false), "-", "Record every input and output into a rosbag2 MCAP bag."),
+    spec("node.record_path", Kind::Text, D::Str(""), "-", "Bag directory to create (empty: drillstring_<UTC time>)."),
+];
+
+/// Fields of each scripted load `loads.<name>.<field>`.
+pub const LOAD_FIELDS: &[Spec] = &[
+    spec("kind", Kind::Choice(&["force", "torque"]), D::Str("force"), "-", "A point force at the material point at the given depth, or a torque on the body containing it."),
+    spec("profile", Kind::Choice(&["impulse", "step", "harmonic"]), D::Str("impulse"), "-", "impulse: magnitude for duration seconds; step: magnitude from start_time on; harmonic: magnitude sin(2 pi frequency (t - start_time)) from start_time on."),
+    spec("depth", nonneg(1.0e5), D::Float(30.0), "m", "Depth of the loaded body along the string."),
+    spec("direction", Kind::Choice(&["x", "y", "z"]), D::Str("x"), "-", "Inertial direction of the force or torque axis."),
+    spec("magnitude", range(-1.0e9, 1.0e9), D::Float(0.0), "N or N m", "Magnitude."),
+    spec("start_time", nonneg(INF), D::Float(0.0), "s", "Sim time at which the load starts."),
+    spec("duration", nonneg(INF), D::Float(0.01), "s", "Duration of an impulse."),
+    spec("frequency", nonneg(1.0e5), D::Float(0.0), "Hz", "Frequency of a harmonic load."),
+];
+
+/// The spec of a fixed key, if it is one.
+pub fn find(key: &str) -> Option<&'static Spec> {
+    SPECS.iter().find(|s| s.key == key)
+}
+
+/// The spec of a scripted-load field.
+pub fn find_load_field(field: &str) -> Option<&'static Spec> {
+    LOAD_FIELDS.iter().find(|s| s.key == field)
+}
+
+/// Human-readable allowed range of a spec.
+pub fn allowed(kind: &Kind) -> String {
+    match kind {
+        Kind::Float {
+            min,
+            max,
+            min_open,
+            max_open,
+        } => {
+            let lo = if *min_open { "(" } else { "[" };
+            let hi = if *max_open { ")" } else { "]" };
+            format!("a double in {lo}{}, {}{hi}", fmt_num(*min), fmt_num(*max))
+        }
+        Kind::Int { min, max } => format!("an integer in [{min}, {max}]"),
+        Kind::Bool => "true or false".into(),
+        Kind::Text => "a string".into(),
+        Kind::Choice(c) => format!("one of {}", c.join(", ")),
+        Kind::FloatList { min, max } => {
+            format!(
+                "a list of doubles in [{}, {}]",
+                fmt_num(*min),
+                fmt_num(*max)
+            )
+        }
+        Kind::NameList => "a list of names ([A-Za-z][A-Za-z0-9_]*)".into(),
+    }
+}
+
+fn fmt_num(x: f64) -> String {
+    if x.is_infinite() {
+        if x > 0.0 {
+            "inf".into()
+        } else {
+            "-inf".into()
+        }
+    } else {
+        format!("{x:?}")
+    }
+}
+
+/// Default shown in the docs.
+pub fn default_text(d: &DefaultValue) -> String {
+    match d {
+        DefaultValue::Float(x) => format!("{x:?}"),
+        DefaultValue::Int(i) => i.to_string(),
+        DefaultValue::Bool(b) => b.to_string(),
+        DefaultValue::Str(s) => format!("`{s}`"),
+        DefaultValue::FloatList(v) => format!("{v:?}"),
+        DefaultValue::NameList => "[]".into(),
+    }
+}
+
+/// The parameter table of `docs/parameters.md`, generated from the schema
+/// (a test keeps the committed file equal to this).
+pub fn markdown_table() -> String {
+    let mut out = String::new();
+    out.push_str("| key | type / allowed | unit | default | meaning |\n");
+    out.push_str("|---|---|---|---|---|\n");
+    for s in SPECS {
+        out.push_str(&row(s.key, s));
+    }
+    for s in LOAD_FIELDS {
+        out.push_str(&row(&format!("loads.<name>.{}", s.key), s));
+    }
+    out
+}
+
+fn row(key: &str, s: &Spec) -> String {
+    format!(
+        "| `{}` | {} | {} | {} | {} |\n",
+        key,
+        allowed(&s.kind),
+        s.unit,
+        default_text(&s.default),
+        s.doc
+    )
+}
