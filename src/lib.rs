@@ -5,9 +5,11 @@
 //! Layers, bottom up: [`params`] -> [`model`] -> [`dynamics`] (stepping) and
 //! [`output`] -> messages, node, recorder and plots -> binaries.
 
+pub mod analysis;
 pub mod dynamics;
 pub mod inputs;
 pub mod loads;
+pub mod modal;
 pub mod model;
 pub mod output;
 pub mod params;

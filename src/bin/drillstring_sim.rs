@@ -39,6 +39,20 @@ enum Command {
         #[arg(long)]
         rate: Option<f64>,
     },
+    /// Natural frequencies, damping ratios and mode shapes of the string
+    /// linearised about its static equilibrium.
+    Modes {
+        #[arg(long, default_value = "params/default.yaml")]
+        params: String,
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+        /// Number of modes to list (lowest first).
+        #[arg(long, default_value_t = 12)]
+        count: usize,
+        /// Write mode shapes to this file (.csv or .json).
+        #[arg(long)]
+        output: Option<String>,
+    },
 }
 
 fn main() {
@@ -51,6 +65,12 @@ fn main() {
             output,
             rate,
         } => simulate(&params, &set, duration, &output, rate),
+        Command::Modes {
+            params,
+            set,
+            count,
+            output,
+        } => modes(&params, &set, count, output.as_deref()),
     };
     if let Err(e) = result {
         eprintln!("error: {e:#}");
@@ -124,4 +144,28 @@ fn progress(total: u64) -> indicatif::ProgressBar {
     } else {
         indicatif::ProgressBar::hidden()
     }
+}
+
+fn modes(path: &str, set: &[String], count: usize, output: Option<&str>) -> Result<()> {
+    let (params, _) = Params::load(path, set)?;
+    let modes = match drillstring_sim::modal::natural_modes(&params) {
+        Ok(m) => m,
+        Err(e @ drillstring_sim::modal::ModalError::Buckled { .. }) => {
+            eprintln!("{e}");
+            std::process::exit(3);
+        }
+        Err(e) => return Err(e.into()),
+    };
+    let shown: Vec<_> = modes.into_iter().take(count).collect();
+    println!("{:>4}  {:>12}  {:>12}  {:<10}  {:>9}  {:>12}", "mode", "freq (Hz)", "omega (rad/s)", "direction", "damping", "damped (Hz)");
+    for (k, m) in shown.iter().enumerate() {
+        if m.rigid {
+            println!("{:>4}  {:>12}  {:>12}  {:<10}  rigid-body (or neutrally stable) mode", k + 1, "0", "0", m.direction);
+            continue;
+        }
+        let zeta = m.damping_ratio.map_or("-".to_string(), |z| format!("{:.4}", z));
+        let fd = m.damped_frequency_hz.map_or("-".to_string(), |f| format!("{f:.6}"));
+        println!("{:>4}  {:>12.6}  {:>12.5}  {:<10}  {:>9}  {:>12}", k + 1, m.frequency_hz, m.omega, m.direction, zeta, fd);
+    }
+    Ok(())
 }

@@ -116,6 +116,9 @@ pub struct ForceEval {
     pub bottom_axial_force: f64,
     /// Torque of a held top's anchor on the string about the axis (N m).
     pub top_anchor_torque: f64,
+    /// Axial force in the top and bottom anchors (N, compression positive).
+    pub top_anchor_compression: f64,
+    pub bottom_anchor_compression: f64,
     /// Torque applied at the top (N m).
     pub surface_torque: f64,
 }
@@ -136,6 +139,8 @@ impl ForceEval {
             top_axial_force: 0.0,
             bottom_axial_force: 0.0,
             top_anchor_torque: 0.0,
+            top_anchor_compression: 0.0,
+            bottom_anchor_compression: 0.0,
             surface_torque: 0.0,
         }
     }
@@ -342,6 +347,7 @@ impl Forces {
             self.eval.torque[0] += arm.cross(&out.f_b) + out.t_b;
             self.eval.top_axial_force = out.f_b.z;
             self.eval.top_anchor_torque = out.torque;
+            self.eval.top_anchor_compression = out.compression;
         }
         if !chain.bottom_anchor.is_empty() {
             let a = self.side(cfg, n - 1, false);
@@ -351,6 +357,7 @@ impl Forces {
             self.eval.force[n - 1] -= out.f_b;
             self.eval.torque[n - 1] += arm.cross(&(-out.f_b)) + out.t_a;
             self.eval.bottom_axial_force = -out.f_b.z;
+            self.eval.bottom_anchor_compression = out.compression;
         }
         // Mud pressure: on the exposed end faces (normal to them) and on
         // each body's lateral surface (see `Chain::lateral_pressure`).

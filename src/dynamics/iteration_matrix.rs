@@ -41,6 +41,20 @@ impl Scales {
     }
 }
 
+/// Axial preload of the joints and dead vertical end forces, for the
+/// geometric stiffness of a static solve (N; compression positive for
+/// joints, upward positive for forces).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Preload {
+    pub hinge: Vec<f64>,
+    pub top_anchor: f64,
+    pub bottom_anchor: f64,
+    /// Dead upward force at the top hinge point (hook load).
+    pub top_force: f64,
+    /// Dead upward force at the bit (bit load, weight on bit).
+    pub bottom_force: f64,
+}
+
 /// Error: the iteration matrix is singular (a free direction with no mass).
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
 #[error("the chain's iteration matrix is singular")]
@@ -81,6 +95,22 @@ impl IterationMatrix {
         stabilizer_stiffness: f64,
         stabilizer_damping: f64,
     ) -> Result<IterationMatrix, Singular> {
+        Self::with_preload(chain, scales, stabilizer_stiffness, stabilizer_damping, None)
+    }
+
+    /// As [`new`](Self::new), with the geometric stiffness of an axial
+    /// preload in the lateral systems. Second-order expansion of a joint's
+    /// energy about a vertical string carrying compression P:
+    /// -P h/2 (psi_a^2 + psi_b^2) + P (1 - k_t/k_a) d_x (psi_a + psi_b)/2,
+    /// with h = l/2 the arm and d_x the lateral gap; a dead vertical force
+    /// F at axial arm a adds F a to its body's tilt stiffness.
+    pub fn with_preload(
+        chain: &Chain,
+        scales: Scales,
+        stabilizer_stiffness: f64,
+        stabilizer_damping: f64,
+        preload: Option<&Preload>,
+    ) -> Result<IterationMatrix, Singular> {
         let n = chain.bodies;
         let seg = &chain.segment;
         let h2 = seg.length / 2.0;
@@ -105,6 +135,38 @@ impl IterationMatrix {
             lat.add_link(j, Vector2::new(0.0, -1.0), Vector2::new(0.0, 1.0), s_b);
             ax.add_link(j, c * hinge.k_axial + b * hinge.c_axial);
             tor.add_link(j, c * hinge.k_torsional + b * hinge.c_torsional);
+        }
+        if let Some(pre) = preload {
+            let geo = |p: f64, k_t: f64, k_a: f64| {
+                let ratio = if k_a > 0.0 { 1.0 - k_t / k_a } else { 0.0 };
+                (c * p, c * p * ratio)
+            };
+            for j in 0..n - 1 {
+                let (p, pc) = geo(pre.hinge[j], hinge.k_transverse, hinge.k_axial);
+                // -P h/2 psi^2 on each side.
+                lat.diag[j][(1, 1)] -= p * h2;
+                lat.diag[j + 1][(1, 1)] -= p * h2;
+                // P' d_x psi_mean, symmetric: P' (g_d g_m^T + g_m g_d^T).
+                let gd = [Vector2::new(-1.0, h2), Vector2::new(1.0, h2)];
+                let gm = [Vector2::new(0.0, 0.5), Vector2::new(0.0, 0.5)];
+                lat.diag[j] += (gd[0] * gm[0].transpose() + gm[0] * gd[0].transpose()) * pc;
+                lat.diag[j + 1] += (gd[1] * gm[1].transpose() + gm[1] * gd[1].transpose()) * pc;
+                lat.off[j] += (gd[0] * gm[1].transpose() + gm[0] * gd[1].transpose()) * pc;
+            }
+            let (pt, ptc) = geo(pre.top_anchor, chain.top_anchor.k_transverse, chain.top_anchor.k_axial);
+            let (gd, gm) = (Vector2::new(1.0, h2), Vector2::new(0.0, 0.5));
+            lat.diag[0][(1, 1)] -= pt * h2;
+            lat.diag[0] += (gd * gm.transpose() + gm * gd.transpose()) * ptc;
+            let (pb, pbc) = geo(
+                pre.bottom_anchor,
+                chain.bottom_anchor.k_transverse,
+                chain.bottom_anchor.k_axial,
+            );
+            let gd = Vector2::new(-1.0, h2);
+            lat.diag[n - 1][(1, 1)] -= pb * h2;
+            lat.diag[n - 1] += (gd * gm.transpose() + gm * gd.transpose()) * pbc;
+            lat.diag[0][(1, 1)] += c * pre.top_force * h2;
+            lat.diag[n - 1][(1, 1)] -= c * pre.bottom_force * h2;
         }
         let top = &chain.top_anchor;
         lat.add_local(

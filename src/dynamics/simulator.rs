@@ -6,12 +6,12 @@
 //! w1 (body frame):
 //!
 //! vm = (v + v1)/2,  wm = (w + w1)/2,
-//! xm = x + h/2 vm,  qm = q cay(h wm / 2)                 (midpoint configuration)
+//! xm = x + h/2 vm,  qm = q exp(h wm / 2)                 (midpoint configuration)
 //! m (v1 - v) = h F(xm, qm, vm, wm)
 //! J (w1 - w) + h wm x J wm = h Rm^T T(xm, qm, vm, wm)    (Euler's equations)
-//! x1 = x + h vm,    q1 = qm cay(h wm / 2)
+//! x1 = x + h vm,    q1 = qm exp(h wm / 2)
 //!
-//! with cay the Cayley map (a unit quaternion, no trigonometry). The scheme
+//! with exp the exponential map (see [`expmap`]). The scheme
 //! is second order, symmetric (time-reversible), unconditionally stable for
 //! the stiff linear part and has no numerical damping, so energy oscillates
 //! without drift when the dampers are off.
@@ -49,10 +49,30 @@ pub struct SolverStats {
     pub worst_correction: f64,
 }
 
-/// Cayley map: the unit quaternion of rotation vector `th` to second order.
+/// Cayley map: the unit quaternion (1, th/2) normalised, a rotation by
+/// 2 atan(|th|/2) about th (second-order accurate, no trigonometry).
 #[inline]
 pub fn cayley(th: Vector3<f64>) -> UnitQuaternion<f64> {
     UnitQuaternion::new_normalize(Quaternion::new(1.0, 0.5 * th.x, 0.5 * th.y, 0.5 * th.z))
+}
+
+/// Exponential map: the unit quaternion of rotation vector `th` (a rotation
+/// by exactly |th|). Computed as the Cayley map of th scaled by
+/// tan(x)/x, x = |th|/2, from its Taylor series while x is small (the
+/// first omitted term is below 1e-17 for x < 0.03, i.e. up to 250 rad/s at
+/// a 0.5 ms step; beyond, tan itself), so a free spin
+/// advances by exactly omega * h per step at little more than Cayley's cost.
+#[inline]
+pub fn expmap(th: Vector3<f64>) -> UnitQuaternion<f64> {
+    let x2 = 0.25 * th.norm_squared();
+    let scale = if x2 < 1e-3 {
+        // tan(x)/x = 1 + x^2/3 + 2x^4/15 + 17x^6/315 + 62x^8/2835 + ...
+        1.0 + x2 * (1.0 / 3.0 + x2 * (2.0 / 15.0 + x2 * (17.0 / 315.0 + x2 * (62.0 / 2835.0))))
+    } else {
+        let x = x2.sqrt();
+        x.tan() / x
+    };
+    cayley(th * scale)
 }
 
 /// The drillstring simulator.
@@ -235,7 +255,7 @@ impl Simulator {
             self.vm[i] = vm;
             self.wm[i] = wm;
             self.xm[i] = b.position + vm * (0.5 * h);
-            self.qm[i] = b.orientation * cayley(wm * (0.5 * h));
+            self.qm[i] = b.orientation * expmap(wm * (0.5 * h));
         }
     }
 
@@ -341,7 +361,7 @@ impl Simulator {
         }
         for i in 0..n {
             let b = &mut self.state.bodies[i];
-            let q1 = self.qm[i] * cayley(self.wm[i] * (0.5 * h));
+            let q1 = self.qm[i] * expmap(self.wm[i] * (0.5 * h));
             let q1 = UnitQuaternion::new_normalize(q1.into_inner());
             count_wraps(
                 b.orientation.quaternion(),

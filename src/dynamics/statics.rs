@@ -6,7 +6,7 @@
 use nalgebra::Vector3;
 
 use super::forces::{Config, Forces, LoadSetup, StepContext};
-use super::iteration_matrix::{IterationMatrix, Scales};
+use super::iteration_matrix::{IterationMatrix, Preload, Scales};
 use super::simulator::{cayley, StepError};
 use super::state::State;
 use crate::inputs::{Inputs, VardCommand};
@@ -34,12 +34,16 @@ pub fn equilibrium(
         damping: 0.0,
         stiffness: 1.0,
     };
-    let mut matrix = IterationMatrix::new(
-        chain,
-        scales,
-        params.stabilizers.stiffness,
-        params.stabilizers.damping,
-    )?;
+    let build = |pre: Option<&Preload>| {
+        IterationMatrix::with_preload(
+            chain,
+            scales,
+            params.stabilizers.stiffness,
+            params.stabilizers.damping,
+            pre,
+        )
+    };
+    let mut matrix = build(None)?;
     let mut static_setup = setup.clone();
     static_setup.thesis_torque = None;
     static_setup.loads.clear();
@@ -75,6 +79,23 @@ pub fn equilibrium(
             omega: &zeros,
         };
         forces.evaluate(chain, &static_setup, &inputs, &ctx, &cfg);
+        // The geometric stiffness of the current axial forces: without it a
+        // string held by gravity tension alone (a pendulum) has no stiffness
+        // in the matrix and the iteration diverges.
+        let e = &forces.eval;
+        let preload = Preload {
+            hinge: e.hinge_compression.clone(),
+            top_anchor: e.top_anchor_compression,
+            bottom_anchor: e.bottom_anchor_compression,
+            top_force: if static_setup.top_on_hook { inputs.hook_load } else { 0.0 },
+            bottom_force: e.bit.wob
+                + if static_setup.bit_axial == crate::params::BitAxial::Load {
+                    static_setup.bit_load
+                } else {
+                    0.0
+                },
+        };
+        matrix = build(Some(&preload))?;
         matrix.set_stabilizer_contacts(forces.eval.stabilizers.iter().map(|s| s.in_contact))?;
         matrix.set_bit_terms(forces.eval.bit.contact_stiffness, 0.0);
         for i in 0..n {

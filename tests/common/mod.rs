@@ -1,0 +1,77 @@
+//! Helpers shared by the validation tests: load a scenario with overrides,
+//! run it and record samples.
+#![allow(dead_code)]
+
+use drillstring_sim::output::Sample;
+use drillstring_sim::{Params, Simulator};
+
+/// Loads `params/<name>.yaml` with `key=value` overrides.
+pub fn scenario(name: &str, sets: &[&str]) -> Params {
+    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+    match Params::load(&format!("params/{name}.yaml"), &sets) {
+        Ok((p, _)) => p,
+        Err(e) => panic!("params/{name}.yaml {sets:?}: {e}"),
+    }
+}
+
+/// Runs `p` for `duration` sim seconds and returns a sample every `every`
+/// steps (the initial state included).
+pub fn run(p: &Params, duration: f64, every: u64) -> Vec<Sample> {
+    let mut sim = Simulator::new(p).expect("simulator");
+    run_sim(&mut sim, duration, every)
+}
+
+/// Same, on an existing simulator.
+pub fn run_sim(sim: &mut Simulator, duration: f64, every: u64) -> Vec<Sample> {
+    let h = sim.time_step();
+    let steps = (duration / h).round() as u64;
+    let mut out = vec![Sample::capture(sim)];
+    for k in 1..=steps {
+        sim.step().expect("step");
+        if k % every == 0 {
+            out.push(Sample::capture(sim));
+        }
+    }
+    out
+}
+
+/// One quantity of every sample.
+pub fn series(samples: &[Sample], f: impl Fn(&Sample) -> f64) -> Vec<f64> {
+    samples.iter().map(f).collect()
+}
+
+/// Samples with time in [t0, t1].
+pub fn window(samples: &[Sample], t0: f64, t1: f64) -> Vec<Sample> {
+    samples
+        .iter()
+        .filter(|s| s.time >= t0 - 1e-12 && s.time <= t1 + 1e-12)
+        .cloned()
+        .collect()
+}
+
+/// Relative difference |a - b| / |b|.
+pub fn rel(a: f64, b: f64) -> f64 {
+    (a - b).abs() / b.abs()
+}
+
+/// Times of upward zero crossings of `x` (linear interpolation).
+pub fn upward_crossings(t: &[f64], x: &[f64]) -> Vec<f64> {
+    let mut out = Vec::new();
+    for k in 1..x.len() {
+        if x[k - 1] < 0.0 && x[k] >= 0.0 {
+            let f = x[k - 1] / (x[k - 1] - x[k]);
+            out.push(t[k - 1] + f * (t[k] - t[k - 1]));
+        }
+    }
+    out
+}
+
+/// Mean period from upward zero crossings (least-squares slope of the
+/// crossing times against their index), as a frequency in Hz.
+pub fn crossing_frequency(t: &[f64], x: &[f64]) -> f64 {
+    let c = upward_crossings(t, x);
+    assert!(c.len() >= 3, "too few zero crossings ({})", c.len());
+    let idx: Vec<f64> = (0..c.len()).map(|k| k as f64).collect();
+    let (period, _) = drillstring_sim::analysis::fit::linear_fit(&idx, &c);
+    1.0 / period
+}
