@@ -58,8 +58,16 @@ fn hydraulic_forces_put_the_collar_in_compression_growing_with_depth() {
     let sim = Simulator::new(&p).unwrap();
     let chain = sim.chain();
     // The thesis's end forces, to its rounding (it rounds g and A).
-    assert!(rel(chain.hydraulic_top, 223_284.0) < 5e-4, "{}", chain.hydraulic_top);
-    assert!(rel(chain.hydraulic_bottom, 295_224.0) < 5e-4, "{}", chain.hydraulic_bottom);
+    assert!(
+        rel(chain.hydraulic_top, 223_284.0) < 5e-4,
+        "{}",
+        chain.hydraulic_top
+    );
+    assert!(
+        rel(chain.hydraulic_bottom, 295_224.0) < 5e-4,
+        "{}",
+        chain.hydraulic_bottom
+    );
     // The exact static profile: the compression at depth s is the bottom
     // force less the weight below s, N(s) = F_bottom - w (L - s).
     let f = &sim.last_forces().hinge_compression;
@@ -74,7 +82,10 @@ fn hydraulic_forces_put_the_collar_in_compression_growing_with_depth() {
             assert!(*nj > f[j - 1], "compression must grow with depth");
         }
     }
-    assert!(f.iter().all(|x| *x > 0.0), "the whole collar is in compression");
+    assert!(
+        f.iter().all(|x| *x > 0.0),
+        "the whole collar is in compression"
+    );
 }
 
 #[test]
@@ -87,7 +98,10 @@ fn hydraulic_compression_is_reached_dynamically_from_the_unloaded_string() {
     let chain = Chain::new(&p);
     let w = chain.section.mass_per_length() * p.gravity;
     for j in [0usize, 9, 19, 28] {
-        let mean = series(&late, |s| s.hinge_axial_force[j]).iter().sum::<f64>() / late.len() as f64;
+        let mean = series(&late, |s| s.hinge_axial_force[j])
+            .iter()
+            .sum::<f64>()
+            / late.len() as f64;
         let s = (j + 1) as f64 * chain.segment.length;
         let exact = chain.hydraulic_bottom - w * (chain.length() - s);
         // After 2 s the first axial mode (21 Hz, 10 %) has decayed by
@@ -125,7 +139,11 @@ fn unbalanced_bit_moves_in_x_and_y_at_the_rotation_frequency_a_quarter_period_ap
     let dt = t[1] - t[0];
     let sx = amplitude_spectrum(&x, dt);
     let sy = amplitude_spectrum(&y, dt);
-    eprintln!("unbalance: peaks x {} y {} Hz (rotation {f_rot})", sx.peak_frequency(0.2), sy.peak_frequency(0.2));
+    eprintln!(
+        "unbalance: peaks x {} y {} Hz (rotation {f_rot})",
+        sx.peak_frequency(0.2),
+        sy.peak_frequency(0.2)
+    );
     // The peak is the rotation frequency within a tenth of a bin (0.1 Hz).
     assert!((sx.peak_frequency(0.2) - f_rot).abs() < 0.1 * sx.resolution);
     assert!((sy.peak_frequency(0.2) - f_rot).abs() < 0.1 * sy.resolution);
@@ -136,7 +154,10 @@ fn unbalanced_bit_moves_in_x_and_y_at_the_rotation_frequency_a_quarter_period_ap
     let (ax, px) = phasor(&t, &x, f_rot);
     let (ay, py) = phasor(&t, &y, f_rot);
     let lag = (px - py).rem_euclid(2.0 * PI);
-    eprintln!("unbalance: |x| {ax:.3e} m, |y| {ay:.3e} m, y lags x by {:.2} deg", lag.to_degrees());
+    eprintln!(
+        "unbalance: |x| {ax:.3e} m, |y| {ay:.3e} m, y lags x by {:.2} deg",
+        lag.to_degrees()
+    );
     assert!(rel(ay, ax) < 0.01);
     assert!((lag - PI / 2.0).abs() < 1f64.to_radians());
     // The response is linear in the unbalance: twice the offset, twice the
@@ -175,15 +196,24 @@ fn vard_line_dominates_the_bit_axial_motion_and_is_smaller_at_mid_collar() {
 /// Lateral natural frequencies (Hz) of the simply supported collar, n = 1..7
 /// (thesis 4.2.5), under axial force P (tension positive).
 pub fn simply_supported(n: u32, p: f64) -> f64 {
-    let (l, ei, rho_a) = (60.0, 210.0e9 * PI * (0.1f64.powi(4) - 0.04f64.powi(4)) / 4.0, 7860.0 * PI * (0.01 - 0.0016));
+    let (l, ei, rho_a) = (
+        60.0,
+        210.0e9 * PI * (0.1f64.powi(4) - 0.04f64.powi(4)) / 4.0,
+        7860.0 * PI * (0.01 - 0.0016),
+    );
     let n = n as f64;
-    let w = (PI * PI / (l * l)) * (ei / rho_a).sqrt() * (n.powi(4) + n * n * p * l * l / (PI * PI * ei)).sqrt();
+    let w = (PI * PI / (l * l))
+        * (ei / rho_a).sqrt()
+        * (n.powi(4) + n * n * p * l * l / (PI * PI * ei)).sqrt();
     w / (2.0 * PI)
 }
 
 #[test]
 fn simply_supported_lateral_frequencies_from_the_impulse_response_match_the_closed_form() {
-    for (name, p_axial) in [("thesis_table3_compression", -10_000.0), ("thesis_table3_tension", 10_000.0)] {
+    for (name, p_axial) in [
+        ("thesis_table3_compression", -10_000.0),
+        ("thesis_table3_tension", 10_000.0),
+    ] {
         // The impulse is moved off mid-span (23 m is a node of no mode
         // n <= 7) so that the even modes ring too.
         let p = scenario(name, &["loads.kick.depth=23.0"]);
@@ -196,14 +226,20 @@ fn simply_supported_lateral_frequencies_from_the_impulse_response_match_the_clos
                 .iter()
                 .map(|s| {
                     (0..chain.bodies)
-                        .map(|i| s.bodies[i].x * (n as f64 * PI * chain.body_depth(i) / chain.length()).sin())
+                        .map(|i| {
+                            s.bodies[i].x
+                                * (n as f64 * PI * chain.body_depth(i) / chain.length()).sin()
+                        })
                         .sum()
                 })
                 .collect();
             let f = crossing_frequency(&t[1..], &q[1..]);
             let exact = simply_supported(n, p_axial);
             let err = f / exact - 1.0;
-            eprintln!("{name} n={n}: {f:.6} Hz vs {exact:.6} Hz ({:+.3} %)", 100.0 * err);
+            eprintln!(
+                "{name} n={n}: {f:.6} Hz vs {exact:.6} Hz ({:+.3} %)",
+                100.0 * err
+            );
             // 0.2 %: the chain's lumping error (below 0.1 % at N = 30) plus
             // the rotary inertia and shear the Euler-Bernoulli formula
             // leaves out (slightly low at high n); the thesis's own model
@@ -222,7 +258,10 @@ fn stabilizers_reduce_lateral_vibration_at_bit_and_mid_collar() {
         let x = series(&w, |s| s.bodies[body].x.hypot(s.bodies[body].y));
         rms(&x)
     };
-    for (name, t0, t1) in [("thesis_stabilized_impulse", 0.1, 5.0), ("thesis_unbalance", 5.0, 10.0)] {
+    for (name, t0, t1) in [
+        ("thesis_stabilized_impulse", 0.1, 5.0),
+        ("thesis_unbalance", 5.0, 10.0),
+    ] {
         for (label, body) in [("bit", 29usize), ("mid-collar", 15)] {
             let with = lateral_rms(name, &[], body, t0, t1);
             let without = lateral_rms(name, &["stabilizers.depths=[]"], body, t0, t1);
@@ -236,7 +275,10 @@ fn stabilizers_reduce_lateral_vibration_at_bit_and_mid_collar() {
         let span = lateral_rms(name, &[], 22, t0, t1);
         let bit = lateral_rms(name, &[], 29, t0, t1);
         let mid = lateral_rms(name, &[], 15, t0, t1);
-        assert!(span > bit && span > mid, "{name}: span {span}, bit {bit}, mid {mid}");
+        assert!(
+            span > bit && span > mid,
+            "{name}: span {span}, bit {bit}, mid {mid}"
+        );
     }
 }
 

@@ -78,7 +78,11 @@ impl Spectrum {
             self.amplitude[k + 1].max(1e-300).ln(),
         );
         let den = a - 2.0 * b + c;
-        let delta = if den.abs() > 0.0 { 0.5 * (a - c) / den } else { 0.0 };
+        let delta = if den.abs() > 0.0 {
+            0.5 * (a - c) / den
+        } else {
+            0.0
+        };
         self.freq[k] + delta.clamp(-0.5, 0.5) * self.resolution
     }
 

@@ -53,6 +53,23 @@ enum Command {
         #[arg(long)]
         output: Option<String>,
     },
+    /// Campbell diagram: lateral natural frequencies against rotary speed,
+    /// with the 1x and 3x excitation lines and the critical speeds.
+    Campbell {
+        #[arg(long, default_value = "params/default.yaml")]
+        params: String,
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+        /// Rotary speed sweep FROM:TO:STEP in rpm.
+        #[arg(long, default_value = "0:300:10")]
+        rpm: String,
+        /// Number of lateral branches per whirl direction.
+        #[arg(long, default_value_t = 6)]
+        count: usize,
+        /// PNG file for the diagram.
+        #[arg(long)]
+        output: Option<String>,
+    },
 }
 
 fn main() {
@@ -71,6 +88,13 @@ fn main() {
             count,
             output,
         } => modes(&params, &set, count, output.as_deref()),
+        Command::Campbell {
+            params,
+            set,
+            rpm,
+            count,
+            output,
+        } => campbell(&params, &set, &rpm, count, output.as_deref()),
     };
     if let Err(e) = result {
         eprintln!("error: {e:#}");
@@ -125,9 +149,11 @@ fn simulate(
     out.flush()?;
     let st = sim.stats();
     eprintln!(
-        "simulated {duration} s in {total} steps of {h} s; {:.2} Newton iterations per step, {} unconverged",
+        "simulated {duration} s in {total} steps of {h} s; {:.2} Newton iterations per step, {} sub-stepped, {} unconverged (largest final correction {:.1e})",
         st.iterations as f64 / st.steps.max(1) as f64,
-        st.unconverged_steps
+        st.substepped_steps,
+        st.unconverged_steps,
+        st.worst_correction
     );
     Ok(())
 }
@@ -157,15 +183,102 @@ fn modes(path: &str, set: &[String], count: usize, output: Option<&str>) -> Resu
         Err(e) => return Err(e.into()),
     };
     let shown: Vec<_> = modes.into_iter().take(count).collect();
-    println!("{:>4}  {:>12}  {:>12}  {:<10}  {:>9}  {:>12}", "mode", "freq (Hz)", "omega (rad/s)", "direction", "damping", "damped (Hz)");
+    println!(
+        "{:>4}  {:>12}  {:>12}  {:<10}  {:>9}  {:>12}",
+        "mode", "freq (Hz)", "omega (rad/s)", "direction", "damping", "damped (Hz)"
+    );
     for (k, m) in shown.iter().enumerate() {
         if m.rigid {
-            println!("{:>4}  {:>12}  {:>12}  {:<10}  rigid-body (or neutrally stable) mode", k + 1, "0", "0", m.direction);
+            println!(
+                "{:>4}  {:>12}  {:>12}  {:<10}  rigid-body (or neutrally stable) mode",
+                k + 1,
+                "0",
+                "0",
+                m.direction
+            );
             continue;
         }
-        let zeta = m.damping_ratio.map_or("-".to_string(), |z| format!("{:.4}", z));
-        let fd = m.damped_frequency_hz.map_or("-".to_string(), |f| format!("{f:.6}"));
-        println!("{:>4}  {:>12.6}  {:>12.5}  {:<10}  {:>9}  {:>12}", k + 1, m.frequency_hz, m.omega, m.direction, zeta, fd);
+        let zeta = m
+            .damping_ratio
+            .map_or("-".to_string(), |z| format!("{:.4}", z));
+        let fd = m
+            .damped_frequency_hz
+            .map_or("-".to_string(), |f| format!("{f:.6}"));
+        println!(
+            "{:>4}  {:>12.6}  {:>12.5}  {:<10}  {:>9}  {:>12}",
+            k + 1,
+            m.frequency_hz,
+            m.omega,
+            m.direction,
+            zeta,
+            fd
+        );
+    }
+    Ok(())
+}
+
+fn parse_sweep(text: &str) -> Result<Vec<f64>> {
+    let parts: Vec<&str> = text.split(':').collect();
+    let nums: Result<Vec<f64>, _> = parts.iter().map(|p| p.trim().parse::<f64>()).collect();
+    let nums =
+        nums.map_err(|_| anyhow::anyhow!("--rpm {text}: expected FROM:TO:STEP, numbers in rpm"))?;
+    if nums.len() != 3 || !nums.iter().all(|x| x.is_finite()) || nums[2] <= 0.0 || nums[1] < nums[0]
+    {
+        bail!("--rpm {text}: expected FROM:TO:STEP with FROM <= TO and STEP > 0 (rpm)");
+    }
+    let count = ((nums[1] - nums[0]) / nums[2]).floor() as usize + 1;
+    if count > 10_000 {
+        bail!("--rpm {text}: {count} speeds is too many (at most 10000)");
+    }
+    Ok((0..count).map(|k| nums[0] + k as f64 * nums[2]).collect())
+}
+
+fn campbell(
+    path: &str,
+    set: &[String],
+    rpm: &str,
+    count: usize,
+    output: Option<&str>,
+) -> Result<()> {
+    let (params, _) = Params::load(path, set)?;
+    let rpms = parse_sweep(rpm)?;
+    let points = match drillstring_sim::modal::campbell(&params, &rpms, count) {
+        Ok(p) => p,
+        Err(e @ drillstring_sim::modal::ModalError::Buckled { .. }) => {
+            eprintln!("{e}");
+            std::process::exit(3);
+        }
+        Err(e) => return Err(e.into()),
+    };
+    println!(
+        "{:>8}  {:>10}  forward whirl (Hz) | backward whirl (Hz)",
+        "rpm", "growth 1/s"
+    );
+    for p in &points {
+        let f: Vec<String> = p.forward_hz.iter().map(|x| format!("{x:.4}")).collect();
+        let b: Vec<String> = p.backward_hz.iter().map(|x| format!("{x:.4}")).collect();
+        println!(
+            "{:>8.1}  {:>10.4}  {} | {}",
+            p.rpm,
+            p.max_growth_rate,
+            f.join(" "),
+            b.join(" ")
+        );
+    }
+    let crit = drillstring_sim::modal::critical_speeds(&points, &[1, 3]);
+    println!("critical speeds (rpm):");
+    for c in &crit {
+        println!(
+            "  {:>8.1} rpm: {}x line crosses {:?} whirl branch {} at {:.4} Hz",
+            c.rpm,
+            c.order,
+            c.whirl,
+            c.branch + 1,
+            c.frequency_hz
+        );
+    }
+    if let Some(out) = output {
+        let _ = out;
     }
     Ok(())
 }

@@ -95,7 +95,13 @@ impl IterationMatrix {
         stabilizer_stiffness: f64,
         stabilizer_damping: f64,
     ) -> Result<IterationMatrix, Singular> {
-        Self::with_preload(chain, scales, stabilizer_stiffness, stabilizer_damping, None)
+        Self::with_preload(
+            chain,
+            scales,
+            stabilizer_stiffness,
+            stabilizer_damping,
+            None,
+        )
     }
 
     /// As [`new`](Self::new), with the geometric stiffness of an axial
@@ -153,7 +159,11 @@ impl IterationMatrix {
                 lat.diag[j + 1] += (gd[1] * gm[1].transpose() + gm[1] * gd[1].transpose()) * pc;
                 lat.off[j] += (gd[0] * gm[1].transpose() + gm[0] * gd[1].transpose()) * pc;
             }
-            let (pt, ptc) = geo(pre.top_anchor, chain.top_anchor.k_transverse, chain.top_anchor.k_axial);
+            let (pt, ptc) = geo(
+                pre.top_anchor,
+                chain.top_anchor.k_transverse,
+                chain.top_anchor.k_axial,
+            );
             let (gd, gm) = (Vector2::new(1.0, h2), Vector2::new(0.0, 0.5));
             lat.diag[0][(1, 1)] -= pt * h2;
             lat.diag[0] += (gd * gm.transpose() + gm * gd.transpose()) * ptc;

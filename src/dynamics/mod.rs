@@ -1,6 +1,7 @@
 //! Dynamics: state, forces, the iteration matrix and its O(N) solvers, the
 //! implicit integrator and the static equilibrium solver.
 
+pub mod anderson;
 pub mod banded;
 pub mod forces;
 pub mod iteration_matrix;

@@ -19,9 +19,13 @@
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 use thiserror::Error;
 
+use super::anderson::Anderson;
 use super::forces::{Config, ForceEval, Forces, LoadSetup, StepContext};
 use super::iteration_matrix::{IterationMatrix, Scales, Singular};
 use super::state::{count_wraps, State};
+
+/// Deepest halving of a step that does not converge (1/8 of the step).
+const MAX_SUBSTEP_DEPTH: usize = 3;
 use crate::inputs::Inputs;
 use crate::loads::scripted::vard_phase;
 use crate::model::Chain;
@@ -47,6 +51,8 @@ pub struct SolverStats {
     pub unconverged_steps: u64,
     /// Largest final correction seen in an unconverged step.
     pub worst_correction: f64,
+    /// Steps that were redone in sub-steps.
+    pub substepped_steps: u64,
 }
 
 /// Cayley map: the unit quaternion (1, th/2) normalised, a rotation by
@@ -85,7 +91,11 @@ pub struct Simulator {
     initial_state: State,
     inputs: Inputs,
     forces: Forces,
-    matrix: IterationMatrix,
+    /// Iteration matrices for the step and its halvings (built on demand).
+    matrices: Vec<IterationMatrix>,
+    /// Which of them the current (sub)step uses.
+    level: usize,
+    substeps_taken: u64,
     stats: SolverStats,
     // Scratch space of the step.
     v1: Vec<Vector3<f64>>,
@@ -96,6 +106,9 @@ pub struct Simulator {
     wm: Vec<Vector3<f64>>,
     rv: Vec<Vector3<f64>>,
     rw: Vec<Vector3<f64>>,
+    anderson: Anderson,
+    x_flat: Vec<f64>,
+    f_flat: Vec<f64>,
 }
 
 impl Simulator {
@@ -125,7 +138,9 @@ impl Simulator {
             initial_state: state.clone(),
             state,
             forces,
-            matrix,
+            matrices: vec![matrix],
+            level: 0,
+            substeps_taken: 0,
             stats: SolverStats::default(),
             v1: vec![Vector3::zeros(); n],
             w1: vec![Vector3::zeros(); n],
@@ -135,6 +150,9 @@ impl Simulator {
             wm: vec![Vector3::zeros(); n],
             rv: vec![Vector3::zeros(); n],
             rw: vec![Vector3::zeros(); n],
+            anderson: Anderson::new(anderson_weights(&chain), 3),
+            x_flat: vec![0.0; 6 * n],
+            f_flat: vec![0.0; 6 * n],
             chain,
         };
         sim.refresh_outputs();
@@ -180,7 +198,7 @@ impl Simulator {
     }
 
     pub fn lateral_refactorizations(&self) -> u64 {
-        self.matrix.refactorizations
+        self.matrices.iter().map(|m| m.refactorizations).sum()
     }
 
     /// Latches inputs: they apply from the next step on.
@@ -277,12 +295,12 @@ impl Simulator {
         self.forces
             .evaluate(&self.chain, &self.setup, &self.inputs, ctx, &cfg);
         let eval = &self.forces.eval;
-        self.matrix
-            .set_stabilizer_contacts(eval.stabilizers.iter().map(|s| s.in_contact))?;
+        let matrix = &mut self.matrices[self.level];
+        matrix.set_stabilizer_contacts(eval.stabilizers.iter().map(|s| s.in_contact))?;
         let eb = eval.rotation[n - 1] * self.chain.cg_offset[n - 1];
-        self.matrix.set_bit_offset_direction(eb.x, eb.y);
-        let sc = self.matrix.scales();
-        self.matrix.set_bit_terms(
+        matrix.set_bit_offset_direction(eb.x, eb.y);
+        let sc = matrix.scales();
+        matrix.set_bit_terms(
             sc.stiffness * eval.bit.contact_stiffness + sc.damping * eval.bit.contact_damping,
             sc.damping * (eval.bit.tob_slope + eval.thesis_tob_slope),
         );
@@ -300,12 +318,60 @@ impl Simulator {
         Ok(())
     }
 
-    /// Advances one fixed step.
+    /// Advances one fixed step. A step whose Newton iteration does not meet
+    /// the tolerance is redone as two half steps (recursively, down to
+    /// 1/8 of the step), so hard moments (contact onsets, strongly coupled
+    /// whirl) are resolved instead of accepted unconverged.
     pub fn step(&mut self) -> Result<(), StepError> {
         let h = self.params.simulation.time_step;
+        let t0 = self.state.time;
+        let before = self.stats.unconverged_steps;
+        let substeps_before = self.substeps_taken;
+        self.advance(t0, h, 0)?;
+        if self.substeps_taken > substeps_before {
+            self.stats.substepped_steps += 1;
+        }
+        // Count a step unconverged once, however many of its sub-steps were.
+        self.stats.unconverged_steps = before + u64::from(self.stats.unconverged_steps > before);
+        self.state.steps += 1;
+        self.state.time = self.state.steps as f64 * h;
+        self.stats.steps += 1;
+        Ok(())
+    }
+
+    fn advance(&mut self, t0: f64, h: f64, depth: usize) -> Result<(), StepError> {
+        let last = depth == MAX_SUBSTEP_DEPTH;
+        if self.attempt(t0, h, depth, last)? {
+            return Ok(());
+        }
+        self.substeps_taken += 1;
+        self.advance(t0, h / 2.0, depth + 1)?;
+        self.advance(t0 + h / 2.0, h / 2.0, depth + 1)
+    }
+
+    /// One (sub)step of length `h` from `t0`. Commits and returns true if
+    /// the iteration converged (or `commit_anyway`); otherwise leaves the
+    /// state untouched and returns false.
+    fn attempt(
+        &mut self,
+        t0: f64,
+        h: f64,
+        depth: usize,
+        commit_anyway: bool,
+    ) -> Result<bool, StepError> {
         let n = self.chain.bodies;
         let tol = self.params.simulation.tolerance;
         let max_iter = self.params.simulation.max_iterations;
+        while self.matrices.len() <= depth {
+            let hk = self.params.simulation.time_step / (1u64 << self.matrices.len()) as f64;
+            self.matrices.push(IterationMatrix::new(
+                &self.chain,
+                Scales::midpoint(hk),
+                self.params.stabilizers.stiffness,
+                self.params.stabilizers.damping,
+            )?);
+        }
+        self.level = depth;
         let vard_f = if self.inputs.vard.enabled {
             self.inputs.vard.frequency
         } else {
@@ -314,51 +380,66 @@ impl Simulator {
         let (phase_mid, phase_end) = vard_phase(self.state.vard_phase, vard_f, h);
         let bit = &self.state.bodies[n - 1];
         let ctx = StepContext {
-            t0: self.state.time,
+            t0,
             h,
             vard_phase: phase_mid,
             hole_bottom: self.state.hole_bottom,
             bit_angle: self.state.spin_angle(n - 1) + 0.5 * h * bit.omega.z,
         };
+        // Predictor: the last step's velocity change, scaled to this step.
+        let scale = h / self.state.last_step;
         for i in 0..n {
             let b = &self.state.bodies[i];
-            self.v1[i] = b.velocity + self.state.last_dv[i];
-            self.w1[i] = b.omega + self.state.last_dw[i];
+            self.v1[i] = b.velocity + self.state.last_dv[i] * scale;
+            self.w1[i] = b.omega + self.state.last_dw[i] * scale;
         }
         let mut converged = false;
         let mut correction = 0.0;
+        self.anderson.reset();
         for _ in 0..max_iter {
             self.residual(&ctx)?;
             self.stats.iterations += 1;
-            self.matrix.solve(&mut self.rv, &mut self.rw);
+            self.matrices[depth].solve(&mut self.rv, &mut self.rw);
             correction = 0.0_f64;
             for i in 0..n {
                 let r = &self.forces.eval.rotation[i];
-                self.v1[i] += self.rv[i];
-                self.w1[i] += r.transpose() * self.rw[i];
+                let dw = r.transpose() * self.rw[i];
+                self.x_flat[6 * i..6 * i + 3].copy_from_slice(self.v1[i].as_slice());
+                self.x_flat[6 * i + 3..6 * i + 6].copy_from_slice(self.w1[i].as_slice());
+                self.f_flat[6 * i..6 * i + 3].copy_from_slice(self.rv[i].as_slice());
+                self.f_flat[6 * i + 3..6 * i + 6].copy_from_slice(dw.as_slice());
                 correction = correction.max(self.rv[i].amax()).max(self.rw[i].amax());
             }
-            if correction.is_nan() {
+            if !correction.is_finite() {
                 break;
+            }
+            self.anderson.update(&mut self.x_flat, &self.f_flat);
+            for i in 0..n {
+                let x = &self.x_flat[6 * i..6 * i + 6];
+                self.v1[i] = Vector3::new(x[0], x[1], x[2]);
+                self.w1[i] = Vector3::new(x[3], x[4], x[5]);
             }
             if correction < tol {
                 converged = true;
                 break;
             }
         }
-        self.midpoint(h);
-        // Commit, unless something became non-finite.
-        let finite = self
-            .v1
-            .iter()
-            .chain(&self.w1)
-            .all(|v| v.iter().all(|x| x.is_finite()));
-        if !finite || correction.is_nan() {
+        let finite = correction.is_finite()
+            && self
+                .v1
+                .iter()
+                .chain(&self.w1)
+                .all(|v| v.iter().all(|x| x.is_finite()));
+        if !converged && !commit_anyway {
+            return Ok(false);
+        }
+        if !finite {
             return Err(StepError::NonFinite {
                 time: self.state.time,
                 step: self.state.steps,
             });
         }
+        self.midpoint(h);
         for i in 0..n {
             let b = &mut self.state.bodies[i];
             let q1 = self.qm[i] * expmap(self.wm[i] * (0.5 * h));
@@ -375,16 +456,14 @@ impl Simulator {
             b.orientation = q1;
             b.omega = self.w1[i];
         }
+        self.state.last_step = h;
         self.state.hole_bottom -= h * self.forces.eval.bit.rop;
         self.state.vard_phase = phase_end;
-        self.state.steps += 1;
-        self.state.time = self.state.steps as f64 * h;
-        self.stats.steps += 1;
         if !converged {
             self.stats.unconverged_steps += 1;
             self.stats.worst_correction = self.stats.worst_correction.max(correction);
         }
-        Ok(())
+        Ok(true)
     }
 
     /// Steps until sim time reaches `t` (to the nearest step).
@@ -396,6 +475,24 @@ impl Simulator {
         }
         Ok(())
     }
+}
+
+/// Mass weights of the Newton unknowns (m for velocities, the principal
+/// inertias for body-frame angular velocities).
+fn anderson_weights(chain: &Chain) -> Vec<f64> {
+    let s = chain.segment;
+    (0..chain.bodies)
+        .flat_map(|_| {
+            [
+                s.mass,
+                s.mass,
+                s.mass,
+                s.transverse_inertia,
+                s.transverse_inertia,
+                s.polar_inertia,
+            ]
+        })
+        .collect()
 }
 
 /// Sets every body spinning about the string axis at `spin` rad/s.
@@ -450,7 +547,7 @@ mod tests {
             sim.residual(&ctx).unwrap();
             let mut dv: Vec<_> = (0..n).map(|i| (sim.rv[i] - r0v[i]) / eps).collect();
             let mut dw: Vec<_> = (0..n).map(|i| (sim.rw[i] - r0w[i]) / eps).collect();
-            sim.matrix.solve(&mut dv, &mut dw);
+            sim.matrices[0].solve(&mut dv, &mut dw);
             // solve() returns -S^-1 J e_k.
             for i in 0..n {
                 for (got, want) in [(dv[i], unit[0]), (dw[i], unit[1])] {

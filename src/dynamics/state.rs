@@ -40,6 +40,8 @@ pub struct State {
     /// the predictor of the next Newton solve.
     pub last_dv: Vec<Vector3<f64>>,
     pub last_dw: Vec<Vector3<f64>>,
+    /// Length of the last (sub)step (s), to scale the predictor.
+    pub last_step: f64,
 }
 
 impl State {
@@ -68,6 +70,7 @@ impl State {
             vard_phase: 0.0,
             last_dv: vec![Vector3::zeros(); n],
             last_dw: vec![Vector3::zeros(); n],
+            last_step: 1.0,
         }
     }
 

@@ -43,7 +43,6 @@ pub fn equilibrium(
             pre,
         )
     };
-    let mut matrix = build(None)?;
     let mut static_setup = setup.clone();
     static_setup.thesis_torque = None;
     static_setup.loads.clear();
@@ -87,7 +86,11 @@ pub fn equilibrium(
             hinge: e.hinge_compression.clone(),
             top_anchor: e.top_anchor_compression,
             bottom_anchor: e.bottom_anchor_compression,
-            top_force: if static_setup.top_on_hook { inputs.hook_load } else { 0.0 },
+            top_force: if static_setup.top_on_hook {
+                inputs.hook_load
+            } else {
+                0.0
+            },
             bottom_force: e.bit.wob
                 + if static_setup.bit_axial == crate::params::BitAxial::Load {
                     static_setup.bit_load
@@ -95,7 +98,7 @@ pub fn equilibrium(
                     0.0
                 },
         };
-        matrix = build(Some(&preload))?;
+        let mut matrix = build(Some(&preload))?;
         matrix.set_stabilizer_contacts(forces.eval.stabilizers.iter().map(|s| s.in_contact))?;
         matrix.set_bit_terms(forces.eval.bit.contact_stiffness, 0.0);
         for i in 0..n {

@@ -38,7 +38,7 @@ pub struct BitRockState {
     pub tob: f64,
     /// Rate of penetration (m/s, hole bottom moving down when positive).
     pub rop: f64,
-    /// Depth of cut per revolution (m).
+    /// Depth of cut per revolution the weight on bit sustains (m).
     pub depth_of_cut: f64,
     /// Hole bottom height at the step's midpoint (m).
     pub hole_bottom_mid: f64,
@@ -112,20 +112,25 @@ impl BitRock {
         let hole_mid = hole_bottom - h / 2.0 * rop;
         let w_friction = wob.min(wf_max);
         let w_cut = wob - w_friction;
-        let depth_of_cut = if omega > 0.0 { w_cut / cut_coeff } else { 0.0 };
+        // The depth of cut the weight on bit sustains; the torque both
+        // cutting and friction resist rotation with is set by the weight on
+        // bit, not by speed (the E-S diagram), so both fade through zero
+        // speed with the same smooth sign. The rock only advances while the
+        // bit turns forward (ROP above).
+        let depth_of_cut = w_cut / cut_coeff;
         let (sign, dsign) = smooth_sign(omega, self.regularization_speed);
         let t_cut = self.epsilon * self.radius * self.radius * depth_of_cut / 2.0;
         let t_friction = self.mu * self.gamma * self.radius * w_friction / 2.0;
         BitRockState {
             wob,
-            tob: t_cut + t_friction * sign,
+            tob: (t_cut + t_friction) * sign,
             rop,
             depth_of_cut,
             hole_bottom_mid: hole_mid,
             in_contact,
             contact_stiffness: if in_contact { k } else { 0.0 },
             contact_damping: if in_contact { c } else { 0.0 },
-            tob_slope: t_friction * dsign,
+            tob_slope: (t_cut + t_friction) * dsign,
         }
     }
 }

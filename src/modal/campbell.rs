@@ -42,7 +42,11 @@ pub struct CriticalSpeed {
 }
 
 /// Lateral eigen-analysis at each speed of `rpms`, keeping `count` branches.
-pub fn campbell(params: &Params, rpms: &[f64], count: usize) -> Result<Vec<CampbellPoint>, ModalError> {
+pub fn campbell(
+    params: &Params,
+    rpms: &[f64],
+    count: usize,
+) -> Result<Vec<CampbellPoint>, ModalError> {
     let mut out = Vec::with_capacity(rpms.len());
     for &rpm in rpms {
         let spin = rpm * 2.0 * std::f64::consts::PI / 60.0;
@@ -50,7 +54,10 @@ pub fn campbell(params: &Params, rpms: &[f64], count: usize) -> Result<Vec<Campb
         let model = op.linearize(Group::Lateral);
         // Buckling is a property of the stiffness, independent of speed.
         let k_sym = (&model.stiffness + model.stiffness.transpose()) * 0.5;
-        let lowest = k_sym.symmetric_eigenvalues().iter().fold(f64::INFINITY, |m, v| m.min(*v));
+        let lowest = k_sym
+            .symmetric_eigenvalues()
+            .iter()
+            .fold(f64::INFINITY, |m, v| m.min(*v));
         let scale = k_sym.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
         if lowest < -1e-9 * scale {
             return Err(ModalError::Buckled {
@@ -59,23 +66,27 @@ pub fn campbell(params: &Params, rpms: &[f64], count: usize) -> Result<Vec<Campb
         }
         let a = state_matrix(&model);
         let eigs = a.clone().complex_eigenvalues();
+        let growth = eigs.iter().fold(f64::NEG_INFINITY, |m, l| m.max(l.re));
+        // Oscillatory (under-damped) modes, lowest first; each lateral mode
+        // appears once per whirl direction, so 2 count + 2 of them (and their
+        // eigenvectors, by inverse iteration) cover `count` per direction.
+        let mut osc: Vec<Complex<f64>> = eigs
+            .iter()
+            .copied()
+            .filter(|l| l.im > 1e-6 * l.norm() && l.im > 0.0)
+            .collect();
+        osc.sort_by(|a, b| a.im.total_cmp(&b.im));
+        osc.truncate(2 * count + 2);
         let mut forward = Vec::new();
         let mut backward = Vec::new();
-        let mut growth = f64::NEG_INFINITY;
-        for l in eigs.iter() {
-            growth = growth.max(l.re);
-            if l.im <= 1e-9 {
-                continue;
-            }
+        for l in &osc {
             let v = eigenvector(&a, *l);
             // Lateral unknowns per body: x, y, th_x, th_y; the orbit of the
             // displacements turns with the rotation (forward) if
             // sum Im(conj(x) y) < 0 for the e^{i w t} convention.
-            let mut turn = 0.0;
-            for b in 0..model.bodies {
-                let (x, y) = (v[4 * b], v[4 * b + 1]);
-                turn += (x.conj() * y).im;
-            }
+            let turn: f64 = (0..model.bodies)
+                .map(|b| (v[4 * b].conj() * v[4 * b + 1]).im)
+                .sum();
             let f = l.im / (2.0 * std::f64::consts::PI);
             let forward_whirl = if spin >= 0.0 { turn < 0.0 } else { turn > 0.0 };
             if forward_whirl {
@@ -83,6 +94,15 @@ pub fn campbell(params: &Params, rpms: &[f64], count: usize) -> Result<Vec<Campb
             } else {
                 backward.push(f);
             }
+        }
+        if spin == 0.0 {
+            // Without rotation the two whirl directions coincide: each
+            // lateral pair (x and y planes) is one forward and one backward.
+            let mut all: Vec<f64> = forward.drain(..).chain(backward.drain(..)).collect();
+            all.sort_by(f64::total_cmp);
+            all.dedup_by(|a, b| (*a - *b).abs() <= 1e-6 * b.abs());
+            forward = all.clone();
+            backward = all;
         }
         forward.sort_by(f64::total_cmp);
         backward.sort_by(f64::total_cmp);
@@ -96,6 +116,16 @@ pub fn campbell(params: &Params, rpms: &[f64], count: usize) -> Result<Vec<Campb
         });
     }
     Ok(out)
+}
+
+/// Largest real part (1/s) of the lateral eigenvalues at `rpm`: the whirl
+/// growth rate (negative: every lateral mode decays).
+pub fn lateral_growth_rate(params: &Params, rpm: f64) -> Result<f64, ModalError> {
+    let spin = rpm * 2.0 * std::f64::consts::PI / 60.0;
+    let op = OperatingPoint::new(params, spin)?;
+    let model = op.linearize(Group::Lateral);
+    let eigs = state_matrix(&model).complex_eigenvalues();
+    Ok(eigs.iter().fold(f64::NEG_INFINITY, |m, l| m.max(l.re)))
 }
 
 /// Eigenvector of `a` for eigenvalue `l` by inverse iteration.
@@ -139,7 +169,7 @@ pub fn critical_speeds(points: &[CampbellPoint], orders: &[u32]) -> Vec<Critical
                     let (p0, p1) = (&pair[0], &pair[1]);
                     let g0 = branch(p0, whirl)[b] - order as f64 * p0.rpm / 60.0;
                     let g1 = branch(p1, whirl)[b] - order as f64 * p1.rpm / 60.0;
-                    if g0 == 0.0 || g0.signum() != g1.signum() {
+                    if g0.signum() != g1.signum() && g1 != 0.0 {
                         let t = if g0 == g1 { 0.0 } else { g0 / (g0 - g1) };
                         let rpm = p0.rpm + t * (p1.rpm - p0.rpm);
                         out.push(CriticalSpeed {

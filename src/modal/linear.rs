@@ -120,7 +120,12 @@ impl OperatingPoint {
         let mut f = Forces::new(&self.chain);
         let n = self.chain.bodies;
         let pos: Vec<_> = self.reference.bodies.iter().map(|b| b.position).collect();
-        let ori: Vec<_> = self.reference.bodies.iter().map(|b| b.orientation).collect();
+        let ori: Vec<_> = self
+            .reference
+            .bodies
+            .iter()
+            .map(|b| b.orientation)
+            .collect();
         let zeros = vec![Vector3::zeros(); n];
         self.evaluate(&mut f, &pos, &zeros, &ori, &zeros);
         f.eval.hinge_compression.clone()

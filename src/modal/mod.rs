@@ -6,6 +6,8 @@ pub mod campbell;
 pub mod linear;
 pub mod modes;
 
-pub use campbell::{campbell, critical_speeds, CampbellPoint, CriticalSpeed, Whirl};
+pub use campbell::{
+    campbell, critical_speeds, lateral_growth_rate, CampbellPoint, CriticalSpeed, Whirl,
+};
 pub use linear::{Group, LinearModel, OperatingPoint};
 pub use modes::{natural_modes, ModalError, Mode};

@@ -89,7 +89,8 @@ pub fn group_modes(model: &LinearModel) -> Result<Vec<Mode>, ModalError> {
         let omega = if is_rigid { 0.0 } else { lambda.sqrt() };
         let mut shape = vec![[0.0; 6]; model.bodies];
         for r in 0..dim {
-            shape[r / comps.len()][comps[r % comps.len()]] = eig.eigenvectors[(r, k)] * minv_sqrt[r];
+            shape[r / comps.len()][comps[r % comps.len()]] =
+                eig.eigenvectors[(r, k)] * minv_sqrt[r];
         }
         normalize_shape(&mut shape, model.group);
         let (damping_ratio, damped_frequency_hz) = match &damped {
@@ -110,7 +111,11 @@ pub fn group_modes(model: &LinearModel) -> Result<Vec<Mode>, ModalError> {
 }
 
 fn normalize_shape(shape: &mut [[f64; 6]], group: Group) {
-    let range = if group == Group::Torsional { 3..6 } else { 0..3 };
+    let range = if group == Group::Torsional {
+        3..6
+    } else {
+        0..3
+    };
     let mut big = 0.0_f64;
     let mut sign = 1.0;
     for s in shape.iter() {
@@ -136,7 +141,13 @@ pub fn damped_eigenvalues(model: &LinearModel) -> Option<Vec<Complex<f64>>> {
     if model.damping.iter().all(|c| *c == 0.0) {
         return None;
     }
-    Some(state_matrix(model).complex_eigenvalues().iter().copied().collect())
+    Some(
+        state_matrix(model)
+            .complex_eigenvalues()
+            .iter()
+            .copied()
+            .collect(),
+    )
 }
 
 /// The first-order system matrix of a linear model.
@@ -159,10 +170,11 @@ pub fn state_matrix(model: &LinearModel) -> DMatrix<f64> {
 /// Damping ratio and damped frequency of the damped eigenvalue closest in
 /// modulus to `omega`.
 fn match_damped(eigs: &[Complex<f64>], omega: f64) -> (Option<f64>, Option<f64>) {
-    let best = eigs
-        .iter()
-        .filter(|l| l.im >= 0.0)
-        .min_by(|a, b| (a.norm() - omega).abs().total_cmp(&(b.norm() - omega).abs()));
+    let best = eigs.iter().filter(|l| l.im >= 0.0).min_by(|a, b| {
+        (a.norm() - omega)
+            .abs()
+            .total_cmp(&(b.norm() - omega).abs())
+    });
     match best {
         Some(l) if l.norm() > 0.0 => {
             let zeta = -l.re / l.norm();

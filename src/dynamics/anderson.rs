@@ -1,0 +1,162 @@
+//! Anderson acceleration (type II) of the Newton fixed-point iteration
+//! x <- x + f(x), f = -S^-1 R(x): mixes the last few corrections so that
+//! directions where the constant iteration matrix S is a poor model of the
+//! Jacobian (strong spin-lateral or damping couplings it leaves out) still
+//! converge. Deterministic: the same iterates give the same mixing.
+
+use std::collections::VecDeque;
+
+/// Anderson mixer over vectors of a fixed dimension, with weights defining
+/// the inner product (mass-weighted, so velocities and angular velocities
+/// are compared as kinetic energies).
+#[derive(Debug, Clone)]
+pub struct Anderson {
+    depth: usize,
+    weights: Vec<f64>,
+    x_prev: Vec<f64>,
+    f_prev: Vec<f64>,
+    has_prev: bool,
+    dx: VecDeque<Vec<f64>>,
+    df: VecDeque<Vec<f64>>,
+}
+
+impl Anderson {
+    pub fn new(weights: Vec<f64>, depth: usize) -> Anderson {
+        let n = weights.len();
+        Anderson {
+            depth,
+            weights,
+            x_prev: vec![0.0; n],
+            f_prev: vec![0.0; n],
+            has_prev: false,
+            dx: VecDeque::with_capacity(depth),
+            df: VecDeque::with_capacity(depth),
+        }
+    }
+
+    /// Forgets the history (at the start of each step).
+    pub fn reset(&mut self) {
+        self.has_prev = false;
+        while let Some(v) = self.dx.pop_front() {
+            drop(v);
+        }
+        self.df.clear();
+    }
+
+    /// Replaces `x` by the next iterate given the correction `f` at `x`.
+    pub fn update(&mut self, x: &mut [f64], f: &[f64]) {
+        if self.has_prev {
+            let mut dx = if self.dx.len() == self.depth {
+                self.df.pop_front();
+                self.dx.pop_front().unwrap_or_default()
+            } else {
+                Vec::with_capacity(x.len())
+            };
+            dx.clear();
+            dx.extend(x.iter().zip(&self.x_prev).map(|(a, b)| a - b));
+            let df: Vec<f64> = f.iter().zip(&self.f_prev).map(|(a, b)| a - b).collect();
+            self.dx.push_back(dx);
+            self.df.push_back(df);
+        }
+        self.x_prev.copy_from_slice(x);
+        self.f_prev.copy_from_slice(f);
+        self.has_prev = true;
+        let m = self.df.len();
+        if m == 0 {
+            for (xi, fi) in x.iter_mut().zip(f) {
+                *xi += fi;
+            }
+            return;
+        }
+        // Normal equations of min |f - dF gamma|_W (m <= depth, tiny).
+        let w = &self.weights;
+        let dot = |a: &[f64], b: &[f64]| -> f64 {
+            a.iter().zip(b).zip(w).map(|((p, q), wi)| p * q * wi).sum()
+        };
+        let mut g = [[0.0f64; 4]; 4];
+        let mut rhs = [0.0f64; 4];
+        for i in 0..m {
+            for j in 0..m {
+                g[i][j] = dot(&self.df[i], &self.df[j]);
+            }
+            rhs[i] = dot(&self.df[i], f);
+        }
+        let trace: f64 = (0..m).map(|i| g[i][i]).sum();
+        if !(trace > 0.0 && trace.is_finite()) {
+            for (xi, fi) in x.iter_mut().zip(f) {
+                *xi += fi;
+            }
+            return;
+        }
+        for (i, row) in g.iter_mut().enumerate().take(m) {
+            row[i] += 1e-10 * trace;
+        }
+        let gamma = solve_small(&mut g, &mut rhs, m);
+        for k in 0..x.len() {
+            let mut corr = 0.0;
+            for (i, gi) in gamma.iter().enumerate().take(m) {
+                corr += gi * (self.dx[i][k] + self.df[i][k]);
+            }
+            x[k] += f[k] - corr;
+        }
+    }
+}
+
+/// Gaussian elimination with partial pivoting on an m x m (m <= 4) system.
+fn solve_small(a: &mut [[f64; 4]; 4], b: &mut [f64; 4], m: usize) -> [f64; 4] {
+    for c in 0..m {
+        let p = (c..m)
+            .max_by(|&i, &j| a[i][c].abs().total_cmp(&a[j][c].abs()))
+            .unwrap_or(c);
+        a.swap(c, p);
+        b.swap(c, p);
+        let d = a[c][c];
+        if d == 0.0 {
+            continue;
+        }
+        for r in c + 1..m {
+            let f = a[r][c] / d;
+            for k in c..m {
+                a[r][k] -= f * a[c][k];
+            }
+            b[r] -= f * b[c];
+        }
+    }
+    let mut x = [0.0; 4];
+    for r in (0..m).rev() {
+        let mut s = b[r];
+        for k in r + 1..m {
+            s -= a[r][k] * x[k];
+        }
+        x[r] = if a[r][r] != 0.0 { s / a[r][r] } else { 0.0 };
+    }
+    x
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn anderson_converges_a_linear_iteration_that_plain_iteration_does_not() {
+        // x <- x + f, f = b - A x with eigenvalues of A at 0.5 and 2.5: the
+        // plain iteration diverges (|1 - 2.5| > 1); Anderson converges.
+        let a = [[1.5, 1.0], [1.0, 1.5]];
+        let b = [1.0, 2.0];
+        let mut acc = Anderson::new(vec![1.0, 1.0], 3);
+        let mut x = [0.0, 0.0];
+        for _ in 0..12 {
+            let f = [
+                b[0] - a[0][0] * x[0] - a[0][1] * x[1],
+                b[1] - a[1][0] * x[0] - a[1][1] * x[1],
+            ];
+            acc.update(&mut x, &f);
+        }
+        // Exact solution (-0.4, 1.6); Anderson(3) on a 2-d linear problem
+        // converges to round-off within a few iterations.
+        assert!(
+            (x[0] + 0.4).abs() < 1e-9 && (x[1] - 1.6).abs() < 1e-9,
+            "{x:?}"
+        );
+    }
+}
