@@ -53,6 +53,8 @@ enum Command {
         #[arg(long)]
         output: Option<String>,
     },
+    /// Print the parameter table of docs/parameters.md (from the schema).
+    ParamsTable,
     /// Campbell diagram: lateral natural frequencies against rotary speed,
     /// with the 1x and 3x excitation lines and the critical speeds.
     Campbell {
@@ -88,6 +90,10 @@ fn main() {
             count,
             output,
         } => modes(&params, &set, count, output.as_deref()),
+        Command::ParamsTable => {
+            print!("{}", drillstring_sim::params::spec::markdown_table());
+            Ok(())
+        }
         Command::Campbell {
             params,
             set,
@@ -183,6 +189,15 @@ fn modes(path: &str, set: &[String], count: usize, output: Option<&str>) -> Resu
         Err(e) => return Err(e.into()),
     };
     let shown: Vec<_> = modes.into_iter().take(count).collect();
+    if let Some(path) = output {
+        if !(path.ends_with(".csv") || path.ends_with(".json")) {
+            bail!("--output {path}: mode shapes are written as .csv or .json");
+        }
+        let chain = drillstring_sim::model::Chain::new(&params);
+        let depths: Vec<f64> = (0..chain.bodies).map(|i| chain.body_depth(i)).collect();
+        drillstring_sim::modal::modes::write_shapes(path, &shown, &depths)
+            .with_context(|| format!("writing {path}"))?;
+    }
     println!(
         "{:>4}  {:>12}  {:>12}  {:<10}  {:>9}  {:>12}",
         "mode", "freq (Hz)", "omega (rad/s)", "direction", "damping", "damped (Hz)"

@@ -184,3 +184,40 @@ fn match_damped(eigs: &[Complex<f64>], omega: f64) -> (Option<f64>, Option<f64>)
         _ => (None, None),
     }
 }
+
+/// Writes mode shapes: `.json` (the modes with their shapes) or `.csv`
+/// (one row per mode and body: mode, frequency_hz, direction, body, depth,
+/// dx, dy, dz, rx, ry, rz).
+pub fn write_shapes(path: &str, modes: &[Mode], body_depths: &[f64]) -> std::io::Result<()> {
+    use std::io::Write;
+    let mut out = std::io::BufWriter::new(std::fs::File::create(path)?);
+    if path.ends_with(".json") {
+        serde_json::to_writer_pretty(&mut out, modes)?;
+        writeln!(out)?;
+    } else {
+        writeln!(
+            out,
+            "mode,frequency_hz,direction,body,depth,dx,dy,dz,rx,ry,rz"
+        )?;
+        for (k, m) in modes.iter().enumerate() {
+            for (i, s) in m.shape.iter().enumerate() {
+                writeln!(
+                    out,
+                    "{},{},{},{},{},{},{},{},{},{},{}",
+                    k + 1,
+                    m.frequency_hz,
+                    m.direction,
+                    i,
+                    body_depths[i],
+                    s[0],
+                    s[1],
+                    s[2],
+                    s[3],
+                    s[4],
+                    s[5]
+                )?;
+            }
+        }
+    }
+    out.flush()
+}
