@@ -152,10 +152,13 @@ fn energy_is_conserved_with_damping_off() {
     let first = energies[..20].iter().sum::<f64>() / 20.0;
     let last = energies[energies.len() - 20..].iter().sum::<f64>() / 20.0;
     eprintln!("energy: worst deviation {worst:.3e} J of {kinetic0:.0} J kinetic; drift {:.3e} J over 10 s", last - first);
-    // Seen: 9e-10 and 6e-11 of the kinetic energy; the bounds leave 10x.
+    // Solved exactly, the scheme keeps the error at round-off levels (seen:
+    // 9e-10 of the kinetic energy); the Newton iteration stops when its
+    // estimated error is below simulation.tolerance (1e-9 m/s), which leaves
+    // a drift of ~1e-9 per 10 s (seen: 1.4e-9). Bounds: 5x those.
     assert!(worst < 1e-8 * kinetic0, "energy error {worst} J");
     assert!(
-        (last - first).abs() < 1e-9 * kinetic0,
+        (last - first).abs() < 1e-8 * kinetic0,
         "energy drift {} J",
         last - first
     );
@@ -303,7 +306,7 @@ fn same_parameters_and_timed_inputs_give_identical_outputs() {
         sim.step().unwrap();
     }
     let first = bits(&Sample::capture(&sim));
-    sim.reset();
+    sim.reset().unwrap();
     for _ in 0..500 {
         sim.step().unwrap();
     }

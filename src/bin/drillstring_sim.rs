@@ -53,6 +53,20 @@ enum Command {
         #[arg(long)]
         output: Option<String>,
     },
+    /// Real-time factor of the default scenario at several segment counts
+    /// (one core; figures, not a pass/fail test).
+    Bench {
+        #[arg(long, default_value = "params/default.yaml")]
+        params: String,
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+        /// Segment counts to run.
+        #[arg(long, value_delimiter = ',', default_value = "30,100,300")]
+        segments: Vec<usize>,
+        /// Sim seconds per run (after a 0.5 s warm-up that is not timed).
+        #[arg(long, default_value_t = 4.0)]
+        duration: f64,
+    },
     /// Print the parameter table of docs/parameters.md (from the schema).
     ParamsTable,
     /// Campbell diagram: lateral natural frequencies against rotary speed,
@@ -90,6 +104,12 @@ fn main() {
             count,
             output,
         } => modes(&params, &set, count, output.as_deref()),
+        Command::Bench {
+            params,
+            set,
+            segments,
+            duration,
+        } => bench(&params, &set, &segments, duration),
         Command::ParamsTable => {
             print!("{}", drillstring_sim::params::spec::markdown_table());
             Ok(())
@@ -294,6 +314,57 @@ fn campbell(
     }
     if let Some(out) = output {
         let _ = out;
+    }
+    Ok(())
+}
+
+fn bench(path: &str, set: &[String], segments: &[usize], duration: f64) -> Result<()> {
+    if !(duration.is_finite() && duration > 0.0) {
+        bail!("--duration {duration} must be a positive number of seconds");
+    }
+    println!("drillstring_sim bench: {path}, {duration} s of sim time per run, one thread");
+    println!(
+        "{:>8}  {:>10}  {:>12}  {:>14}  {:>12}  {:>10}",
+        "segments", "step (s)", "RTF", "us per step", "ns/step/body", "iter/step"
+    );
+    let mut per_body = Vec::new();
+    for &n in segments {
+        let mut all = set.to_vec();
+        all.push(format!("string.segments={n}"));
+        let (params, _) = Params::load(path, &all)?;
+        let mut sim = Simulator::new(&params)?;
+        sim.run_until(0.5)?;
+        let before = sim.stats();
+        let h = sim.time_step();
+        let steps = (duration / h).round() as u64;
+        let start = std::time::Instant::now();
+        for _ in 0..steps {
+            sim.step()?;
+        }
+        let wall = start.elapsed().as_secs_f64();
+        let after = sim.stats();
+        let per_step = wall / steps as f64;
+        let ns_body = per_step * 1e9 / n as f64;
+        per_body.push((n, ns_body));
+        println!(
+            "{:>8}  {:>10}  {:>12.1}  {:>14.2}  {:>12.1}  {:>10.2}",
+            n,
+            h,
+            duration / wall,
+            per_step * 1e6,
+            ns_body,
+            (after.iterations - before.iterations) as f64 / steps as f64
+        );
+    }
+    if let (Some(first), Some(last)) = (per_body.first(), per_body.last()) {
+        if last.0 > first.0 {
+            println!(
+                "cost per body per step at N={} is {:.2}x that at N={} (1.00 = linear in N)",
+                last.0,
+                last.1 / first.1,
+                first.0
+            );
+        }
     }
     Ok(())
 }

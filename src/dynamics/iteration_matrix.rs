@@ -1,26 +1,27 @@
-//! The Newton iteration matrix S = a M + b C + c K of the chain, linearised
-//! about the straight vertical string, and its O(N) solve.
+//! The Newton iteration matrix S = a M + b C + c K of the chain and its
+//! O(N) solve.
 //!
 //! About a vertical string the hinge stiffness is isotropic about the axis,
-//! so S does not change as the string spins, and it splits exactly into four
-//! independent systems: axial (tridiagonal), torsional (tridiagonal), and two
-//! identical lateral planes (x, tilt about y) and (y, -tilt about x), each a
-//! 2x2-block tridiagonal. It is refactored only when a stabilizer with
-//! clearance makes or breaks contact; the bit's contact stiffness and torque
-//! slope sit on the last diagonal entries and change only the last pivot.
+//! so for every body but the bit S does not change as the string spins, and
+//! it splits exactly into four independent systems: axial (tridiagonal),
+//! torsional (tridiagonal), and two identical lateral planes (x, tilt about
+//! y) and (y, -tilt about x), each a 2x2-block tridiagonal. These are
+//! factorized once, and again only when a stabilizer with clearance makes or
+//! breaks contact.
 //!
-//! The bit's centre-of-gravity offset e couples its torsion to lateral
-//! motion: turning the bit about its CG moves its hinge points sideways by
-//! |e| dtheta. That coupling is rank one in the bit's torsional unknown, so
-//! it is included exactly by a Schur complement on that unknown (one extra
-//! plane solve per factorization, O(N) per solve).
-//! What S still leaves out (gyroscopic coupling, geometric stiffness of the
-//! axial load, tilt) the Newton iteration corrects.
+//! The bit body carries what breaks that symmetry: its centre-of-gravity
+//! offset (which couples its torsion to lateral motion and its axial motion
+//! to tilt), the bit-rock contact and torque, a near-bit stabilizer. Its six
+//! unknowns get an exact dense 6x6 block, rebuilt from the bit's current
+//! orientation, and are eliminated against the rest of the chain by a Schur
+//! complement (six extra solves per factorization, O(N) per solve).
+//! What S still leaves out elsewhere (gyroscopic coupling, geometric
+//! stiffness of the axial load, tilt) the Newton iteration corrects.
 
-use nalgebra::{Vector2, Vector3};
+use nalgebra::{Matrix3, Matrix6, Vector2, Vector3, Vector6};
 
 use super::banded::{BlockTridiagonal, BlockTridiagonalLu, Tridiagonal, TridiagonalLu};
-use crate::model::Chain;
+use crate::model::{Chain, Joint};
 
 /// Scales of mass, damping and stiffness in S.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -60,31 +61,105 @@ pub struct Preload {
 #[error("the chain's iteration matrix is singular")]
 pub struct Singular;
 
-/// S, factorized.
+/// The bit's state that its block depends on, set before each solve.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BitState {
+    /// Rotations of the bit body and of the body above it.
+    pub rotation: Matrix3<f64>,
+    pub rotation_above: Matrix3<f64>,
+    /// Angular velocity of the bit (inertial), for its gyroscopic terms.
+    pub omega: Vector3<f64>,
+    /// Bit-rock contact stiffness and damping (0 off contact).
+    pub contact_stiffness: f64,
+    pub contact_damping: f64,
+    /// d(torque on bit)/d(omega), N m s/rad.
+    pub torque_slope: f64,
+}
+
+/// The decoupled systems of bodies 0..N-2.
 #[derive(Debug, Clone)]
-pub struct IterationMatrix {
-    scales: Scales,
+struct Rest {
     lateral_base: BlockTridiagonal,
-    /// Stabilizer couplings (body, coupling vector) and their scaled stiffness.
-    stabilizer_links: Vec<(usize, Vector2<f64>)>,
-    stabilizer_scale: f64,
-    engaged: Vec<bool>,
     lateral: BlockTridiagonalLu,
     axial: TridiagonalLu,
     torsion: TridiagonalLu,
-    /// The bit's CG-offset coupling, when the bit has an offset.
-    bit: Option<BitCoupling>,
-    /// Unit lateral direction along which turning the bit moves its hinge
-    /// points (e_z x the offset direction), set per iteration.
-    bit_tangent: Vector2<f64>,
-    /// Bit torque-slope term on the last torsional entry.
-    bit_torsion_term: f64,
     plane_x: Vec<Vector2<f64>>,
     plane_y: Vec<Vector2<f64>>,
     line_z: Vec<f64>,
     line_t: Vec<f64>,
-    /// Number of lateral refactorizations so far (for diagnostics).
+}
+
+impl Rest {
+    /// Solves S_rr [dv; dw] = -[rv; rw] in place over the rest's bodies.
+    fn solve(&mut self, rv: &mut [Vector3<f64>], rw: &mut [Vector3<f64>]) {
+        let n = self.line_z.len();
+        for i in 0..n {
+            self.plane_x[i] = Vector2::new(-rv[i].x, -rw[i].y);
+            self.plane_y[i] = Vector2::new(-rv[i].y, rw[i].x);
+            self.line_z[i] = -rv[i].z;
+            self.line_t[i] = -rw[i].z;
+        }
+        self.lateral.solve(&mut self.plane_x);
+        self.lateral.solve(&mut self.plane_y);
+        self.axial.solve(&mut self.line_z);
+        self.torsion.solve(&mut self.line_t);
+        for i in 0..n {
+            rv[i] = Vector3::new(self.plane_x[i][0], self.plane_y[i][0], self.line_z[i]);
+            rw[i] = Vector3::new(-self.plane_y[i][1], self.plane_x[i][1], self.line_t[i]);
+        }
+    }
+}
+
+/// A stabilizer as the matrix sees it.
+#[derive(Debug, Clone, Copy)]
+struct StabilizerLink {
+    body: usize,
+    axial_offset: f64,
+}
+
+/// S, factorized.
+#[derive(Debug, Clone)]
+pub struct IterationMatrix {
+    scales: Scales,
+    rest: Rest,
+    stabilizers: Vec<StabilizerLink>,
+    stabilizer_scale: f64,
+    engaged: Vec<bool>,
+    /// S_rr^-1 applied to the six unit vectors at body N-2 (columns), per
+    /// rest body (translational, rotational parts), and its N-2 block G.
+    interface: [(Vec<Vector3<f64>>, Vec<Vector3<f64>>); 6],
+    g: Matrix6<f64>,
+    // What the bit block is built from.
+    hinge: Joint,
+    bottom_anchor: Joint,
+    half_length: f64,
+    cg_offset: Vector3<f64>,
+    mass: f64,
+    inertia: Matrix3<f64>,
+    drag: (f64, f64, f64),
+    bit: Option<BitState>,
+    /// The coupling block (rows: body N-2, columns: bit) and the factors of
+    /// the bit's Schur complement.
+    coupling: Matrix6<f64>,
+    schur: Option<nalgebra::LU<f64, nalgebra::U6, nalgebra::U6>>,
+    bit_preload: (f64, f64),
+    /// Number of refactorizations of the lateral systems (diagnostics).
     pub refactorizations: u64,
+}
+
+/// T = [I, -[a]x]: the displacement of a point at arm `a` for (dc, dth).
+fn point_map(a: &Vector3<f64>) -> nalgebra::Matrix3x6<f64> {
+    let mut t = nalgebra::Matrix3x6::zeros();
+    t.fixed_view_mut::<3, 3>(0, 0)
+        .copy_from(&Matrix3::identity());
+    t.fixed_view_mut::<3, 3>(0, 3)
+        .copy_from(&(-a.cross_matrix()));
+    t
+}
+
+/// k_t I + (k_a - k_t) n n^T.
+fn axis_split(transverse: f64, axial: f64, n: &Vector3<f64>) -> Matrix3<f64> {
+    Matrix3::identity() * transverse + n * n.transpose() * (axial - transverse)
 }
 
 impl IterationMatrix {
@@ -118,15 +193,16 @@ impl IterationMatrix {
         preload: Option<&Preload>,
     ) -> Result<IterationMatrix, Singular> {
         let n = chain.bodies;
+        let nr = n - 1;
         let seg = &chain.segment;
         let h2 = seg.length / 2.0;
         let (a, b, c) = (scales.mass, scales.damping, scales.stiffness);
         let hinge = &chain.hinge;
 
-        let mut lat = BlockTridiagonal::zeros(n);
-        let mut ax = Tridiagonal::zeros(n);
-        let mut tor = Tridiagonal::zeros(n);
-        for i in 0..n {
+        let mut lat = BlockTridiagonal::zeros(nr);
+        let mut ax = Tridiagonal::zeros(nr);
+        let mut tor = Tridiagonal::zeros(nr);
+        for i in 0..nr {
             lat.diag[i][(0, 0)] += a * seg.mass + b * chain.drag_lateral;
             lat.diag[i][(1, 1)] += a * seg.transverse_inertia;
             ax.diag[i] += a * seg.mass + b * chain.drag_axial;
@@ -134,50 +210,21 @@ impl IterationMatrix {
         }
         let s_t = c * hinge.k_transverse + b * hinge.c_transverse;
         let s_b = c * hinge.k_bending + b * hinge.c_bending;
-        for j in 0..n - 1 {
+        let s_a = c * hinge.k_axial + b * hinge.c_axial;
+        let s_tor = c * hinge.k_torsional + b * hinge.c_torsional;
+        for j in 0..nr.saturating_sub(1) {
             // Gap of the hinge between j and j+1 in one plane:
             // (u_{j+1} + h2 psi_{j+1}) - (u_j - h2 psi_j).
             lat.add_link(j, Vector2::new(-1.0, h2), Vector2::new(1.0, h2), s_t);
             lat.add_link(j, Vector2::new(0.0, -1.0), Vector2::new(0.0, 1.0), s_b);
-            ax.add_link(j, c * hinge.k_axial + b * hinge.c_axial);
-            tor.add_link(j, c * hinge.k_torsional + b * hinge.c_torsional);
+            ax.add_link(j, s_a);
+            tor.add_link(j, s_tor);
         }
-        if let Some(pre) = preload {
-            let geo = |p: f64, k_t: f64, k_a: f64| {
-                let ratio = if k_a > 0.0 { 1.0 - k_t / k_a } else { 0.0 };
-                (c * p, c * p * ratio)
-            };
-            for j in 0..n - 1 {
-                let (p, pc) = geo(pre.hinge[j], hinge.k_transverse, hinge.k_axial);
-                // -P h/2 psi^2 on each side.
-                lat.diag[j][(1, 1)] -= p * h2;
-                lat.diag[j + 1][(1, 1)] -= p * h2;
-                // P' d_x psi_mean, symmetric: P' (g_d g_m^T + g_m g_d^T).
-                let gd = [Vector2::new(-1.0, h2), Vector2::new(1.0, h2)];
-                let gm = [Vector2::new(0.0, 0.5), Vector2::new(0.0, 0.5)];
-                lat.diag[j] += (gd[0] * gm[0].transpose() + gm[0] * gd[0].transpose()) * pc;
-                lat.diag[j + 1] += (gd[1] * gm[1].transpose() + gm[1] * gd[1].transpose()) * pc;
-                lat.off[j] += (gd[0] * gm[1].transpose() + gm[0] * gd[1].transpose()) * pc;
-            }
-            let (pt, ptc) = geo(
-                pre.top_anchor,
-                chain.top_anchor.k_transverse,
-                chain.top_anchor.k_axial,
-            );
-            let (gd, gm) = (Vector2::new(1.0, h2), Vector2::new(0.0, 0.5));
-            lat.diag[0][(1, 1)] -= pt * h2;
-            lat.diag[0] += (gd * gm.transpose() + gm * gd.transpose()) * ptc;
-            let (pb, pbc) = geo(
-                pre.bottom_anchor,
-                chain.bottom_anchor.k_transverse,
-                chain.bottom_anchor.k_axial,
-            );
-            let gd = Vector2::new(-1.0, h2);
-            lat.diag[n - 1][(1, 1)] -= pb * h2;
-            lat.diag[n - 1] += (gd * gm.transpose() + gm * gd.transpose()) * pbc;
-            lat.diag[0][(1, 1)] += c * pre.top_force * h2;
-            lat.diag[n - 1][(1, 1)] -= c * pre.bottom_force * h2;
-        }
+        // Body N-2's side of the hinge to the bit.
+        lat.add_local(nr - 1, Vector2::new(-1.0, h2), s_t);
+        lat.add_local(nr - 1, Vector2::new(0.0, 1.0), s_b);
+        ax.diag[nr - 1] += s_a;
+        tor.diag[nr - 1] += s_tor;
         let top = &chain.top_anchor;
         lat.add_local(
             0,
@@ -191,90 +238,101 @@ impl IterationMatrix {
         );
         ax.diag[0] += c * top.k_axial + b * top.c_axial;
         tor.diag[0] += c * top.k_torsional + b * top.c_torsional;
-        let bot = &chain.bottom_anchor;
-        lat.add_local(
-            n - 1,
-            Vector2::new(1.0, -h2),
-            c * bot.k_transverse + b * bot.c_transverse,
-        );
-        lat.add_local(
-            n - 1,
-            Vector2::new(0.0, 1.0),
-            c * bot.k_bending + b * bot.c_bending,
-        );
-        ax.diag[n - 1] += c * bot.k_axial + b * bot.c_axial;
-        tor.diag[n - 1] += c * bot.k_torsional + b * bot.c_torsional;
-
-        let stabilizer_links: Vec<(usize, Vector2<f64>)> = chain
-            .stabilizers
-            .iter()
-            .map(|s| (s.body, Vector2::new(1.0, s.axial_offset)))
-            .collect();
-        let stabilizer_scale = c * stabilizer_stiffness + b * stabilizer_damping;
-        let engaged = vec![true; stabilizer_links.len()];
-        let lateral = Self::factor_lateral(&lat, &stabilizer_links, stabilizer_scale, &engaged)?;
-        let offset = chain.cg_offset[n - 1].norm();
-        let mut bit_springs = Vec::new();
-        if offset > 0.0 && n >= 2 {
-            // Springs on the bit body with their coupling vectors: the hinge
-            // to body n-2, the bottom anchor, and stabilizers (by index).
-            let mut g = vec![Vector2::zeros(); n];
-            g[n - 2] = Vector2::new(-1.0, h2);
-            g[n - 1] = Vector2::new(1.0, h2);
-            bit_springs.push(BitSpring {
-                g,
-                scale: s_t,
-                stabilizer: None,
-            });
-            let anchor = c * bot.k_transverse + b * bot.c_transverse;
-            if anchor != 0.0 {
-                let mut g = vec![Vector2::zeros(); n];
-                g[n - 1] = Vector2::new(1.0, -h2);
-                bit_springs.push(BitSpring {
-                    g,
-                    scale: anchor,
-                    stabilizer: None,
-                });
-            }
-            for (k, (body, gv)) in stabilizer_links.iter().enumerate() {
-                if *body == n - 1 {
-                    let mut g = vec![Vector2::zeros(); n];
-                    g[n - 1] = *gv;
-                    bit_springs.push(BitSpring {
-                        g,
-                        scale: stabilizer_scale,
-                        stabilizer: Some(k),
-                    });
+        let mut bit_preload = (0.0, 0.0);
+        if let Some(pre) = preload {
+            let geo = |p: f64, k_t: f64, k_a: f64| {
+                let ratio = if k_a > 0.0 { 1.0 - k_t / k_a } else { 0.0 };
+                (c * p, c * p * ratio)
+            };
+            let gm = [Vector2::new(0.0, 0.5), Vector2::new(0.0, 0.5)];
+            for j in 0..n - 1 {
+                let (p, pc) = geo(pre.hinge[j], hinge.k_transverse, hinge.k_axial);
+                let gd = [Vector2::new(-1.0, h2), Vector2::new(1.0, h2)];
+                // -P h/2 psi^2 on each side; P' d_x psi_mean, symmetric.
+                lat.diag[j][(1, 1)] -= p * h2;
+                lat.diag[j] += (gd[0] * gm[0].transpose() + gm[0] * gd[0].transpose()) * pc;
+                if j + 1 < nr {
+                    lat.diag[j + 1][(1, 1)] -= p * h2;
+                    lat.diag[j + 1] += (gd[1] * gm[1].transpose() + gm[1] * gd[1].transpose()) * pc;
+                    lat.off[j] += (gd[0] * gm[1].transpose() + gm[0] * gd[1].transpose()) * pc;
+                } else {
+                    bit_preload.0 -= p * h2;
                 }
             }
+            let (pt, ptc) = geo(
+                pre.top_anchor,
+                chain.top_anchor.k_transverse,
+                chain.top_anchor.k_axial,
+            );
+            let (gd, gmv) = (Vector2::new(1.0, h2), Vector2::new(0.0, 0.5));
+            lat.diag[0][(1, 1)] -= pt * h2;
+            lat.diag[0] += (gd * gmv.transpose() + gmv * gd.transpose()) * ptc;
+            lat.diag[0][(1, 1)] += c * pre.top_force * h2;
+            let (pb, _) = geo(
+                pre.bottom_anchor,
+                chain.bottom_anchor.k_transverse,
+                chain.bottom_anchor.k_axial,
+            );
+            bit_preload.0 -= pb * h2;
+            bit_preload.1 = -c * pre.bottom_force * h2;
         }
-        let bit = if offset > 0.0 {
-            Some(BitCoupling::new(offset, bit_springs, &lateral, &engaged))
-        } else {
-            None
-        };
-        let mut torsion = tor.factor().ok_or(Singular)?;
-        if let Some(bc) = &bit {
-            torsion.set_last_extra(bc.torsion_term);
-        }
-        Ok(IterationMatrix {
-            scales,
+        let stabilizers: Vec<StabilizerLink> = chain
+            .stabilizers
+            .iter()
+            .map(|s| StabilizerLink {
+                body: s.body,
+                axial_offset: s.axial_offset,
+            })
+            .collect();
+        let stabilizer_scale = c * stabilizer_stiffness + b * stabilizer_damping;
+        let engaged = vec![true; stabilizers.len()];
+        let lateral = Self::factor_lateral(&lat, &stabilizers, stabilizer_scale, &engaged)?;
+        let rest = Rest {
             lateral_base: lat,
-            stabilizer_links,
-            stabilizer_scale,
-            engaged,
             lateral,
             axial: ax.factor().ok_or(Singular)?,
-            torsion,
-            bit,
-            bit_tangent: Vector2::new(0.0, 1.0),
-            bit_torsion_term: 0.0,
-            plane_x: vec![Vector2::zeros(); n],
-            plane_y: vec![Vector2::zeros(); n],
-            line_z: vec![0.0; n],
-            line_t: vec![0.0; n],
+            torsion: tor.factor().ok_or(Singular)?,
+            plane_x: vec![Vector2::zeros(); nr],
+            plane_y: vec![Vector2::zeros(); nr],
+            line_z: vec![0.0; nr],
+            line_t: vec![0.0; nr],
+        };
+        let empty = || (vec![Vector3::zeros(); nr], vec![Vector3::zeros(); nr]);
+        let mut m = IterationMatrix {
+            scales,
+            rest,
+            stabilizers,
+            stabilizer_scale,
+            engaged,
+            interface: [empty(), empty(), empty(), empty(), empty(), empty()],
+            g: Matrix6::zeros(),
+            hinge: *hinge,
+            bottom_anchor: chain.bottom_anchor,
+            half_length: h2,
+            cg_offset: chain.cg_offset[n - 1],
+            mass: seg.mass,
+            inertia: Matrix3::from_diagonal(&Vector3::new(
+                seg.transverse_inertia,
+                seg.transverse_inertia,
+                seg.polar_inertia,
+            )),
+            drag: (chain.drag_lateral, chain.drag_axial, chain.drag_torsional),
+            bit: None,
+            coupling: Matrix6::zeros(),
+            schur: None,
+            bit_preload,
             refactorizations: 0,
-        })
+        };
+        m.refresh_interface();
+        m.set_bit_state(BitState {
+            rotation: Matrix3::identity(),
+            rotation_above: Matrix3::identity(),
+            omega: Vector3::zeros(),
+            contact_stiffness: 0.0,
+            contact_damping: 0.0,
+            torque_slope: 0.0,
+        })?;
+        Ok(m)
     }
 
     pub fn scales(&self) -> Scales {
@@ -283,17 +341,42 @@ impl IterationMatrix {
 
     fn factor_lateral(
         base: &BlockTridiagonal,
-        links: &[(usize, Vector2<f64>)],
+        links: &[StabilizerLink],
         scale: f64,
         engaged: &[bool],
     ) -> Result<BlockTridiagonalLu, Singular> {
         let mut m = base.clone();
-        for ((body, g), on) in links.iter().zip(engaged) {
-            if *on {
-                m.add_local(*body, *g, scale);
+        let nr = m.diag.len();
+        for (s, on) in links.iter().zip(engaged) {
+            if *on && s.body < nr {
+                m.add_local(s.body, Vector2::new(1.0, s.axial_offset), scale);
             }
         }
         m.factor().ok_or(Singular)
+    }
+
+    /// S_rr^-1 at the unit vectors of body N-2 (the interface to the bit).
+    fn refresh_interface(&mut self) {
+        let nr = self.rest.line_z.len();
+        for k in 0..6 {
+            let (v, w) = &mut self.interface[k];
+            v.iter_mut().for_each(|x| *x = Vector3::zeros());
+            w.iter_mut().for_each(|x| *x = Vector3::zeros());
+            // solve() returns -S^-1 r: pass r = -e_k.
+            if k < 3 {
+                v[nr - 1][k] = -1.0;
+            } else {
+                w[nr - 1][k - 3] = -1.0;
+            }
+            self.rest.solve(v, w);
+            for r in 0..6 {
+                self.g[(r, k)] = if r < 3 {
+                    v[nr - 1][r]
+                } else {
+                    w[nr - 1][r - 3]
+                };
+            }
+        }
     }
 
     /// Makes the stabilizer terms match the contact states; refactorizes the
@@ -310,165 +393,156 @@ impl IterationMatrix {
             }
         }
         if changed {
-            self.lateral = Self::factor_lateral(
-                &self.lateral_base,
-                &self.stabilizer_links,
+            self.rest.lateral = Self::factor_lateral(
+                &self.rest.lateral_base,
+                &self.stabilizers,
                 self.stabilizer_scale,
                 &self.engaged,
             )?;
-            if let Some(bc) = &mut self.bit {
-                bc.refresh(&self.lateral, &self.engaged);
+            self.refresh_interface();
+            if let Some(state) = self.bit {
+                self.bit = None;
+                self.set_bit_state(state)?;
             }
-            self.apply_torsion_terms();
             self.refactorizations += 1;
         }
         Ok(changed)
     }
 
-    fn apply_torsion_terms(&mut self) {
-        let coupling = self.bit.as_ref().map_or(0.0, |b| b.torsion_term);
-        let extra = self.bit_torsion_term + coupling;
-        if extra != self.torsion.last_extra() {
-            self.torsion.set_last_extra(extra);
+    /// Rebuilds the bit block for the bit's current state, unless it is
+    /// close to the one it was built for (S is an approximation of the
+    /// Jacobian: a rotation of a hundredth of a radian, or a 5 % change of a
+    /// slope or contact term, does not need a new block).
+    pub fn set_bit_state(&mut self, s: BitState) -> Result<(), Singular> {
+        if let Some(old) = &self.bit {
+            let turned = (s.rotation - old.rotation).amax() < 1e-2
+                && (s.rotation_above - old.rotation_above).amax() < 1e-2;
+            let near = |a: f64, b: f64| (a - b).abs() <= 0.05 * a.abs().max(b.abs());
+            if turned
+                && (s.omega - old.omega).amax() < 0.05 * (1.0 + old.omega.amax())
+                && near(s.contact_stiffness, old.contact_stiffness)
+                && near(s.contact_damping, old.contact_damping)
+                && near(s.torque_slope, old.torque_slope)
+            {
+                return Ok(());
+            }
         }
-    }
-
-    /// Sets the inertial direction of the bit's CG offset (x, y components
-    /// of R e); only its direction is used.
-    pub fn set_bit_offset_direction(&mut self, ex: f64, ey: f64) {
-        let r = ex.hypot(ey);
-        if r > 0.0 {
-            self.bit_tangent = Vector2::new(-ey / r, ex / r);
+        let (b, c) = (self.scales.damping, self.scales.stiffness);
+        let a_mass = self.scales.mass;
+        let r = s.rotation;
+        let h2 = self.half_length;
+        let e = self.cg_offset;
+        let nb = r.column(2).into_owned();
+        let na = s.rotation_above.column(2).into_owned();
+        let mut sbb = Matrix6::zeros();
+        // Mass, world inertia, drag, gyroscopic terms of the residual.
+        let iw = r * self.inertia * r.transpose();
+        sbb.fixed_view_mut::<3, 3>(0, 0)
+            .copy_from(&Matrix3::from_diagonal(&Vector3::new(
+                a_mass * self.mass + b * self.drag.0,
+                a_mass * self.mass + b * self.drag.0,
+                a_mass * self.mass + b * self.drag.1,
+            )));
+        let w = s.omega;
+        let gyro = (w.cross_matrix() * iw - (iw * w).cross_matrix()) * b;
+        let mut rot = iw * a_mass + gyro;
+        rot[(2, 2)] += b * self.drag.2 + b * s.torque_slope;
+        // Hinge to the body above: gap d = T_b dq_b - T_a dq_a.
+        let j = &self.hinge;
+        let n = (na + nb) * 0.5;
+        let k3 = axis_split(
+            c * j.k_transverse + b * j.c_transverse,
+            c * j.k_axial + b * j.c_axial,
+            &n,
+        );
+        let kr = axis_split(
+            c * j.k_bending + b * j.c_bending,
+            c * j.k_torsional + b * j.c_torsional,
+            &n,
+        );
+        let tb = point_map(&(r * (Vector3::new(0.0, 0.0, h2) - e)));
+        let ta = point_map(&(s.rotation_above * Vector3::new(0.0, 0.0, -h2)));
+        sbb += tb.transpose() * k3 * tb;
+        let mut coupling = -(ta.transpose() * k3 * tb);
+        rot += kr;
+        let mut cr = coupling.fixed_view::<3, 3>(3, 3).into_owned();
+        cr -= kr;
+        coupling.fixed_view_mut::<3, 3>(3, 3).copy_from(&cr);
+        // Bottom anchor, bit-rock contact, stabilizers on the bit body.
+        let bottom = r * (Vector3::new(0.0, 0.0, -h2) - e);
+        let tbot = point_map(&bottom);
+        let an = &self.bottom_anchor;
+        let n_an = (nb + Vector3::z()) * 0.5;
+        let k_an = axis_split(
+            c * an.k_transverse + b * an.c_transverse,
+            c * an.k_axial + b * an.c_axial,
+            &n_an,
+        ) + Vector3::z()
+            * Vector3::z().transpose()
+            * (c * s.contact_stiffness + b * s.contact_damping);
+        sbb += tbot.transpose() * k_an * tbot;
+        rot += axis_split(
+            c * an.k_bending + b * an.c_bending,
+            c * an.k_torsional + b * an.c_torsional,
+            &n_an,
+        );
+        let nbody = self.rest.line_z.len();
+        let lateral_only = Matrix3::from_diagonal(&Vector3::new(1.0, 1.0, 0.0));
+        for (st, on) in self.stabilizers.iter().zip(&self.engaged) {
+            if *on && st.body == nbody {
+                let t = point_map(&(r * (Vector3::new(0.0, 0.0, st.axial_offset) - e)));
+                sbb += t.transpose() * (lateral_only * self.stabilizer_scale) * t;
+            }
         }
-    }
-
-    /// Sets the bit's contact stiffness/damping (axial) and torque slope
-    /// (torsional) terms, already scaled.
-    pub fn set_bit_terms(&mut self, axial: f64, torsional: f64) {
-        if axial != self.axial.last_extra() {
-            self.axial.set_last_extra(axial);
+        // Geometric stiffness of a static solve's preload on the bit's tilt.
+        rot[(0, 0)] += self.bit_preload.0 + self.bit_preload.1;
+        rot[(1, 1)] += self.bit_preload.0 + self.bit_preload.1;
+        let mut srot = sbb.fixed_view::<3, 3>(3, 3).into_owned();
+        srot += rot;
+        sbb.fixed_view_mut::<3, 3>(3, 3).copy_from(&srot);
+        let schur = sbb - coupling.transpose() * self.g * coupling;
+        let lu = schur.lu();
+        if !lu.is_invertible() {
+            return Err(Singular);
         }
-        if torsional != self.bit_torsion_term {
-            self.bit_torsion_term = torsional;
-            self.apply_torsion_terms();
-        }
+        self.coupling = coupling;
+        self.schur = Some(lu);
+        self.bit = Some(s);
+        Ok(())
     }
 
     /// Solves S [dv; dw] = -[rv; rw] in place (inertial components: rv the
     /// translational, rw the rotational residual of each body).
     pub fn solve(&mut self, rv: &mut [Vector3<f64>], rw: &mut [Vector3<f64>]) {
         let n = rv.len();
-        for i in 0..n {
-            self.plane_x[i] = Vector2::new(-rv[i].x, -rw[i].y);
-            self.plane_y[i] = Vector2::new(-rv[i].y, rw[i].x);
-            self.line_z[i] = -rv[i].z;
-            self.line_t[i] = -rw[i].z;
-        }
-        self.lateral.solve(&mut self.plane_x);
-        self.lateral.solve(&mut self.plane_y);
-        self.axial.solve(&mut self.line_z);
-        match &self.bit {
-            None => self.torsion.solve(&mut self.line_t),
-            Some(bc) => {
-                // S = [P 0 bx; 0 P by; bx' by' T] with bx = -|e| t_x G.
-                let (tx, ty) = (self.bit_tangent[0], self.bit_tangent[1]);
-                let e = bc.offset;
-                let gx = bc.dot_g(&self.plane_x);
-                let gy = bc.dot_g(&self.plane_y);
-                self.line_t[n - 1] += e * (tx * gx + ty * gy);
-                self.torsion.solve(&mut self.line_t);
-                let t = self.line_t[n - 1];
-                for i in 0..n {
-                    let z = bc.z[i];
-                    self.plane_x[i] += z * (e * tx * t);
-                    self.plane_y[i] += z * (e * ty * t);
+        let nr = n - 1;
+        let rb = Vector6::new(rv[nr].x, rv[nr].y, rv[nr].z, rw[nr].x, rw[nr].y, rw[nr].z);
+        self.rest.solve(&mut rv[..nr], &mut rw[..nr]);
+        let y = Vector6::new(
+            rv[nr - 1].x,
+            rv[nr - 1].y,
+            rv[nr - 1].z,
+            rw[nr - 1].x,
+            rw[nr - 1].y,
+            rw[nr - 1].z,
+        );
+        let rhs = -rb - self.coupling.transpose() * y;
+        let xb = match &self.schur {
+            Some(lu) => lu.solve(&rhs).unwrap_or_else(Vector6::zeros),
+            None => Vector6::zeros(),
+        };
+        let cx = self.coupling * xb;
+        for k in 0..6 {
+            let f = cx[k];
+            if f != 0.0 {
+                let (v, w) = &self.interface[k];
+                for i in 0..nr {
+                    rv[i] -= v[i] * f;
+                    rw[i] -= w[i] * f;
                 }
             }
         }
-        for i in 0..n {
-            rv[i] = Vector3::new(self.plane_x[i][0], self.plane_y[i][0], self.line_z[i]);
-            rw[i] = Vector3::new(-self.plane_y[i][1], self.plane_x[i][1], self.line_t[i]);
-        }
-    }
-}
-
-/// A lateral spring-damper acting on the bit body: its plane coupling
-/// vector and scaled coefficient.
-#[derive(Debug, Clone)]
-struct BitSpring {
-    g: Vec<Vector2<f64>>,
-    scale: f64,
-    /// Index of the stabilizer it belongs to (engaged or not).
-    stabilizer: Option<usize>,
-}
-
-/// Exact treatment of the bit's CG-offset coupling (see the module doc).
-#[derive(Debug, Clone)]
-struct BitCoupling {
-    offset: f64,
-    springs: Vec<BitSpring>,
-    /// Bodies where G is nonzero.
-    support: Vec<usize>,
-    /// G = sum of scale * g over the engaged springs; z = P^-1 G.
-    g: Vec<Vector2<f64>>,
-    z: Vec<Vector2<f64>>,
-    /// e^2 (sum of scales - G . P^-1 G), the Schur complement's change to
-    /// the bit's torsional diagonal.
-    torsion_term: f64,
-}
-
-impl BitCoupling {
-    fn new(
-        offset: f64,
-        springs: Vec<BitSpring>,
-        lateral: &BlockTridiagonalLu,
-        engaged: &[bool],
-    ) -> BitCoupling {
-        let n = springs.first().map_or(0, |s| s.g.len());
-        let mut support: Vec<usize> = springs
-            .iter()
-            .flat_map(|s| {
-                s.g.iter()
-                    .enumerate()
-                    .filter(|(_, v)| **v != Vector2::zeros())
-                    .map(|(i, _)| i)
-            })
-            .collect();
-        support.sort_unstable();
-        support.dedup();
-        let mut bc = BitCoupling {
-            offset,
-            springs,
-            support,
-            g: vec![Vector2::zeros(); n],
-            z: vec![Vector2::zeros(); n],
-            torsion_term: 0.0,
-        };
-        bc.refresh(lateral, engaged);
-        bc
-    }
-
-    fn refresh(&mut self, lateral: &BlockTridiagonalLu, engaged: &[bool]) {
-        let n = self.g.len();
-        self.g = vec![Vector2::zeros(); n];
-        let mut total = 0.0;
-        for s in &self.springs {
-            if s.stabilizer.is_some_and(|k| !engaged[k]) {
-                continue;
-            }
-            total += s.scale;
-            for i in 0..n {
-                self.g[i] += s.g[i] * s.scale;
-            }
-        }
-        self.z = self.g.clone();
-        lateral.solve(&mut self.z);
-        let gz: f64 = self.g.iter().zip(&self.z).map(|(a, b)| a.dot(b)).sum();
-        self.torsion_term = self.offset * self.offset * (total - gz);
-    }
-
-    /// G . v
-    fn dot_g(&self, v: &[Vector2<f64>]) -> f64 {
-        self.support.iter().map(|&i| self.g[i].dot(&v[i])).sum()
+        rv[nr] = Vector3::new(xb[0], xb[1], xb[2]);
+        rw[nr] = Vector3::new(xb[3], xb[4], xb[5]);
     }
 }

@@ -21,7 +21,7 @@ use thiserror::Error;
 
 use super::anderson::Anderson;
 use super::forces::{Config, ForceEval, Forces, LoadSetup, StepContext};
-use super::iteration_matrix::{IterationMatrix, Scales, Singular};
+use super::iteration_matrix::{BitState, IterationMatrix, Scales, Singular};
 use super::state::{count_wraps, State};
 
 /// Deepest halving of a step that does not converge (1/8 of the step).
@@ -207,17 +207,34 @@ impl Simulator {
     }
 
     /// Back to the initial state (inputs back to the parameters' values).
-    pub fn reset(&mut self) {
+    /// The solver's caches are rebuilt too, so that a reset run replays the
+    /// first run bit for bit.
+    pub fn reset(&mut self) -> Result<(), StepError> {
         self.state = self.initial_state.clone();
         self.inputs = Inputs::initial(&self.params);
         self.stats = SolverStats::default();
+        self.rebuild_matrices()?;
         self.refresh_outputs();
+        Ok(())
     }
 
-    /// Replaces the state (e.g. a snapshot).
-    pub fn set_state(&mut self, state: State) {
+    /// Replaces the state (e.g. a snapshot); the solver's caches start anew.
+    pub fn set_state(&mut self, state: State) -> Result<(), StepError> {
         self.state = state;
+        self.rebuild_matrices()?;
         self.refresh_outputs();
+        Ok(())
+    }
+
+    fn rebuild_matrices(&mut self) -> Result<(), StepError> {
+        self.matrices = vec![IterationMatrix::new(
+            &self.chain,
+            Scales::midpoint(self.params.simulation.time_step),
+            self.params.stabilizers.stiffness,
+            self.params.stabilizers.damping,
+        )?];
+        self.anderson.reset();
+        Ok(())
     }
 
     /// Energy of the current state (J): kinetic, elastic, gravitational and
@@ -297,13 +314,14 @@ impl Simulator {
         let eval = &self.forces.eval;
         let matrix = &mut self.matrices[self.level];
         matrix.set_stabilizer_contacts(eval.stabilizers.iter().map(|s| s.in_contact))?;
-        let eb = eval.rotation[n - 1] * self.chain.cg_offset[n - 1];
-        matrix.set_bit_offset_direction(eb.x, eb.y);
-        let sc = matrix.scales();
-        matrix.set_bit_terms(
-            sc.stiffness * eval.bit.contact_stiffness + sc.damping * eval.bit.contact_damping,
-            sc.damping * (eval.bit.tob_slope + eval.thesis_tob_slope),
-        );
+        matrix.set_bit_state(BitState {
+            rotation: eval.rotation[n - 1],
+            rotation_above: eval.rotation[n - 2],
+            omega: eval.rotation[n - 1] * self.wm[n - 1],
+            contact_stiffness: eval.bit.contact_stiffness,
+            contact_damping: eval.bit.contact_damping,
+            torque_slope: eval.bit.tob_slope + eval.thesis_tob_slope,
+        })?;
         for i in 0..n {
             let b = &self.state.bodies[i];
             let r = &eval.rotation[i];
@@ -390,39 +408,100 @@ impl Simulator {
         let scale = h / self.state.last_step;
         for i in 0..n {
             let b = &self.state.bodies[i];
-            self.v1[i] = b.velocity + self.state.last_dv[i] * scale;
-            self.w1[i] = b.omega + self.state.last_dw[i] * scale;
+            let st = &self.state;
+            self.v1[i] = b.velocity + (st.last_dv[i] * 2.0 - st.prev_dv[i]) * scale;
+            self.w1[i] = b.omega + (st.last_dw[i] * 2.0 - st.prev_dw[i]) * scale;
         }
         let mut converged = false;
         let mut correction = 0.0;
+        let mut previous = f64::INFINITY;
+        let mut rate = 0.0_f64;
+        // Plain modified Newton while it contracts fast (the usual case);
+        // Anderson mixing from the first iteration that gains less than 5x.
+        let mut mixing = false;
         self.anderson.reset();
-        for _ in 0..max_iter {
+        for k in 0..max_iter {
             self.residual(&ctx)?;
             self.stats.iterations += 1;
             self.matrices[depth].solve(&mut self.rv, &mut self.rw);
-            correction = 0.0_f64;
-            for i in 0..n {
-                let r = &self.forces.eval.rotation[i];
-                let dw = r.transpose() * self.rw[i];
-                self.x_flat[6 * i..6 * i + 3].copy_from_slice(self.v1[i].as_slice());
-                self.x_flat[6 * i + 3..6 * i + 6].copy_from_slice(self.w1[i].as_slice());
-                self.f_flat[6 * i..6 * i + 3].copy_from_slice(self.rv[i].as_slice());
-                self.f_flat[6 * i + 3..6 * i + 6].copy_from_slice(dw.as_slice());
-                correction = correction.max(self.rv[i].amax()).max(self.rw[i].amax());
-            }
+            correction = self
+                .rv
+                .iter()
+                .chain(&self.rw)
+                .fold(0.0_f64, |m, v| m.max(v.amax()));
             if !correction.is_finite() {
                 break;
             }
-            self.anderson.update(&mut self.x_flat, &self.f_flat);
-            for i in 0..n {
-                let x = &self.x_flat[6 * i..6 * i + 6];
-                self.v1[i] = Vector3::new(x[0], x[1], x[2]);
-                self.w1[i] = Vector3::new(x[3], x[4], x[5]);
+            // Remaining error after this correction, estimated from the
+            // contraction rate theta (Hairer & Wanner, Solving ODEs II,
+            // IV.8): theta / (1 - theta) * |correction|.
+            let theta = if k == 0 {
+                self.state.newton_rate
+            } else {
+                let t = correction / previous;
+                rate = rate.max(t);
+                t
+            };
+            if k >= 1 && theta > 0.2 {
+                mixing = true;
             }
-            if correction < tol {
+            if std::env::var("DS_DEBUG").is_ok() && self.state.steps % 1000 == 7 {
+                let mut worst = (0usize, 0usize, 0.0f64);
+                for i in 0..n {
+                    for c in 0..3 {
+                        if self.rv[i][c].abs() > worst.2 {
+                            worst = (i, c, self.rv[i][c].abs());
+                        }
+                        if self.rw[i][c].abs() > worst.2 {
+                            worst = (i, c + 3, self.rw[i][c].abs());
+                        }
+                    }
+                }
+                eprintln!(
+                    "step {} k {k} corr {correction:.3e} theta {theta:.3} worst body {} dof {}",
+                    self.state.steps, worst.0, worst.1
+                );
+            }
+            previous = correction;
+            let remaining = if theta < 0.5 {
+                theta / (1.0 - theta) * correction
+            } else {
+                f64::INFINITY
+            };
+            if mixing {
+                for i in 0..n {
+                    let r = &self.forces.eval.rotation[i];
+                    let dw = r.transpose() * self.rw[i];
+                    self.x_flat[6 * i..6 * i + 3].copy_from_slice(self.v1[i].as_slice());
+                    self.x_flat[6 * i + 3..6 * i + 6].copy_from_slice(self.w1[i].as_slice());
+                    self.f_flat[6 * i..6 * i + 3].copy_from_slice(self.rv[i].as_slice());
+                    self.f_flat[6 * i + 3..6 * i + 6].copy_from_slice(dw.as_slice());
+                }
+                self.anderson.update(&mut self.x_flat, &self.f_flat);
+                for i in 0..n {
+                    let x = &self.x_flat[6 * i..6 * i + 6];
+                    self.v1[i] = Vector3::new(x[0], x[1], x[2]);
+                    self.w1[i] = Vector3::new(x[3], x[4], x[5]);
+                }
+            } else {
+                for i in 0..n {
+                    let r = &self.forces.eval.rotation[i];
+                    self.v1[i] += self.rv[i];
+                    self.w1[i] += r.transpose() * self.rw[i];
+                }
+            }
+            if correction < tol || remaining < tol {
                 converged = true;
                 break;
             }
+        }
+        if rate > 0.0 {
+            self.state.newton_rate = rate.min(1.0);
+        } else {
+            // Only one correction was needed: the rate was not measured.
+            // Let the estimate relax towards 1 so that a second correction
+            // re-measures it every 20 steps or so.
+            self.state.newton_rate = (self.state.newton_rate * 1.2).min(1.0);
         }
         let finite = correction.is_finite()
             && self
@@ -449,6 +528,8 @@ impl Simulator {
                 q1.quaternion(),
                 &mut self.state.half_turn_wraps[i],
             );
+            self.state.prev_dv[i] = self.state.last_dv[i];
+            self.state.prev_dw[i] = self.state.last_dw[i];
             self.state.last_dv[i] = self.v1[i] - b.velocity;
             self.state.last_dw[i] = self.w1[i] - b.omega;
             b.position += self.vm[i] * h;
@@ -518,7 +599,10 @@ mod tests {
     /// e_k: within 0.05, so that each iteration gains at least a factor 20.
     #[test]
     fn iteration_matrix_inverts_the_step_jacobian_at_the_bit() {
-        let (p, _) = Params::load("params/default.yaml", &[]).unwrap();
+        let sets: Vec<String> = std::env::var("PROBE_SET")
+            .map(|s| s.split(' ').map(String::from).collect())
+            .unwrap_or_default();
+        let (p, _) = Params::load("params/default.yaml", &sets).unwrap();
         let mut sim = Simulator::new(&p).unwrap();
         sim.run_until(2.0).unwrap();
         let n = sim.chain.bodies;
@@ -548,6 +632,25 @@ mod tests {
             let mut dv: Vec<_> = (0..n).map(|i| (sim.rv[i] - r0v[i]) / eps).collect();
             let mut dw: Vec<_> = (0..n).map(|i| (sim.rw[i] - r0w[i]) / eps).collect();
             sim.matrices[0].solve(&mut dv, &mut dw);
+            if std::env::var("PROBE_SET").is_ok() {
+                let mut worst = (0, 0.0, String::new());
+                for i in 0..n {
+                    for (k, (g, w)) in [(dv[i], unit[0]), (dw[i], unit[1])].iter().enumerate() {
+                        let want = if i == n - 1 { -*w } else { Vector3::zeros() };
+                        let e = (g - want).amax();
+                        if e > worst.1 {
+                            worst = (i, e, format!("{} {:?}", if k == 0 { "v" } else { "w" }, g));
+                        }
+                    }
+                }
+                eprintln!(
+                    "dof {dof}: worst body {} err {:.3e} {}",
+                    worst.0, worst.1, worst.2
+                );
+                sim.v1[n - 1] -= unit[0] * eps;
+                sim.w1[n - 1] -= r.transpose() * unit[1] * eps;
+                continue;
+            }
             // solve() returns -S^-1 J e_k.
             for i in 0..n {
                 for (got, want) in [(dv[i], unit[0]), (dw[i], unit[1])] {

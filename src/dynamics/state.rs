@@ -40,8 +40,14 @@ pub struct State {
     /// the predictor of the next Newton solve.
     pub last_dv: Vec<Vector3<f64>>,
     pub last_dw: Vec<Vector3<f64>>,
+    /// The velocity changes of the step before (second-order predictor).
+    pub prev_dv: Vec<Vector3<f64>>,
+    pub prev_dw: Vec<Vector3<f64>>,
     /// Length of the last (sub)step (s), to scale the predictor.
     pub last_step: f64,
+    /// Contraction rate of the Newton iteration seen in recent steps, used
+    /// to estimate the remaining error after the first correction.
+    pub newton_rate: f64,
 }
 
 impl State {
@@ -70,7 +76,10 @@ impl State {
             vard_phase: 0.0,
             last_dv: vec![Vector3::zeros(); n],
             last_dw: vec![Vector3::zeros(); n],
+            prev_dv: vec![Vector3::zeros(); n],
+            prev_dw: vec![Vector3::zeros(); n],
             last_step: 1.0,
+            newton_rate: 1.0,
         }
     }
 

@@ -1,12 +1,13 @@
 //! Static equilibrium of the chain under gravity, mud and constant end
-//! loads (no torques, no VARD, no scripted loads, no rotation), found by a
-//! modified Newton iteration whose matrix is the chain's stiffness K plus a
-//! small mass term that keeps free rigid-body directions regular.
+//! loads (no torques, no VARD, no scripted loads, no rotation, no twist),
+//! found by a modified Newton iteration whose matrix is the chain's
+//! stiffness K with the geometric stiffness of the current axial forces,
+//! plus a small mass term that keeps free rigid-body directions regular.
 
 use nalgebra::Vector3;
 
 use super::forces::{Config, Forces, LoadSetup, StepContext};
-use super::iteration_matrix::{IterationMatrix, Preload, Scales};
+use super::iteration_matrix::{BitState, IterationMatrix, Preload, Scales};
 use super::simulator::{cayley, StepError};
 use super::state::State;
 use crate::inputs::{Inputs, VardCommand};
@@ -82,10 +83,19 @@ pub fn equilibrium(
         // string held by gravity tension alone (a pendulum) has no stiffness
         // in the matrix and the iteration diverges.
         let e = &forces.eval;
+        // With mud, lateral stability follows the effective force (true
+        // compression less pressure times area): the mud's lateral-surface
+        // forces cancel the rest, so the matrix uses the effective force.
+        let l = chain.segment.length;
         let preload = Preload {
-            hinge: e.hinge_compression.clone(),
-            top_anchor: e.top_anchor_compression,
-            bottom_anchor: e.bottom_anchor_compression,
+            hinge: e
+                .hinge_compression
+                .iter()
+                .enumerate()
+                .map(|(j, c)| c - chain.pressure_area((j + 1) as f64 * l))
+                .collect(),
+            top_anchor: e.top_anchor_compression - chain.pressure_area(0.0),
+            bottom_anchor: e.bottom_anchor_compression - chain.pressure_area(chain.length()),
             top_force: if static_setup.top_on_hook {
                 inputs.hook_load
             } else {
@@ -100,7 +110,14 @@ pub fn equilibrium(
         };
         let mut matrix = build(Some(&preload))?;
         matrix.set_stabilizer_contacts(forces.eval.stabilizers.iter().map(|s| s.in_contact))?;
-        matrix.set_bit_terms(forces.eval.bit.contact_stiffness, 0.0);
+        matrix.set_bit_state(BitState {
+            rotation: forces.eval.rotation[n - 1],
+            rotation_above: forces.eval.rotation[n - 2],
+            omega: Vector3::zeros(),
+            contact_stiffness: forces.eval.bit.contact_stiffness,
+            contact_damping: 0.0,
+            torque_slope: 0.0,
+        })?;
         for i in 0..n {
             rv[i] = -forces.eval.force[i];
             rw[i] = -forces.eval.torque[i];
@@ -108,6 +125,11 @@ pub fn equilibrium(
         matrix.solve(&mut rv, &mut rw);
         let mut largest = 0.0_f64;
         for i in 0..n {
+            // No torque is applied in a static solve, so the string is not
+            // twisted: rotation about the axis is held (with the top or the
+            // bit free in torsion it is otherwise a neutral direction that the
+            // bit's CG offset would let the iteration wander along).
+            rw[i].z = 0.0;
             pos[i] += rv[i];
             let r = forces.eval.rotation[i];
             ori[i] *= cayley(r.transpose() * rw[i]);

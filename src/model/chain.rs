@@ -71,6 +71,10 @@ pub struct Chain {
     /// vertical string; for a bent one it makes lateral stability follow the
     /// effective tension, as hydrostatic pressure does on a real pipe.
     pub lateral_pressure: f64,
+    /// Mud pressure times steel area at the top of the string (N) and its
+    /// growth per metre of depth (N/m): p(s) A = top + gradient s.
+    pub pressure_area_top: f64,
+    pub pressure_area_gradient: f64,
     /// External drag per body: lateral and axial (N s/m), torsional (N m s/rad).
     pub drag_lateral: f64,
     pub drag_axial: f64,
@@ -199,11 +203,27 @@ impl Chain {
             hydraulic_top,
             hydraulic_bottom,
             lateral_pressure,
+            pressure_area_top: if p.mud.hydraulic_forces {
+                p.mud.density * g * p.mud.pipe_length * section.area
+            } else {
+                0.0
+            },
+            pressure_area_gradient: if p.mud.hydraulic_forces {
+                p.mud.density * g * section.area
+            } else {
+                0.0
+            },
             drag_lateral: p.mud.lateral_drag * l,
             drag_axial: p.mud.axial_drag * l,
             drag_torsional: p.mud.torsional_drag * l,
             vard_body: body_at_depth(p.vard.depth, l, n),
         }
+    }
+
+    /// Mud pressure at a depth times the steel area (N): what the true axial
+    /// force exceeds the effective force by (effective tension principle).
+    pub fn pressure_area(&self, depth: f64) -> f64 {
+        self.pressure_area_top + self.pressure_area_gradient * depth
     }
 
     /// Length of the string (m).
