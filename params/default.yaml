@@ -55,7 +55,7 @@ drillstring_sim:
     initial:
       static_equilibrium: true
     simulation:
-      time_step: 0.0005
+      time_step: 0.001
     node:
       publish_rate: 100.0
       real_time_factor: 1.0

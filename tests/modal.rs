@@ -211,9 +211,13 @@ fn modal_frequencies_agree_with_the_time_domain_simulator() {
     let st = amplitude_spectrum(&series(&samples, |s| s.bodies[29].phi), dt);
     let (ma, mt) = (sa.peak_frequency(5.0), st.peak_frequency(5.0));
     eprintln!("time domain {ma:.4} / {mt:.4} Hz, modal {fa:.4} / {ft:.4} Hz");
-    // Same model, two methods: the difference is the midpoint rule's
-    // (w h)^2/12 (0.04 % at 21 Hz) and the spectral peak interpolation.
-    assert!(rel(ma, fa) < 1e-3 && rel(mt, ft) < 1e-3);
+    // Same model, two methods: the implicit midpoint rule turns a mode at w
+    // into (2/h) atan(w h / 2) (0.15 % low at 21 Hz with a 1 ms step); beyond
+    // that, only the spectral peak interpolation (a few 1e-4).
+    let h = kicked.simulation.time_step;
+    let warp = |f: f64| (2.0 / h) * (PI * f * h).atan() / (2.0 * PI);
+    assert!(rel(ma, warp(fa)) < 3e-4, "{ma} vs {}", warp(fa));
+    assert!(rel(mt, warp(ft)) < 3e-4, "{mt} vs {}", warp(ft));
     // Lateral: the default 3-span BHA, kicked sideways; its lowest spectral
     // peaks of the lateral motion are modal frequencies.
     let p = scenario(

@@ -57,14 +57,18 @@ fn fixed_free_first_axial_and_torsional_frequencies_read_1_7_percent_low_at_30_b
     // w_1 = 2 sqrt(k/m) sin(pi / (2 (2N + 1))), i.e. 1/(2N+1) = 1.64 % below
     // the continuum: within 2 %, and low. (Spectral peak: 0.125 Hz bins,
     // interpolated to a few mHz.)
-    // Lumped chain: f_1 = f_continuum (4N/pi) sin(pi/(4N+2)).
-    let expect = |f: f64| f * (120.0 / PI) * (PI / 122.0).sin();
+    // Lumped chain: f_1 = f_continuum (4N/pi) sin(pi/(4N+2)); the implicit
+    // midpoint rule then reads a mode at w as (2/h) atan(w h / 2).
+    let h = p.simulation.time_step;
+    let expect = |f: f64| {
+        let chain = f * (120.0 / PI) * (PI / 122.0).sin();
+        (2.0 / h) * (PI * chain * h).atan() / (2.0 * PI)
+    };
     for (m, f) in [(ma, fa), (mt, ft)] {
         assert!((m / f - 1.0) < 0.0 && (m / f - 1.0) > -0.02, "{m} vs {f}");
-        // The midpoint rule reads (w h)^2/12 = 0.04 % low at 21 Hz with a
-        // 0.5 ms step: 0.1 % covers it and the peak interpolation.
+        // Spectral peak interpolation on 0.125 Hz bins: a few 1e-4.
         assert!(
-            rel(m, expect(f)) < 1e-3,
+            rel(m, expect(f)) < 3e-4,
             "{m} vs lumped-chain theory {}",
             expect(f)
         );
@@ -113,10 +117,11 @@ fn string_on_hook_and_bit_shares_its_weight_between_hook_load_and_wob() {
     }
 }
 
-#[test]
-fn energy_is_conserved_with_damping_off() {
-    // Gravity, stabilizer springs, anchors, an unbalanced spinning bit and a
-    // lateral kick: everything conservative, nothing damped.
+/// Energy trace of a conservative run: worst deviation from the start and
+/// drift between the first and last 2 s (J), and the spin's kinetic energy.
+fn conservative_energy(tolerance: &str) -> (f64, f64, f64) {
+    // Gravity, stabilizer springs, anchors, an unbalanced spinning bit:
+    // everything conservative, nothing damped.
     let p = scenario(
         "default",
         &[
@@ -130,11 +135,11 @@ fn energy_is_conserved_with_damping_off() {
             "top.surface_torque=0.0",
             "initial.static_equilibrium=false",
             "initial.angular_velocity=5.0",
+            tolerance,
         ],
     );
     let mut sim = Simulator::new(&p).unwrap();
     let e0 = sim.energy();
-    let kinetic0 = 0.5 * 72.18 * 25.0;
     let mut worst = 0.0_f64;
     let mut energies = Vec::new();
     for k in 0..20_000 {
@@ -145,23 +150,28 @@ fn energy_is_conserved_with_damping_off() {
             energies.push(e);
         }
     }
-    // The string falls under gravity from its unloaded length and rings;
-    // the spin carries 900 J. The midpoint rule conserves quadratic
-    // invariants exactly and, being symmetric, keeps the error of this
-    // nonlinear energy bounded at round-off-like levels (no drift).
     let first = energies[..20].iter().sum::<f64>() / 20.0;
     let last = energies[energies.len() - 20..].iter().sum::<f64>() / 20.0;
-    eprintln!("energy: worst deviation {worst:.3e} J of {kinetic0:.0} J kinetic; drift {:.3e} J over 10 s", last - first);
-    // Solved exactly, the scheme keeps the error at round-off levels (seen:
-    // 9e-10 of the kinetic energy); the Newton iteration stops when its
-    // estimated error is below simulation.tolerance (1e-9 m/s), which leaves
-    // a drift of ~1e-9 per 10 s (seen: 1.4e-9). Bounds: 5x those.
-    assert!(worst < 1e-8 * kinetic0, "energy error {worst} J");
-    assert!(
-        (last - first).abs() < 1e-8 * kinetic0,
-        "energy drift {} J",
-        last - first
-    );
+    (worst, last - first, 0.5 * 72.18 * 25.0)
+}
+
+#[test]
+fn energy_is_conserved_with_damping_off() {
+    // The string falls under gravity from its unloaded length and rings for
+    // 20 s; the spin carries 900 J. Solved exactly, the midpoint rule keeps
+    // quadratic invariants and, being symmetric, bounds the error of this
+    // nonlinear energy with no drift (tolerance 1e-11: the round-off floor
+    // of the residual; seen: 4e-9 and 2e-11 of the kinetic energy).
+    let (worst, drift, kinetic) = conservative_energy("simulation.tolerance=1e-11");
+    eprintln!("energy, exact solves: worst {worst:.3e} J, drift {drift:.3e} J of {kinetic:.0} J");
+    assert!(worst < 2e-8 * kinetic, "energy error {worst} J");
+    assert!(drift.abs() < 1e-9 * kinetic, "energy drift {drift} J");
+    // With the default Newton tolerance (1e-9 m/s estimated error per step)
+    // the inexact solves leave a small drift: bounded at 1e-7 of the
+    // kinetic energy over 20 s (seen: 1.1e-8).
+    let (worst, drift, _) = conservative_energy("simulation.tolerance=1e-9");
+    eprintln!("energy, default tolerance: worst {worst:.3e} J, drift {drift:.3e} J");
+    assert!(worst < 1e-7 * kinetic && drift.abs() < 1e-7 * kinetic);
 }
 
 /// The simply supported collar spinning freely at 300 rpm with 10 %

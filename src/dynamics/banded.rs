@@ -31,8 +31,7 @@ impl Tridiagonal {
         self.off[i] -= s;
     }
 
-    /// Factorizes (top to bottom), so that a change to the last diagonal
-    /// entry alone changes only the last pivot.
+    /// Factorizes (top to bottom).
     pub fn factor(&self) -> Option<TridiagonalLu> {
         let n = self.diag.len();
         let mut pivot = vec![0.0; n];
@@ -53,10 +52,8 @@ impl Tridiagonal {
         }
         Some(TridiagonalLu {
             inv_pivot: pivot.iter().map(|p| 1.0 / p).collect(),
-            pivot,
             lower,
             off: self.off.clone(),
-            last_extra: 0.0,
         })
     }
 }
@@ -64,36 +61,38 @@ impl Tridiagonal {
 /// LDU factors of a [`Tridiagonal`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct TridiagonalLu {
-    pivot: Vec<f64>,
     inv_pivot: Vec<f64>,
     lower: Vec<f64>,
     off: Vec<f64>,
-    last_extra: f64,
 }
 
 impl TridiagonalLu {
-    /// Sets an extra term on the last diagonal entry (a bit-rock contact or
-    /// bit torque tangent): O(1), only the last pivot changes.
-    pub fn set_last_extra(&mut self, extra: f64) {
-        let n = self.pivot.len();
-        self.last_extra = extra;
-        self.inv_pivot[n - 1] = 1.0 / (self.pivot[n - 1] + extra);
-    }
-
-    pub fn last_extra(&self) -> f64 {
-        self.last_extra
-    }
-
     /// Solves in place.
     pub fn solve(&self, b: &mut [f64]) {
-        let n = b.len();
-        for i in 1..n {
+        self.forward(b);
+        self.backward(b);
+    }
+
+    /// Forward elimination: afterwards the last entry is the right-hand
+    /// side the last pivot sees.
+    pub fn forward(&self, b: &mut [f64]) {
+        for i in 1..b.len() {
             b[i] -= self.lower[i] * b[i - 1];
         }
+    }
+
+    /// Back substitution after [`forward`](Self::forward).
+    pub fn backward(&self, b: &mut [f64]) {
+        let n = b.len();
         b[n - 1] *= self.inv_pivot[n - 1];
         for i in (0..n - 1).rev() {
             b[i] = (b[i] - self.off[i] * b[i + 1]) * self.inv_pivot[i];
         }
+    }
+
+    /// Inverse of the last pivot: the last diagonal entry of the inverse.
+    pub fn last_inverse_pivot(&self) -> f64 {
+        self.inv_pivot[self.inv_pivot.len() - 1]
     }
 }
 
@@ -159,16 +158,31 @@ pub struct BlockTridiagonalLu {
 impl BlockTridiagonalLu {
     /// Solves in place.
     pub fn solve(&self, b: &mut [Vector2<f64>]) {
-        let n = b.len();
-        for i in 1..n {
+        self.forward(b);
+        self.backward(b);
+    }
+
+    /// Forward elimination.
+    pub fn forward(&self, b: &mut [Vector2<f64>]) {
+        for i in 1..b.len() {
             let prev = b[i - 1];
             b[i] -= self.lower[i] * prev;
         }
+    }
+
+    /// Back substitution after [`forward`](Self::forward).
+    pub fn backward(&self, b: &mut [Vector2<f64>]) {
+        let n = b.len();
         b[n - 1] = self.inv[n - 1] * b[n - 1];
         for i in (0..n - 1).rev() {
             let next = b[i + 1];
             b[i] = self.inv[i] * (b[i] - self.off[i] * next);
         }
+    }
+
+    /// Inverse of the last pivot: the last diagonal block of the inverse.
+    pub fn last_inverse_pivot(&self) -> Matrix2<f64> {
+        self.inv[self.inv.len() - 1]
     }
 }
 
@@ -198,8 +212,8 @@ mod tests {
         dense[(n - 1, n - 1)] += 2.5;
         let b: Vec<f64> = (0..n).map(|i| (i as f64).sin() + 1.0).collect();
         let expected = dense.lu().solve(&DVector::from_vec(b.clone())).unwrap();
-        let mut lu = t.factor().unwrap();
-        lu.set_last_extra(2.5);
+        t.diag[n - 1] += 2.5;
+        let lu = t.factor().unwrap();
         let mut x = b;
         lu.solve(&mut x);
         for i in 0..n {

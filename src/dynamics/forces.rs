@@ -157,7 +157,6 @@ struct Side {
     p: Vector3<f64>,
     u: Vector3<f64>,
     n: Vector3<f64>,
-    r: Matrix3<f64>,
     q: UnitQuaternion<f64>,
     w: Vector3<f64>,
 }
@@ -168,7 +167,6 @@ impl Side {
             p,
             u: Vector3::zeros(),
             n: Vector3::z(),
-            r: Matrix3::identity(),
             q: UnitQuaternion::identity(),
             w: Vector3::zeros(),
         }
@@ -215,19 +213,22 @@ fn joint(j: &Joint, a: &Side, b: &Side) -> JointOut {
     let mut t_b = b.n.cross(&d) * (-0.5 * dk * nd);
     let mut axial_torque = 0.0;
     if j.k_bending != 0.0 || j.k_torsional != 0.0 {
-        let mut q = (a.q.inverse() * b.q).into_inner();
+        // q_b q_a^-1 is q_a (q_a^-1 q_b) q_a^-1: its vector part is the
+        // relative rotation's vector part s rotated into the inertial frame,
+        // so the torques are computed there, without rotation matrices.
+        let mut q = (b.q * a.q.inverse()).into_inner();
         if q.w < 0.0 {
             q = -q;
         }
         let s = q.imag();
         let th = s * 2.0;
-        let mut g = th * j.k_bending;
-        g.z += (j.k_torsional - j.k_bending) * th.z;
-        let gxs = g.cross(&s);
-        let ta_body = g * q.w - gxs;
-        let tb_body = -(g * q.w + gxs);
-        t_a += a.r * ta_body;
-        let tb_world = b.r * tb_body;
+        // The axial component of th is the same seen from either body.
+        let th_axial = th.dot(&a.n);
+        let dk = j.k_torsional - j.k_bending;
+        let ga = th * j.k_bending + a.n * (dk * th_axial);
+        let gb = th * j.k_bending + b.n * (dk * th_axial);
+        t_a += ga * q.w - ga.cross(&s);
+        let tb_world = -(gb * q.w + gb.cross(&s));
         axial_torque += tb_world.dot(&n);
         t_b += tb_world;
     }
@@ -247,19 +248,12 @@ fn joint(j: &Joint, a: &Side, b: &Side) -> JointOut {
     }
 }
 
-/// Per-body kinematic quantities of an evaluation.
-struct BodyKinematics {
-    r: Matrix3<f64>,
-    w: Vector3<f64>,
-    arm_top: Vector3<f64>,
-    arm_bot: Vector3<f64>,
-}
-
 /// The force evaluator: owns its scratch space so a step allocates nothing.
 #[derive(Debug, Clone)]
 pub struct Forces {
     pub eval: ForceEval,
     omega_world: Vec<Vector3<f64>>,
+    axis: Vec<Vector3<f64>>,
     arm_top: Vec<Vector3<f64>>,
     arm_bot: Vec<Vector3<f64>>,
 }
@@ -270,30 +264,26 @@ impl Forces {
         Forces {
             eval: ForceEval::new(chain),
             omega_world: vec![Vector3::zeros(); n],
+            axis: vec![Vector3::z(); n],
             arm_top: vec![Vector3::zeros(); n],
             arm_bot: vec![Vector3::zeros(); n],
         }
     }
 
-    fn kin(&self, i: usize) -> BodyKinematics {
-        BodyKinematics {
-            r: self.eval.rotation[i],
-            w: self.omega_world[i],
-            arm_top: self.arm_top[i],
-            arm_bot: self.arm_bot[i],
-        }
-    }
-
+    #[inline]
     fn side(&self, cfg: &Config, i: usize, top: bool) -> Side {
-        let k = self.kin(i);
-        let arm = if top { k.arm_top } else { k.arm_bot };
+        let arm = if top {
+            self.arm_top[i]
+        } else {
+            self.arm_bot[i]
+        };
+        let w = self.omega_world[i];
         Side {
             p: cfg.position[i] + arm,
-            u: cfg.velocity[i] + k.w.cross(&arm),
-            n: k.r.column(2).into_owned(),
-            r: k.r,
+            u: cfg.velocity[i] + w.cross(&arm),
+            n: self.axis[i],
             q: cfg.orientation[i],
-            w: k.w,
+            w,
         }
     }
 
@@ -315,6 +305,7 @@ impl Forces {
             let (at, ab) = chain.hinge_arms(i);
             self.eval.rotation[i] = r;
             self.omega_world[i] = w;
+            self.axis[i] = r.column(2).into_owned();
             self.arm_top[i] = r * at;
             self.arm_bot[i] = r * ab;
             let v = cfg.velocity[i];
@@ -523,6 +514,7 @@ pub fn energy(chain: &Chain, setup: &LoadSetup, cfg: &Config, hole_bottom: f64) 
         let r = cfg.orientation[i].to_rotation_matrix().into_inner();
         let (at, ab) = chain.hinge_arms(i);
         f.eval.rotation[i] = r;
+        f.axis[i] = r.column(2).into_owned();
         f.omega_world[i] = r * cfg.omega[i];
         f.arm_top[i] = r * at;
         f.arm_bot[i] = r * ab;

@@ -90,23 +90,67 @@ struct Rest {
 }
 
 impl Rest {
-    /// Solves S_rr [dv; dw] = -[rv; rw] in place over the rest's bodies.
-    fn solve(&mut self, rv: &mut [Vector3<f64>], rw: &mut [Vector3<f64>]) {
-        let n = self.line_z.len();
-        for i in 0..n {
-            self.plane_x[i] = Vector2::new(-rv[i].x, -rw[i].y);
-            self.plane_y[i] = Vector2::new(-rv[i].y, rw[i].x);
-            self.line_z[i] = -rv[i].z;
-            self.line_t[i] = -rw[i].z;
+    /// Loads -[rv; rw] into the four systems and eliminates forward.
+    fn forward(&mut self, rv: &[Vector3<f64>], rw: &[Vector3<f64>]) {
+        for (i, (v, w)) in rv.iter().zip(rw).enumerate() {
+            self.plane_x[i] = Vector2::new(-v.x, -w.y);
+            self.plane_y[i] = Vector2::new(-v.y, w.x);
+            self.line_z[i] = -v.z;
+            self.line_t[i] = -w.z;
         }
-        self.lateral.solve(&mut self.plane_x);
-        self.lateral.solve(&mut self.plane_y);
-        self.axial.solve(&mut self.line_z);
-        self.torsion.solve(&mut self.line_t);
-        for i in 0..n {
-            rv[i] = Vector3::new(self.plane_x[i][0], self.plane_y[i][0], self.line_z[i]);
-            rw[i] = Vector3::new(-self.plane_y[i][1], self.plane_x[i][1], self.line_t[i]);
+        self.lateral.forward(&mut self.plane_x);
+        self.lateral.forward(&mut self.plane_y);
+        self.axial.forward(&mut self.line_z);
+        self.torsion.forward(&mut self.line_t);
+    }
+
+    /// The forward-eliminated right-hand side at the last body, as an
+    /// inertial 6-vector (dv; dw).
+    fn last_rhs(&self) -> Vector6<f64> {
+        let k = self.line_z.len() - 1;
+        let (px, py) = (self.plane_x[k], self.plane_y[k]);
+        Vector6::new(px[0], py[0], self.line_z[k], -py[1], px[1], self.line_t[k])
+    }
+
+    /// Subtracts an inertial 6-vector from the last body's right-hand side.
+    fn sub_last_rhs(&mut self, f: &Vector6<f64>) {
+        let k = self.line_z.len() - 1;
+        self.plane_x[k] -= Vector2::new(f[0], f[4]);
+        self.plane_y[k] -= Vector2::new(f[1], -f[3]);
+        self.line_z[k] -= f[2];
+        self.line_t[k] -= f[5];
+    }
+
+    /// Back substitution, and the result into rv, rw.
+    fn backward(&mut self, rv: &mut [Vector3<f64>], rw: &mut [Vector3<f64>]) {
+        self.lateral.backward(&mut self.plane_x);
+        self.lateral.backward(&mut self.plane_y);
+        self.axial.backward(&mut self.line_z);
+        self.torsion.backward(&mut self.line_t);
+        for (i, (v, w)) in rv.iter_mut().zip(rw.iter_mut()).enumerate() {
+            let (px, py) = (self.plane_x[i], self.plane_y[i]);
+            *v = Vector3::new(px[0], py[0], self.line_z[i]);
+            *w = Vector3::new(-py[1], px[1], self.line_t[i]);
         }
+    }
+
+    /// The last body's diagonal block of S_rr^-1 (the inverse of its last
+    /// pivots), in inertial components (dv; dw).
+    fn last_inverse_block(&self) -> Matrix6<f64> {
+        let p = self.lateral.last_inverse_pivot();
+        let mut g = Matrix6::zeros();
+        // Plane x: (v_x, w_y); plane y: (v_y, -w_x).
+        g[(0, 0)] = p[(0, 0)];
+        g[(0, 4)] = p[(0, 1)];
+        g[(4, 0)] = p[(1, 0)];
+        g[(4, 4)] = p[(1, 1)];
+        g[(1, 1)] = p[(0, 0)];
+        g[(1, 3)] = -p[(0, 1)];
+        g[(3, 1)] = -p[(1, 0)];
+        g[(3, 3)] = p[(1, 1)];
+        g[(2, 2)] = self.axial.last_inverse_pivot();
+        g[(5, 5)] = self.torsion.last_inverse_pivot();
+        g
     }
 }
 
@@ -125,9 +169,7 @@ pub struct IterationMatrix {
     stabilizers: Vec<StabilizerLink>,
     stabilizer_scale: f64,
     engaged: Vec<bool>,
-    /// S_rr^-1 applied to the six unit vectors at body N-2 (columns), per
-    /// rest body (translational, rotational parts), and its N-2 block G.
-    interface: [(Vec<Vector3<f64>>, Vec<Vector3<f64>>); 6],
+    /// The last rest body's diagonal block of S_rr^-1.
     g: Matrix6<f64>,
     // What the bit block is built from.
     hinge: Joint,
@@ -297,14 +339,12 @@ impl IterationMatrix {
             line_z: vec![0.0; nr],
             line_t: vec![0.0; nr],
         };
-        let empty = || (vec![Vector3::zeros(); nr], vec![Vector3::zeros(); nr]);
         let mut m = IterationMatrix {
             scales,
             rest,
             stabilizers,
             stabilizer_scale,
             engaged,
-            interface: [empty(), empty(), empty(), empty(), empty(), empty()],
             g: Matrix6::zeros(),
             hinge: *hinge,
             bottom_anchor: chain.bottom_anchor,
@@ -355,28 +395,8 @@ impl IterationMatrix {
         m.factor().ok_or(Singular)
     }
 
-    /// S_rr^-1 at the unit vectors of body N-2 (the interface to the bit).
     fn refresh_interface(&mut self) {
-        let nr = self.rest.line_z.len();
-        for k in 0..6 {
-            let (v, w) = &mut self.interface[k];
-            v.iter_mut().for_each(|x| *x = Vector3::zeros());
-            w.iter_mut().for_each(|x| *x = Vector3::zeros());
-            // solve() returns -S^-1 r: pass r = -e_k.
-            if k < 3 {
-                v[nr - 1][k] = -1.0;
-            } else {
-                w[nr - 1][k - 3] = -1.0;
-            }
-            self.rest.solve(v, w);
-            for r in 0..6 {
-                self.g[(r, k)] = if r < 3 {
-                    v[nr - 1][r]
-                } else {
-                    w[nr - 1][r - 3]
-                };
-            }
-        }
+        self.g = self.rest.last_inverse_block();
     }
 
     /// Makes the stabilizer terms match the contact states; refactorizes the
@@ -512,36 +532,21 @@ impl IterationMatrix {
     }
 
     /// Solves S [dv; dw] = -[rv; rw] in place (inertial components: rv the
-    /// translational, rw the rotational residual of each body).
+    /// translational, rw the rotational residual of each body). One pass of
+    /// block elimination with the bit as the last unknown: forward through
+    /// the rest, the bit's Schur complement, back substitution.
     pub fn solve(&mut self, rv: &mut [Vector3<f64>], rw: &mut [Vector3<f64>]) {
-        let n = rv.len();
-        let nr = n - 1;
+        let nr = rv.len() - 1;
         let rb = Vector6::new(rv[nr].x, rv[nr].y, rv[nr].z, rw[nr].x, rw[nr].y, rw[nr].z);
-        self.rest.solve(&mut rv[..nr], &mut rw[..nr]);
-        let y = Vector6::new(
-            rv[nr - 1].x,
-            rv[nr - 1].y,
-            rv[nr - 1].z,
-            rw[nr - 1].x,
-            rw[nr - 1].y,
-            rw[nr - 1].z,
-        );
-        let rhs = -rb - self.coupling.transpose() * y;
+        self.rest.forward(&rv[..nr], &rw[..nr]);
+        let f = self.rest.last_rhs();
+        let rhs = -rb - self.coupling.transpose() * (self.g * f);
         let xb = match &self.schur {
             Some(lu) => lu.solve(&rhs).unwrap_or_else(Vector6::zeros),
             None => Vector6::zeros(),
         };
-        let cx = self.coupling * xb;
-        for k in 0..6 {
-            let f = cx[k];
-            if f != 0.0 {
-                let (v, w) = &self.interface[k];
-                for i in 0..nr {
-                    rv[i] -= v[i] * f;
-                    rw[i] -= w[i] * f;
-                }
-            }
-        }
+        self.rest.sub_last_rhs(&(self.coupling * xb));
+        self.rest.backward(&mut rv[..nr], &mut rw[..nr]);
         rv[nr] = Vector3::new(xb[0], xb[1], xb[2]);
         rw[nr] = Vector3::new(xb[3], xb[4], xb[5]);
     }

@@ -284,13 +284,18 @@ impl Simulator {
 
     /// Midpoint configuration for the current end-velocity guesses.
     fn midpoint(&mut self, h: f64) {
-        for (i, b) in self.state.bodies.iter().enumerate() {
-            let vm = (b.velocity + self.v1[i]) * 0.5;
-            let wm = (b.omega + self.w1[i]) * 0.5;
-            self.vm[i] = vm;
-            self.wm[i] = wm;
-            self.xm[i] = b.position + vm * (0.5 * h);
-            self.qm[i] = b.orientation * expmap(wm * (0.5 * h));
+        let it = self
+            .state
+            .bodies
+            .iter()
+            .zip(self.v1.iter().zip(&self.w1))
+            .zip(self.vm.iter_mut().zip(self.wm.iter_mut()))
+            .zip(self.xm.iter_mut().zip(self.qm.iter_mut()));
+        for (((b, (v1, w1)), (vm, wm)), (xm, qm)) in it {
+            *vm = (b.velocity + v1) * 0.5;
+            *wm = (b.omega + w1) * 0.5;
+            *xm = b.position + *vm * (0.5 * h);
+            *qm = b.orientation * expmap(*wm * (0.5 * h));
         }
     }
 
@@ -322,16 +327,22 @@ impl Simulator {
             contact_damping: eval.bit.contact_damping,
             torque_slope: eval.bit.tob_slope + eval.thesis_tob_slope,
         })?;
-        for i in 0..n {
-            let b = &self.state.bodies[i];
-            let r = &eval.rotation[i];
-            self.rv[i] = (self.v1[i] - b.velocity) * seg.mass - eval.force[i] * h;
-            let wm = self.wm[i];
+        // Residuals in inertial components: R (J dw + h wm x J wm) - h T.
+        let m = seg.mass;
+        let it = self
+            .state
+            .bodies
+            .iter()
+            .zip(self.v1.iter().zip(&self.w1))
+            .zip(self.wm.iter().zip(eval.rotation.iter()))
+            .zip(eval.force.iter().zip(&eval.torque))
+            .zip(self.rv.iter_mut().zip(self.rw.iter_mut()));
+        for ((((b, (v1, w1)), (wm, r)), (f, t)), (rv, rw)) in it {
+            *rv = (v1 - b.velocity) * m - f * h;
             let jwm = Vector3::new(jt * wm.x, jt * wm.y, jp * wm.z);
-            let dw = self.w1[i] - b.omega;
-            let body_res = Vector3::new(jt * dw.x, jt * dw.y, jp * dw.z) + wm.cross(&jwm) * h
-                - r.transpose() * eval.torque[i] * h;
-            self.rw[i] = r * body_res;
+            let dw = w1 - b.omega;
+            let body = Vector3::new(jt * dw.x, jt * dw.y, jp * dw.z) + wm.cross(&jwm) * h;
+            *rw = r * body - t * h;
         }
         Ok(())
     }
@@ -445,23 +456,6 @@ impl Simulator {
             if k >= 1 && theta > 0.2 {
                 mixing = true;
             }
-            if std::env::var("DS_DEBUG").is_ok() && self.state.steps % 1000 == 7 {
-                let mut worst = (0usize, 0usize, 0.0f64);
-                for i in 0..n {
-                    for c in 0..3 {
-                        if self.rv[i][c].abs() > worst.2 {
-                            worst = (i, c, self.rv[i][c].abs());
-                        }
-                        if self.rw[i][c].abs() > worst.2 {
-                            worst = (i, c + 3, self.rw[i][c].abs());
-                        }
-                    }
-                }
-                eprintln!(
-                    "step {} k {k} corr {correction:.3e} theta {theta:.3} worst body {} dof {}",
-                    self.state.steps, worst.0, worst.1
-                );
-            }
             previous = correction;
             let remaining = if theta < 0.5 {
                 theta / (1.0 - theta) * correction
@@ -484,10 +478,15 @@ impl Simulator {
                     self.w1[i] = Vector3::new(x[3], x[4], x[5]);
                 }
             } else {
-                for i in 0..n {
-                    let r = &self.forces.eval.rotation[i];
-                    self.v1[i] += self.rv[i];
-                    self.w1[i] += r.transpose() * self.rw[i];
+                let it = self
+                    .v1
+                    .iter_mut()
+                    .zip(self.w1.iter_mut())
+                    .zip(self.rv.iter().zip(&self.rw))
+                    .zip(&self.forces.eval.rotation);
+                for (((v1, w1), (dv, dw)), r) in it {
+                    *v1 += dv;
+                    *w1 += r.tr_mul(dw);
                 }
             }
             if correction < tol || remaining < tol {

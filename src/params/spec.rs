@@ -172,14 +172,14 @@ pub const SPECS: &[Spec] = &[
     spec("vard.frequency", nonneg(1.0e4), D::Float(100.0), "Hz", "Frequency f (thesis: 100 Hz)."),
     spec("vard.depth", nonneg(1.0e5), D::Float(59.0), "m", "Depth of the tool; the force acts on the body containing it, along its axis."),
     spec("vard.max_amplitude", pos(1.0e8), D::Float(100000.0), "N", "Largest amplitude a command may ask for."),
-    spec("vard.max_frequency", pos(1.0e5), D::Float(250.0), "Hz", "Largest frequency a command may ask for; must stay below 0.2/time_step (5 steps per period)."),
+    spec("vard.max_frequency", pos(1.0e5), D::Float(200.0), "Hz", "Largest frequency a command may ask for; must stay below 0.2/time_step (5 steps per period)."),
     // --- scripted experiment loads ---
     spec("loads.names", Kind::NameList, D::NameList, "-", "Names of scripted loads; each name has its own group loads.<name>.* (see below)."),
     // --- initial state ---
     spec("initial.angular_velocity", range(-1.0e4, 1.0e4), D::Float(0.0), "rad/s", "Initial rotation speed of the whole string about its axis."),
     spec("initial.static_equilibrium", Kind::Bool, D::Bool(false), "-", "Start from the static equilibrium under gravity, mud and end loads (otherwise from the unloaded straight string, as the thesis)."),
     // --- numerics ---
-    spec("simulation.time_step", Kind::Float { min: 1.0e-7, max: 0.01, min_open: false, max_open: false }, D::Float(0.0005), "s", "Fixed integration step (implicit midpoint rule; chosen for accuracy, see docs/performance.md)."),
+    spec("simulation.time_step", Kind::Float { min: 1.0e-7, max: 0.01, min_open: false, max_open: false }, D::Float(0.001), "s", "Fixed integration step (implicit midpoint rule; chosen for accuracy, see docs/performance.md)."),
     spec("simulation.max_iterations", Kind::Int { min: 1, max: 50 }, D::Int(8), "-", "Largest number of Newton iterations per step."),
     spec("simulation.tolerance", pos(1.0), D::Float(1.0e-9), "m/s, rad/s", "Newton iterations stop when the largest velocity correction is below this."),
     // --- ROS node ---
