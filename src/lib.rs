@@ -11,6 +11,7 @@ pub mod inputs;
 pub mod loads;
 pub mod modal;
 pub mod model;
+pub mod msgs;
 pub mod output;
 pub mod params;
 

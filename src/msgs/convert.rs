@@ -1,0 +1,144 @@
+//! From simulator samples to the published messages: bit state, lateral
+//! displacement per span between supports, stabilizer reactions, surface
+//! state, all stamped with sim time.
+
+use super::std_msgs::{Header, Time};
+use super::{
+    BitState, SpanLateral, SpanLateralDisplacement, StabilizerReaction, StabilizerReactions,
+    SurfaceState,
+};
+use crate::model::Chain;
+use crate::output::Sample;
+
+/// Converts samples of one simulator into messages.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MessageBuilder {
+    frame_id: String,
+    /// (top depth, bottom depth, bodies) of each span.
+    spans: Vec<(f64, f64, Vec<usize>)>,
+    body_depths: Vec<f64>,
+    bit_height0: f64,
+}
+
+/// Sim time (s) as a ROS time, to the nanosecond.
+pub fn stamp(time: f64) -> Time {
+    Time::from_nanos((time * 1e9).round() as i64)
+}
+
+impl MessageBuilder {
+    /// Spans run between the supports: the top, each stabilizer, the bit.
+    pub fn new(chain: &Chain, frame_id: &str, bit_height0: f64) -> MessageBuilder {
+        let mut supports = vec![0.0];
+        supports.extend(chain.stabilizers.iter().map(|s| s.depth));
+        if supports.last().copied() != Some(chain.length()) {
+            supports.push(chain.length());
+        }
+        let body_depths: Vec<f64> = (0..chain.bodies).map(|i| chain.body_depth(i)).collect();
+        let spans = supports
+            .windows(2)
+            .map(|w| {
+                let bodies = body_depths
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, d)| **d >= w[0] && **d < w[1])
+                    .map(|(i, _)| i)
+                    .collect();
+                (w[0], w[1], bodies)
+            })
+            .collect();
+        MessageBuilder {
+            frame_id: frame_id.to_string(),
+            spans,
+            body_depths,
+            bit_height0,
+        }
+    }
+
+    fn header(&self, s: &Sample) -> Header {
+        Header {
+            stamp: stamp(s.time),
+            frame_id: self.frame_id.clone(),
+        }
+    }
+
+    pub fn bit_state(&self, s: &Sample) -> BitState {
+        let bit = s.bodies.last().copied().unwrap_or_default();
+        BitState {
+            header: self.header(s),
+            axial_position: s.bit_height,
+            axial_velocity: s.bit_velocity,
+            depth: self.bit_height0 - s.bit_height,
+            hole_depth: s.hole_depth,
+            rotation_angle: bit.phi,
+            angular_velocity: bit.omega,
+            rpm: bit.omega * 60.0 / (2.0 * std::f64::consts::PI),
+            lateral_x: bit.x,
+            lateral_y: bit.y,
+            radial_displacement: bit.x.hypot(bit.y),
+            wob: s.wob,
+            tob: s.tob,
+            rop: s.rop,
+            rop_m_per_h: s.rop * 3600.0,
+        }
+    }
+
+    pub fn spans(&self, s: &Sample) -> SpanLateralDisplacement {
+        let spans = self
+            .spans
+            .iter()
+            .map(|(top, bottom, bodies)| {
+                let mut span = SpanLateral {
+                    top_depth: *top,
+                    bottom_depth: *bottom,
+                    ..Default::default()
+                };
+                for &i in bodies {
+                    let b = s.bodies[i];
+                    span.body_depth.push(self.body_depths[i]);
+                    span.x.push(b.x);
+                    span.y.push(b.y);
+                    let r = b.x.hypot(b.y);
+                    if r >= span.max_radial_displacement {
+                        span.max_radial_displacement = r;
+                        span.max_radial_depth = self.body_depths[i];
+                    }
+                }
+                span
+            })
+            .collect();
+        SpanLateralDisplacement {
+            header: self.header(s),
+            spans,
+        }
+    }
+
+    pub fn stabilizers(&self, s: &Sample) -> StabilizerReactions {
+        StabilizerReactions {
+            header: self.header(s),
+            stabilizers: s
+                .stabilizers
+                .iter()
+                .map(|st| StabilizerReaction {
+                    depth: st.depth,
+                    fx: st.fx,
+                    fy: st.fy,
+                    magnitude: st.fx.hypot(st.fy),
+                    in_contact: st.in_contact,
+                })
+                .collect(),
+        }
+    }
+
+    pub fn surface(&self, s: &Sample) -> SurfaceState {
+        let top = s.bodies.first().copied().unwrap_or_default();
+        SurfaceState {
+            header: self.header(s),
+            rotation_speed: top.omega,
+            rotation_speed_rpm: top.omega * 60.0 / (2.0 * std::f64::consts::PI),
+            applied_torque: s.surface_torque,
+            hook_load: s.hook_load,
+            top_axial_position: s.top_height,
+            top_axial_velocity: s.top_velocity,
+        }
+    }
+}
