@@ -12,8 +12,11 @@ pub mod loads;
 pub mod modal;
 pub mod model;
 pub mod msgs;
+#[cfg(feature = "ros")]
+pub mod node;
 pub mod output;
 pub mod params;
+pub mod realtime;
 
 pub use dynamics::Simulator;
 pub use params::Params;

@@ -1,0 +1,11 @@
+//! The ROS 2 node: the physics loop (see [`crate::realtime`]) on its own
+//! thread, wrapped in ros2-client on RustDDS: subscriptions for the rig
+//! inputs, publications of the outputs, /clock and /diagnostics, the reset,
+//! pause and step services, parameter services, rosout warnings for refused
+//! commands, and a bag recorder when asked for.
+
+pub mod args;
+mod dds;
+mod diagnostics;
+
+pub use dds::{run, NodeError};

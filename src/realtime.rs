@@ -1,0 +1,371 @@
+//! The fixed-clock physics loop that the ROS node runs on its own thread:
+//! latches commands at step boundaries, paces sim time to the wall clock by
+//! a real-time factor (or runs free), pauses, steps on request, resets, and
+//! hands the outputs due at each sim-time instant to a bounded queue that it
+//! never waits on. No DDS in here.
+
+use std::sync::mpsc::{Receiver, RecvTimeoutError, Sender, SyncSender, TryRecvError, TrySendError};
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
+
+use crate::dynamics::Simulator;
+use crate::inputs::{Inputs, VardCommand};
+use crate::msgs::convert::{stamp, MessageBuilder};
+use crate::msgs::rosgraph_msgs::Clock;
+use crate::msgs::{BitState, SpanLateralDisplacement, StabilizerReactions, SurfaceState};
+use crate::output::Sample;
+
+/// A published output, stamped with sim time.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Output {
+    BitState(BitState),
+    Spans(SpanLateralDisplacement),
+    Stabilizers(StabilizerReactions),
+    Surface(SurfaceState),
+    Clock(Clock),
+}
+
+/// A request to the physics loop. Replies go back on the given channel.
+#[derive(Debug)]
+pub enum Command {
+    SurfaceTorque(f64),
+    HookLoad(f64),
+    Vard(VardCommand),
+    Reset(Sender<Result<f64, String>>),
+    Pause(bool, Sender<Result<f64, String>>),
+    Step(u32, Sender<Result<f64, String>>),
+    RealTimeFactor(f64),
+    Shutdown,
+}
+
+/// What the loop is doing.
+#[derive(Debug, Clone, PartialEq)]
+pub enum RunState {
+    Running,
+    Paused,
+    /// The state became non-finite; nothing is published until a reset.
+    Error(String),
+}
+
+/// Live figures of the loop, for diagnostics and the status line.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LoopStatus {
+    pub state: RunState,
+    pub sim_time: f64,
+    pub steps: u64,
+    pub real_time_factor_target: f64,
+    /// Sim seconds per wall second over the last second of running.
+    pub real_time_factor: f64,
+    /// Mean wall time of a step over the last second (us).
+    pub step_time_us: f64,
+    pub newton_iterations_per_step: f64,
+    pub unconverged_steps: u64,
+    pub substepped_steps: u64,
+    /// Outputs dropped because the publishing side was behind.
+    pub dropped_outputs: u64,
+    pub last: Option<Sample>,
+}
+
+/// Rates and pacing of the loop.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LoopConfig {
+    /// Publish state every this many steps.
+    pub publish_every: u64,
+    /// Publish /clock every this many steps.
+    pub clock_every: u64,
+    pub real_time_factor: f64,
+    pub start_paused: bool,
+}
+
+impl LoopConfig {
+    /// Steps between publications for rates in sim-time Hz.
+    pub fn new(h: f64, publish_rate: f64, clock_rate: f64, rtf: f64, paused: bool) -> LoopConfig {
+        let every = |rate: f64| ((1.0 / (rate * h)).round() as u64).max(1);
+        LoopConfig {
+            publish_every: every(publish_rate),
+            clock_every: every(clock_rate),
+            real_time_factor: rtf,
+            start_paused: paused,
+        }
+    }
+}
+
+/// The loop's state.
+pub struct PhysicsLoop {
+    sim: Simulator,
+    builder: MessageBuilder,
+    config: LoopConfig,
+    inputs: Inputs,
+    out: SyncSender<Output>,
+    status: Arc<Mutex<LoopStatus>>,
+    state: RunState,
+    anchor: (Instant, f64),
+    window: (Instant, f64, u64),
+    dropped: u64,
+}
+
+impl PhysicsLoop {
+    pub fn new(
+        sim: Simulator,
+        frame_id: &str,
+        config: LoopConfig,
+        out: SyncSender<Output>,
+        status: Arc<Mutex<LoopStatus>>,
+    ) -> PhysicsLoop {
+        let first = Sample::capture(&sim);
+        let builder = MessageBuilder::new(sim.chain(), frame_id, first.bit_height);
+        let inputs = *sim.inputs();
+        let state = if config.start_paused {
+            RunState::Paused
+        } else {
+            RunState::Running
+        };
+        let now = Instant::now();
+        PhysicsLoop {
+            builder,
+            config,
+            inputs,
+            out,
+            status,
+            state,
+            anchor: (now, 0.0),
+            window: (now, 0.0, 0),
+            dropped: 0,
+            sim,
+        }
+    }
+
+    /// Runs until a `Shutdown` command or until the command channel closes.
+    pub fn run(mut self, commands: Receiver<Command>) {
+        self.publish_state();
+        self.publish_clock();
+        self.update_status(true);
+        loop {
+            // Commands first: inputs latch at this step boundary.
+            loop {
+                match commands.try_recv() {
+                    Ok(c) => {
+                        if !self.handle(c) {
+                            return;
+                        }
+                    }
+                    Err(TryRecvError::Empty) => break,
+                    Err(TryRecvError::Disconnected) => return,
+                }
+            }
+            if self.state != RunState::Running {
+                self.update_status(false);
+                match commands.recv_timeout(Duration::from_millis(20)) {
+                    Ok(c) => {
+                        if !self.handle(c) {
+                            return;
+                        }
+                    }
+                    Err(RecvTimeoutError::Timeout) => {}
+                    Err(RecvTimeoutError::Disconnected) => return,
+                }
+                continue;
+            }
+            self.step_once();
+            self.pace();
+            self.update_status(false);
+        }
+    }
+
+    fn handle(&mut self, c: Command) -> bool {
+        match c {
+            Command::SurfaceTorque(t) => self.inputs.surface_torque = t,
+            Command::HookLoad(h) => self.inputs.hook_load = h,
+            Command::Vard(v) => self.inputs.vard = v,
+            Command::RealTimeFactor(r) => {
+                self.config.real_time_factor = r;
+                self.reanchor();
+            }
+            Command::Reset(reply) => {
+                let r = self.sim.reset().map_err(|e| e.to_string());
+                self.inputs = *self.sim.inputs();
+                if r.is_ok() {
+                    self.state = if self.config.start_paused || self.state == RunState::Paused {
+                        RunState::Paused
+                    } else {
+                        RunState::Running
+                    };
+                    self.reanchor();
+                    self.publish_state();
+                    self.publish_clock();
+                }
+                self.update_status(true);
+                let _ = reply.send(r.map(|_| self.sim.state().time));
+            }
+            Command::Pause(pause, reply) => {
+                let r = match (&self.state, pause) {
+                    (RunState::Error(e), _) => {
+                        Err(format!("the simulation is in error ({e}); reset it"))
+                    }
+                    (_, true) => {
+                        self.state = RunState::Paused;
+                        Ok(self.sim.state().time)
+                    }
+                    (_, false) => {
+                        self.state = RunState::Running;
+                        self.reanchor();
+                        Ok(self.sim.state().time)
+                    }
+                };
+                self.update_status(true);
+                let _ = reply.send(r);
+            }
+            Command::Step(k, reply) => {
+                let r = if self.state != RunState::Paused {
+                    Err("step works only while paused: pause first".to_string())
+                } else {
+                    for _ in 0..k {
+                        self.step_once();
+                        if let RunState::Error(_) = self.state {
+                            break;
+                        }
+                    }
+                    match &self.state {
+                        RunState::Error(e) => Err(e.clone()),
+                        _ => Ok(self.sim.state().time),
+                    }
+                };
+                self.update_status(true);
+                let _ = reply.send(r);
+            }
+            Command::Shutdown => return false,
+        }
+        true
+    }
+
+    fn step_once(&mut self) {
+        if *self.sim.inputs() != self.inputs {
+            self.sim.set_inputs(self.inputs);
+        }
+        if let Err(e) = self.sim.step() {
+            self.state = RunState::Error(e.to_string());
+            return;
+        }
+        let steps = self.sim.state().steps;
+        if steps % self.config.publish_every == 0 {
+            self.publish_state();
+        }
+        if steps % self.config.clock_every == 0 {
+            self.publish_clock();
+        }
+    }
+
+    fn send(&mut self, o: Output) {
+        match self.out.try_send(o) {
+            Ok(()) => {}
+            Err(TrySendError::Full(_)) => self.dropped += 1,
+            Err(TrySendError::Disconnected(_)) => {}
+        }
+    }
+
+    fn publish_state(&mut self) {
+        let s = Sample::capture(&self.sim);
+        if !s.is_finite() {
+            self.state = RunState::Error(format!(
+                "the state became non-finite at t = {} s; publishing stopped until reset",
+                s.time
+            ));
+            return;
+        }
+        let b = &self.builder;
+        let (bit, spans, stabs, surf) = (
+            b.bit_state(&s),
+            b.spans(&s),
+            b.stabilizers(&s),
+            b.surface(&s),
+        );
+        self.send(Output::BitState(bit));
+        self.send(Output::Spans(spans));
+        self.send(Output::Stabilizers(stabs));
+        self.send(Output::Surface(surf));
+        if let Ok(mut st) = self.status.lock() {
+            st.last = Some(s);
+        }
+    }
+
+    fn publish_clock(&mut self) {
+        let t = self.sim.state().time;
+        self.send(Output::Clock(Clock { clock: stamp(t) }));
+    }
+
+    fn reanchor(&mut self) {
+        self.anchor = (Instant::now(), self.sim.state().time);
+        self.window = (
+            Instant::now(),
+            self.sim.state().time,
+            self.sim.stats().steps,
+        );
+    }
+
+    /// Sleeps until wall time catches up with sim time / RTF. Falling more
+    /// than a quarter second behind re-anchors instead of bursting.
+    fn pace(&mut self) {
+        let rtf = self.config.real_time_factor;
+        if rtf <= 0.0 {
+            return;
+        }
+        let sim_elapsed = self.sim.state().time - self.anchor.1;
+        let target = self.anchor.0 + Duration::from_secs_f64((sim_elapsed / rtf).max(0.0));
+        let now = Instant::now();
+        if target > now {
+            std::thread::sleep(target - now);
+        } else if now - target > Duration::from_millis(250) {
+            self.reanchor();
+        }
+    }
+
+    fn update_status(&mut self, force: bool) {
+        let now = Instant::now();
+        let elapsed = now - self.window.0;
+        if !force && elapsed < Duration::from_millis(500) {
+            return;
+        }
+        let st = self.sim.state();
+        let stats = self.sim.stats();
+        let wall = elapsed.as_secs_f64().max(1e-9);
+        let steps = stats.steps.saturating_sub(self.window.2);
+        let (rtf, step_us) = if steps > 0 && self.state == RunState::Running {
+            ((st.time - self.window.1) / wall, wall * 1e6 / steps as f64)
+        } else {
+            (0.0, 0.0)
+        };
+        if let Ok(mut s) = self.status.lock() {
+            s.state = self.state.clone();
+            s.sim_time = st.time;
+            s.steps = st.steps;
+            s.real_time_factor_target = self.config.real_time_factor;
+            if steps > 0 || self.state != RunState::Running {
+                s.real_time_factor = rtf;
+                s.step_time_us = step_us;
+            }
+            s.newton_iterations_per_step = stats.iterations as f64 / stats.steps.max(1) as f64;
+            s.unconverged_steps = stats.unconverged_steps;
+            s.substepped_steps = stats.substepped_steps;
+            s.dropped_outputs = self.dropped;
+        }
+        self.window = (now, st.time, stats.steps);
+    }
+}
+
+impl LoopStatus {
+    pub fn new(rtf: f64) -> LoopStatus {
+        LoopStatus {
+            state: RunState::Running,
+            sim_time: 0.0,
+            steps: 0,
+            real_time_factor_target: rtf,
+            real_time_factor: 0.0,
+            step_time_us: 0.0,
+            newton_iterations_per_step: 0.0,
+            unconverged_steps: 0,
+            substepped_steps: 0,
+            dropped_outputs: 0,
+            last: None,
+        }
+    }
+}
