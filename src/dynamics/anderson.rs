@@ -6,6 +6,8 @@
 
 use std::collections::VecDeque;
 
+use nalgebra::{DMatrix, DVector};
+
 /// Anderson mixer over vectors of a fixed dimension, with weights defining
 /// the inner product (mass-weighted, so velocities and angular velocities
 /// are compared as kinetic energies).
@@ -73,25 +75,17 @@ impl Anderson {
         let dot = |a: &[f64], b: &[f64]| -> f64 {
             a.iter().zip(b).zip(w).map(|((p, q), wi)| p * q * wi).sum()
         };
-        let mut g = [[0.0f64; 4]; 4];
-        let mut rhs = [0.0f64; 4];
-        for i in 0..m {
-            for j in 0..m {
-                g[i][j] = dot(&self.df[i], &self.df[j]);
-            }
-            rhs[i] = dot(&self.df[i], f);
-        }
-        let trace: f64 = (0..m).map(|i| g[i][i]).sum();
+        let g = DMatrix::from_fn(m, m, |i, j| dot(&self.df[i], &self.df[j]));
+        let rhs = DVector::from_fn(m, |i, _| dot(&self.df[i], f));
+        let trace = g.trace();
         if !(trace > 0.0 && trace.is_finite()) {
             for (xi, fi) in x.iter_mut().zip(f) {
                 *xi += fi;
             }
             return;
         }
-        for (i, row) in g.iter_mut().enumerate().take(m) {
-            row[i] += 1e-10 * trace;
-        }
-        let gamma = solve_small(&mut g, &mut rhs, m);
+        let g = g + DMatrix::identity(m, m) * (1e-10 * trace);
+        let gamma = g.lu().solve(&rhs).unwrap_or_else(|| DVector::zeros(m));
         for k in 0..x.len() {
             let mut corr = 0.0;
             for (i, gi) in gamma.iter().enumerate().take(m) {
@@ -100,37 +94,6 @@ impl Anderson {
             x[k] += f[k] - corr;
         }
     }
-}
-
-/// Gaussian elimination with partial pivoting on an m x m (m <= 4) system.
-fn solve_small(a: &mut [[f64; 4]; 4], b: &mut [f64; 4], m: usize) -> [f64; 4] {
-    for c in 0..m {
-        let p = (c..m)
-            .max_by(|&i, &j| a[i][c].abs().total_cmp(&a[j][c].abs()))
-            .unwrap_or(c);
-        a.swap(c, p);
-        b.swap(c, p);
-        let d = a[c][c];
-        if d == 0.0 {
-            continue;
-        }
-        for r in c + 1..m {
-            let f = a[r][c] / d;
-            for k in c..m {
-                a[r][k] -= f * a[c][k];
-            }
-            b[r] -= f * b[c];
-        }
-    }
-    let mut x = [0.0; 4];
-    for r in (0..m).rev() {
-        let mut s = b[r];
-        for k in r + 1..m {
-            s -= a[r][k] * x[k];
-        }
-        x[r] = if a[r][r] != 0.0 { s / a[r][r] } else { 0.0 };
-    }
-    x
 }
 
 #[cfg(test)]

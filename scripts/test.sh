@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# Runs every test: sets up what is missing (scripts/setup.sh), then the Rust
+# unit, integration and validation tests, then the rclpy tests that drive the
+# built node over DDS. Each run uses a ROS_DOMAIN_ID of its own and loopback.
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$root"
+scripts/setup.sh
+echo "== cargo fmt --check, clippy"
+cargo fmt --all -- --check
+cargo clippy --release --all-targets -- -D warnings
+echo "== Rust tests (cargo test --release)"
+cargo test --release
+echo "== rclpy tests (pytest tests/ros)"
+# shellcheck disable=SC1091
+. "$root/install/env.sh"
+export DRILLSTRING_TEST_DOMAIN="${DRILLSTRING_TEST_DOMAIN:-$(( 1 + $$ % 200 ))}"
+cd "$root/tests/ros"
+python -m pytest -q -p no:cacheprovider "$@"
