@@ -6,6 +6,7 @@
 //! [`output`] -> messages, node, recorder and plots -> binaries.
 
 pub mod analysis;
+pub mod bag;
 pub mod dynamics;
 pub mod inputs;
 pub mod loads;
@@ -14,6 +15,7 @@ pub mod model;
 pub mod msgs;
 #[cfg(feature = "ros")]
 pub mod node;
+pub mod offline;
 pub mod output;
 pub mod params;
 pub mod realtime;

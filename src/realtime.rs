@@ -12,10 +12,14 @@ use crate::dynamics::Simulator;
 use crate::inputs::{Inputs, VardCommand};
 use crate::msgs::convert::{stamp, MessageBuilder};
 use crate::msgs::rosgraph_msgs::Clock;
-use crate::msgs::{BitState, SpanLateralDisplacement, StabilizerReactions, SurfaceState};
+use crate::msgs::{
+    BitState, HookLoad as HookLoadMsg, SpanLateralDisplacement, StabilizerReactions, SurfaceState,
+    SurfaceTorque as SurfaceTorqueMsg, VardCommand as VardCommandMsg,
+};
 use crate::output::Sample;
 
-/// A published output, stamped with sim time.
+/// A published output, stamped with sim time, or an input as it was applied
+/// (for the recorder: replaying these at their times reproduces a run).
 #[derive(Debug, Clone, PartialEq)]
 pub enum Output {
     BitState(BitState),
@@ -23,14 +27,43 @@ pub enum Output {
     Stabilizers(StabilizerReactions),
     Surface(SurfaceState),
     Clock(Clock),
+    /// An input taking effect from the step that starts at `time` (s).
+    Input {
+        time: f64,
+        input: AppliedInput,
+    },
+}
+
+/// A validated input message.
+#[derive(Debug, Clone, PartialEq)]
+pub enum AppliedInput {
+    SurfaceTorque(SurfaceTorqueMsg),
+    HookLoad(HookLoadMsg),
+    Vard(VardCommandMsg),
+}
+
+impl AppliedInput {
+    /// Latches the input into the simulator's inputs.
+    pub fn apply(&self, inputs: &mut Inputs) {
+        match self {
+            AppliedInput::SurfaceTorque(m) => inputs.surface_torque = m.torque,
+            AppliedInput::HookLoad(m) => inputs.hook_load = m.load,
+            AppliedInput::Vard(m) => {
+                inputs.vard = VardCommand {
+                    enabled: m.enabled,
+                    amplitude: m.amplitude,
+                    frequency: m.frequency,
+                }
+            }
+        }
+    }
 }
 
 /// A request to the physics loop. Replies go back on the given channel.
 #[derive(Debug)]
 pub enum Command {
-    SurfaceTorque(f64),
-    HookLoad(f64),
-    Vard(VardCommand),
+    /// A validated input, applied from the next step.
+    Input(AppliedInput),
     Reset(Sender<Result<f64, String>>),
     Pause(bool, Sender<Result<f64, String>>),
     Step(u32, Sender<Result<f64, String>>),
@@ -174,9 +207,11 @@ impl PhysicsLoop {
 
     fn handle(&mut self, c: Command) -> bool {
         match c {
-            Command::SurfaceTorque(t) => self.inputs.surface_torque = t,
-            Command::HookLoad(h) => self.inputs.hook_load = h,
-            Command::Vard(v) => self.inputs.vard = v,
+            Command::Input(input) => {
+                input.apply(&mut self.inputs);
+                let time = self.sim.state().time;
+                self.send(Output::Input { time, input });
+            }
             Command::RealTimeFactor(r) => {
                 self.config.real_time_factor = r;
                 self.reanchor();

@@ -5,6 +5,9 @@ use std::io::{BufWriter, IsTerminal, Write};
 
 use anyhow::{bail, Context, Result};
 use clap::{Parser, Subcommand};
+use drillstring_sim::bag::recorder::{output_record, Topics};
+use drillstring_sim::bag::BagWriter;
+use drillstring_sim::offline::{self, Publication, Schedule};
 use drillstring_sim::output::{csv_header, Sample};
 use drillstring_sim::{Params, Simulator};
 
@@ -32,12 +35,21 @@ enum Command {
         /// Sim time to run (s).
         #[arg(long)]
         duration: f64,
-        /// Output file: .csv
+        /// Output: FILE.csv (the CSV contract), or NAME.mcap (a rosbag2 bag
+        /// directory NAME/ with NAME_0.mcap and metadata.yaml, like the node's).
         #[arg(long)]
         output: String,
-        /// Sample rate in sim-time Hz (default: every step).
+        /// Sample rate in sim-time Hz (CSV default: every step; bag default:
+        /// node.publish_rate).
         #[arg(long)]
         rate: Option<f64>,
+        /// Replay the inputs (surface torque, hook load, VARD commands) of a
+        /// recorded bag at the sim times they were applied.
+        #[arg(long)]
+        inputs: Option<String>,
+        /// Namespace of the topics in a written bag.
+        #[arg(long, default_value = "/drillstring")]
+        namespace: String,
     },
     /// Natural frequencies, damping ratios and mode shapes of the string
     /// linearised about its static equilibrium.
@@ -97,7 +109,17 @@ fn main() {
             duration,
             output,
             rate,
-        } => simulate(&params, &set, duration, &output, rate),
+            inputs,
+            namespace,
+        } => simulate(
+            &params,
+            &set,
+            duration,
+            &output,
+            rate,
+            inputs.as_deref(),
+            &namespace,
+        ),
         Command::Modes {
             params,
             set,
@@ -134,45 +156,110 @@ fn simulate(
     duration: f64,
     output: &str,
     rate: Option<f64>,
+    inputs: Option<&str>,
+    namespace: &str,
 ) -> Result<()> {
     if !(duration.is_finite() && duration >= 0.0) {
         bail!("--duration {duration} must be a finite, non-negative number of seconds");
     }
     let (params, _) = Params::load(path, set)?;
     let h = params.simulation.time_step;
-    let every = match rate {
-        Some(r) if r.is_finite() && r > 0.0 => {
-            let k = (1.0 / (r * h)).round();
-            if k < 1.0 {
-                bail!(
-                    "--rate {r} Hz is faster than the time step allows (at most {} Hz)",
-                    1.0 / h
-                );
-            }
-            k as u64
+    let bag_out = output.ends_with(".mcap");
+    if !bag_out && !output.ends_with(".csv") {
+        bail!("--output {output}: write FILE.csv or NAME.mcap");
+    }
+    let every = |r: f64| -> Result<u64> {
+        if !(r.is_finite() && r > 0.0) {
+            bail!("--rate {r} must be a positive number of Hz");
         }
-        Some(r) => bail!("--rate {r} must be a positive number of Hz"),
-        None => 1,
+        let k = (1.0 / (r * h)).round();
+        if k < 1.0 {
+            bail!(
+                "--rate {r} Hz is faster than the time step allows (at most {} Hz)",
+                1.0 / h
+            );
+        }
+        Ok(k as u64)
+    };
+    let schedule = match inputs {
+        Some(bag) => {
+            let s = Schedule::from_bag(std::path::Path::new(bag))
+                .with_context(|| format!("reading inputs from {bag}"))?;
+            eprintln!("replaying {} inputs from {bag}", s.len());
+            s
+        }
+        None => Schedule::default(),
     };
     let mut sim = Simulator::new(&params).context("building the simulator")?;
     let total = (duration / h).round() as u64;
-    let file = std::fs::File::create(output).with_context(|| format!("creating {output}"))?;
-    let mut out = BufWriter::new(file);
-    let chain = sim.chain();
-    writeln!(out, "{}", csv_header(chain.bodies, chain.stabilizers.len()))?;
-    writeln!(out, "{}", Sample::capture(&sim).csv_row())?;
     let bar = progress(total);
-    for k in 1..=total {
-        sim.step().with_context(|| format!("step {k}"))?;
-        if k % every == 0 {
-            writeln!(out, "{}", Sample::capture(&sim).csv_row())?;
+    let publication = Publication {
+        publish_every: every(rate.unwrap_or(params.node.publish_rate))?,
+        clock_every: every(params.node.clock_rate)?,
+    };
+    if bag_out {
+        let dir = std::path::PathBuf::from(output.trim_end_matches(".mcap"));
+        let mut bag = BagWriter::create(&dir)?;
+        let topics = Topics::new(namespace, |n| n.to_string());
+        offline::run(
+            &mut sim,
+            total,
+            &schedule,
+            publication,
+            &params.node.frame_id,
+            |o| {
+                let it = output_record(o, &topics)?;
+                bag.write_cdr(&it.topic, it.type_name, it.time_ns, &it.data)
+            },
+            |_, k| {
+                if k % 1000 == 0 {
+                    bar.set_position(k);
+                }
+                Ok(())
+            },
+        )?;
+        let dir = bag.finish()?;
+        bar.finish_and_clear();
+        eprintln!("bag written: {}", dir.display());
+    } else {
+        let every = match rate {
+            Some(r) => every(r)?,
+            None => 1,
+        };
+        let file = std::fs::File::create(output).with_context(|| format!("creating {output}"))?;
+        let mut out = BufWriter::new(file);
+        let chain = sim.chain();
+        writeln!(out, "{}", csv_header(chain.bodies, chain.stabilizers.len()))?;
+        writeln!(out, "{}", Sample::capture(&sim).csv_row())?;
+        let mut io_error = None;
+        offline::run(
+            &mut sim,
+            total,
+            &schedule,
+            Publication {
+                publish_every: u64::MAX,
+                clock_every: u64::MAX,
+            },
+            &params.node.frame_id,
+            |_| Ok(()),
+            |sim, k| {
+                if k % every == 0 {
+                    if let Err(e) = writeln!(out, "{}", Sample::capture(sim).csv_row()) {
+                        io_error.get_or_insert(e);
+                    }
+                }
+                if k % 1000 == 0 {
+                    bar.set_position(k);
+                }
+                Ok(())
+            },
+        )?;
+        if let Some(e) = io_error {
+            return Err(e).with_context(|| format!("writing {output}"));
         }
-        if k % 1000 == 0 {
-            bar.set_position(k);
-        }
+        bar.finish_and_clear();
+        out.flush()?;
     }
-    bar.finish_and_clear();
-    out.flush()?;
     let st = sim.stats();
     eprintln!(
         "simulated {duration} s in {total} steps of {h} s; {:.2} Newton iterations per step, {} sub-stepped, {} unconverged (largest final correction {:.1e})",

@@ -21,10 +21,11 @@ use thiserror::Error;
 
 use super::args::NodeArgs;
 use super::diagnostics::{diagnostic_array, status_line, Rejections};
+use crate::bag::recorder::{output_record, RecordItem, Recorder, Topics};
 use crate::inputs::{InputError, InputLimits, VardCommand};
 use crate::msgs;
 use crate::params::{ParamError, ParamSet, Params, Value};
-use crate::realtime::{Command, LoopConfig, LoopStatus, Output, PhysicsLoop};
+use crate::realtime::{AppliedInput, Command, LoopConfig, LoopStatus, Output, PhysicsLoop};
 use crate::Simulator;
 
 /// Why the node could not start or run.
@@ -332,6 +333,27 @@ async fn serve(
         params.node.start_paused,
     );
     let physics = PhysicsLoop::new(sim, &params.node.frame_id, config, out_tx, status.clone());
+    // The recorder, when asked for: every output and applied input, in sim time.
+    let topics = Topics::new(&args.namespace, |n| args.remap(n));
+    let recorder = if params.node.record {
+        let dir = if params.node.record_path.is_empty() {
+            std::path::PathBuf::from(format!(
+                "drillstring_{}",
+                chrono::Utc::now().format("%Y_%m_%d-%H_%M_%S")
+            ))
+        } else {
+            std::path::PathBuf::from(&params.node.record_path)
+        };
+        let r = Recorder::start(dir.clone())
+            .map_err(|e| NodeError::Environment(format!("recording: {e}")))?;
+        rosout!(log, LogLevel::Info, "recording to {}", dir.display());
+        Some(r)
+    } else {
+        None
+    };
+    let record_out = recorder.as_ref().map(|r| r.sender());
+    let record_diag = recorder.as_ref().map(|r| r.sender());
+    let topics_out = topics.clone();
     let physics_thread = std::thread::Builder::new()
         .name("physics".into())
         .spawn(move || physics.run(cmd_rx))
@@ -342,12 +364,18 @@ async fn serve(
             // DDS writes happen here, never on the physics thread; a full
             // writer fails fast (WhenFull::Fail) instead of blocking.
             for o in out_rx {
+                if let Some(rec) = &record_out {
+                    if let Ok(item) = output_record(&o, &topics_out) {
+                        rec.send(item);
+                    }
+                }
                 let _ = match o {
                     Output::BitState(m) => pub_bit.publish(m).map_err(|_| ()),
                     Output::Spans(m) => pub_spans.publish(m).map_err(|_| ()),
                     Output::Stabilizers(m) => pub_stab.publish(m).map_err(|_| ()),
                     Output::Surface(m) => pub_surf.publish(m).map_err(|_| ()),
                     Output::Clock(m) => pub_clock.publish(m).map_err(|_| ()),
+                    Output::Input { .. } => Ok(()),
                 };
             }
         })
@@ -374,9 +402,9 @@ async fn serve(
             while let Some(r) = s.next().await {
                 if let Ok((m, _)) = r {
                     match limits.surface_torque("surface_torque.torque", m.torque) {
-                        Ok(t) => {
+                        Ok(_) => {
                             rej.accepted.fetch_add(1, Ordering::Relaxed);
-                            let _ = tx.send(Command::SurfaceTorque(t));
+                            let _ = tx.send(Command::Input(AppliedInput::SurfaceTorque(m)));
                         }
                         Err(e) => {
                             rej.surface_torque.fetch_add(1, Ordering::Relaxed);
@@ -395,9 +423,9 @@ async fn serve(
             while let Some(r) = s.next().await {
                 if let Ok((m, _)) = r {
                     match limits.hook_load("hook_load.load", m.load) {
-                        Ok(h) => {
+                        Ok(_) => {
                             rej.accepted.fetch_add(1, Ordering::Relaxed);
-                            let _ = tx.send(Command::HookLoad(h));
+                            let _ = tx.send(Command::Input(AppliedInput::HookLoad(m)));
                         }
                         Err(e) => {
                             rej.hook_load.fetch_add(1, Ordering::Relaxed);
@@ -421,9 +449,9 @@ async fn serve(
                         frequency: m.frequency,
                     };
                     match limits.vard("vard_command", cmd) {
-                        Ok(v) => {
+                        Ok(_) => {
                             rej.accepted.fetch_add(1, Ordering::Relaxed);
-                            let _ = tx.send(Command::Vard(v));
+                            let _ = tx.send(Command::Input(AppliedInput::Vard(m)));
                         }
                         Err(e) => {
                             rej.vard_command.fetch_add(1, Ordering::Relaxed);
@@ -529,7 +557,19 @@ async fn serve(
                 tick.tick().await;
                 let snapshot = status.lock().map(|s| s.clone()).ok();
                 if let Some(s) = snapshot {
-                    let _ = pub_diag.publish(diagnostic_array(&fq, &frame, &s, &rejected));
+                    let d = diagnostic_array(&fq, &frame, &s, &rejected);
+                    if let Some(rec) = &record_diag {
+                        let t = d.header.stamp.nanos().max(0) as u64;
+                        if let Ok(data) = crate::bag::writer::to_cdr(&d) {
+                            rec.send(RecordItem {
+                                topic: topics.diagnostics.clone(),
+                                type_name: msgs::diagnostic_msgs::DiagnosticArray::TYPE_NAME,
+                                time_ns: t,
+                                data,
+                            });
+                        }
+                    }
+                    let _ = pub_diag.publish(d);
                 }
             }
         });
@@ -572,6 +612,16 @@ async fn serve(
     // The physics thread ends on Shutdown and drops its output queue; the
     // publisher thread then drains what is left and ends.
     let _ = tokio::task::spawn_blocking(move || publisher_thread.join()).await;
+    if let Some(r) = recorder {
+        let dropped = r.dropped();
+        match r.finish() {
+            Ok(dir) => eprintln!(
+                "bag written: {} ({dropped} messages dropped)",
+                dir.display()
+            ),
+            Err(e) => eprintln!("error: finishing the bag: {e}"),
+        }
+    }
     if args.status {
         eprintln!();
     }

@@ -1,0 +1,354 @@
+//! Writing rosbag2 bags with MCAP storage, as rosbag2 lays them out: a
+//! directory with `<name>_0.mcap` (profile `ros2`, one channel per topic with
+//! `cdr` messages, `ros2msg` schemas with their nested definitions, offered
+//! QoS in the channel metadata) and `metadata.yaml` (format version 9).
+//! Chunks are flushed to disk as they fill and at least every second, so a
+//! killed writer leaves every completed chunk readable.
+
+use std::collections::BTreeMap;
+use std::fs::File;
+use std::io::BufWriter;
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+use serde::Serialize;
+
+use super::BagError;
+
+/// The offered QoS of every topic the simulator writes (reliable, keep last
+/// 10, volatile), in rosbag2's version-9 YAML form.
+pub const OFFERED_QOS: &str = "- history: keep_last\n  depth: 10\n  reliability: reliable\n  durability: volatile\n  deadline:\n    sec: 9223372036\n    nsec: 854775807\n  lifespan:\n    sec: 9223372036\n    nsec: 854775807\n  liveliness: automatic\n  liveliness_lease_duration:\n    sec: 9223372036\n    nsec: 854775807\n  avoid_ros_namespace_conventions: false";
+
+/// Target chunk size: large enough for efficient writes, small enough that
+/// memory stays bounded and a kill loses at most one chunk.
+const CHUNK_SIZE: u64 = 256 * 1024;
+
+struct Channel {
+    id: u16,
+    type_name: String,
+    count: u64,
+}
+
+/// Serializes a message as CDR little-endian with its encapsulation header,
+/// as DDS puts it on the wire and rosbag2 stores it.
+pub fn to_cdr<T: Serialize>(msg: &T) -> Result<Vec<u8>, BagError> {
+    let body = cdr_encoding::to_vec::<T, byteorder::LittleEndian>(msg)
+        .map_err(|e| BagError::Encode(e.to_string()))?;
+    let mut out = Vec::with_capacity(body.len() + 4);
+    out.extend_from_slice(&[0x00, 0x01, 0x00, 0x00]);
+    out.extend_from_slice(&body);
+    Ok(out)
+}
+
+/// An open bag.
+pub struct BagWriter {
+    dir: PathBuf,
+    file_name: String,
+    mcap: Option<mcap::Writer<BufWriter<File>>>,
+    schemas: BTreeMap<String, u16>,
+    channels: BTreeMap<String, Channel>,
+    sequence: u32,
+    first: Option<u64>,
+    last: u64,
+    last_flush: Instant,
+}
+
+impl BagWriter {
+    /// Creates the bag directory (which must not exist yet, as rosbag2).
+    pub fn create(dir: &Path) -> Result<BagWriter, BagError> {
+        if dir.exists() {
+            return Err(BagError::Exists(dir.display().to_string()));
+        }
+        std::fs::create_dir_all(dir)
+            .map_err(|e| BagError::Io(dir.display().to_string(), e.to_string()))?;
+        let stem = dir
+            .file_name()
+            .and_then(|s| s.to_str())
+            .unwrap_or("bag")
+            .to_string();
+        let file_name = format!("{stem}_0.mcap");
+        let path = dir.join(&file_name);
+        let file = File::create(&path)
+            .map_err(|e| BagError::Io(path.display().to_string(), e.to_string()))?;
+        let options = mcap::WriteOptions::new()
+            .profile("ros2")
+            .library(concat!("drillstring_sim ", env!("CARGO_PKG_VERSION")))
+            .compression(None)
+            .chunk_size(Some(CHUNK_SIZE));
+        let mcap = options
+            .create(BufWriter::new(file))
+            .map_err(|e| BagError::Mcap(e.to_string()))?;
+        Ok(BagWriter {
+            dir: dir.to_path_buf(),
+            file_name,
+            mcap: Some(mcap),
+            schemas: BTreeMap::new(),
+            channels: BTreeMap::new(),
+            sequence: 0,
+            first: None,
+            last: 0,
+            last_flush: Instant::now(),
+        })
+    }
+
+    pub fn dir(&self) -> &Path {
+        &self.dir
+    }
+
+    fn mcap(&mut self) -> Result<&mut mcap::Writer<BufWriter<File>>, BagError> {
+        self.mcap.as_mut().ok_or(BagError::Closed)
+    }
+
+    fn channel(&mut self, topic: &str, type_name: &str) -> Result<u16, BagError> {
+        if let Some(c) = self.channels.get(topic) {
+            if c.type_name != type_name {
+                return Err(BagError::TypeMismatch(
+                    topic.into(),
+                    c.type_name.clone(),
+                    type_name.into(),
+                ));
+            }
+            return Ok(c.id);
+        }
+        let schema = match self.schemas.get(type_name) {
+            Some(id) => *id,
+            None => {
+                let text = crate::msgs::complete_definition(type_name)
+                    .ok_or_else(|| BagError::UnknownType(type_name.into()))?;
+                let id = self
+                    .mcap()?
+                    .add_schema(type_name, "ros2msg", text.as_bytes())
+                    .map_err(|e| BagError::Mcap(e.to_string()))?;
+                self.schemas.insert(type_name.into(), id);
+                id
+            }
+        };
+        let mut meta = BTreeMap::new();
+        meta.insert("offered_qos_profiles".to_string(), OFFERED_QOS.to_string());
+        let id = self
+            .mcap()?
+            .add_channel(schema, topic, "cdr", &meta)
+            .map_err(|e| BagError::Mcap(e.to_string()))?;
+        self.channels.insert(
+            topic.into(),
+            Channel {
+                id,
+                type_name: type_name.into(),
+                count: 0,
+            },
+        );
+        Ok(id)
+    }
+
+    /// Writes one CDR message at `time_ns` (sim time, log and publish time).
+    pub fn write_cdr(
+        &mut self,
+        topic: &str,
+        type_name: &str,
+        time_ns: u64,
+        data: &[u8],
+    ) -> Result<(), BagError> {
+        let channel_id = self.channel(topic, type_name)?;
+        self.sequence = self.sequence.wrapping_add(1);
+        let header = mcap::records::MessageHeader {
+            channel_id,
+            sequence: self.sequence,
+            log_time: time_ns,
+            publish_time: time_ns,
+        };
+        self.mcap()?
+            .write_to_known_channel(&header, data)
+            .map_err(|e| BagError::Mcap(e.to_string()))?;
+        if let Some(c) = self.channels.get_mut(topic) {
+            c.count += 1;
+        }
+        self.first = Some(self.first.map_or(time_ns, |f| f.min(time_ns)));
+        self.last = self.last.max(time_ns);
+        if self.last_flush.elapsed() >= Duration::from_secs(1) {
+            self.flush()?;
+        }
+        Ok(())
+    }
+
+    /// Serializes and writes a message.
+    pub fn write<T: Serialize>(
+        &mut self,
+        topic: &str,
+        type_name: &str,
+        time_ns: u64,
+        msg: &T,
+    ) -> Result<(), BagError> {
+        let data = to_cdr(msg)?;
+        self.write_cdr(topic, type_name, time_ns, &data)
+    }
+
+    /// Ends the current chunk and pushes everything to the file.
+    pub fn flush(&mut self) -> Result<(), BagError> {
+        self.last_flush = Instant::now();
+        self.mcap()?
+            .flush()
+            .map_err(|e| BagError::Mcap(e.to_string()))
+    }
+
+    /// Messages written so far, per topic.
+    pub fn counts(&self) -> BTreeMap<String, u64> {
+        self.channels
+            .iter()
+            .map(|(t, c)| (t.clone(), c.count))
+            .collect()
+    }
+
+    /// Writes the MCAP summary and footer and `metadata.yaml`.
+    pub fn finish(mut self) -> Result<PathBuf, BagError> {
+        let mut mcap = self.mcap.take().ok_or(BagError::Closed)?;
+        mcap.finish().map_err(|e| BagError::Mcap(e.to_string()))?;
+        drop(mcap);
+        let start = self.first.unwrap_or(0);
+        let duration = self.last.saturating_sub(start);
+        let total: u64 = self.channels.values().map(|c| c.count).sum();
+        let topics = self
+            .channels
+            .iter()
+            .map(|(name, c)| TopicWithCount {
+                topic_metadata: TopicMetadata {
+                    name: name.clone(),
+                    r#type: c.type_name.clone(),
+                    serialization_format: "cdr".into(),
+                    offered_qos_profiles: vec![QosEntry::offered()],
+                    type_description_hash: String::new(),
+                },
+                message_count: c.count,
+            })
+            .collect();
+        let info = Metadata {
+            rosbag2_bagfile_information: BagInfo {
+                version: 9,
+                storage_identifier: "mcap".into(),
+                duration: Nanos {
+                    nanoseconds: duration,
+                },
+                starting_time: SinceEpoch {
+                    nanoseconds_since_epoch: start,
+                },
+                message_count: total,
+                topics_with_message_count: topics,
+                compression_format: String::new(),
+                compression_mode: String::new(),
+                relative_file_paths: vec![self.file_name.clone()],
+                files: vec![FileInfo {
+                    path: self.file_name.clone(),
+                    starting_time: SinceEpoch {
+                        nanoseconds_since_epoch: start,
+                    },
+                    duration: Nanos {
+                        nanoseconds: duration,
+                    },
+                    message_count: total,
+                }],
+                custom_data: BTreeMap::new(),
+                ros_distro: "kilted".into(),
+            },
+        };
+        let yaml = serde_yaml::to_string(&info).map_err(|e| BagError::Encode(e.to_string()))?;
+        let path = self.dir.join("metadata.yaml");
+        std::fs::write(&path, yaml)
+            .map_err(|e| BagError::Io(path.display().to_string(), e.to_string()))?;
+        Ok(self.dir.clone())
+    }
+}
+
+#[derive(Serialize)]
+struct Metadata {
+    rosbag2_bagfile_information: BagInfo,
+}
+
+#[derive(Serialize)]
+struct BagInfo {
+    version: u32,
+    storage_identifier: String,
+    duration: Nanos,
+    starting_time: SinceEpoch,
+    message_count: u64,
+    topics_with_message_count: Vec<TopicWithCount>,
+    compression_format: String,
+    compression_mode: String,
+    relative_file_paths: Vec<String>,
+    files: Vec<FileInfo>,
+    custom_data: BTreeMap<String, String>,
+    ros_distro: String,
+}
+
+#[derive(Serialize)]
+struct Nanos {
+    nanoseconds: u64,
+}
+
+#[derive(Serialize)]
+struct SinceEpoch {
+    nanoseconds_since_epoch: u64,
+}
+
+#[derive(Serialize)]
+struct TopicWithCount {
+    topic_metadata: TopicMetadata,
+    message_count: u64,
+}
+
+#[derive(Serialize)]
+struct TopicMetadata {
+    name: String,
+    r#type: String,
+    serialization_format: String,
+    offered_qos_profiles: Vec<QosEntry>,
+    type_description_hash: String,
+}
+
+/// One QoS profile as metadata.yaml version 9 lists it.
+#[derive(Serialize)]
+struct QosEntry {
+    history: &'static str,
+    depth: u32,
+    reliability: &'static str,
+    durability: &'static str,
+    deadline: SecNsec,
+    lifespan: SecNsec,
+    liveliness: &'static str,
+    liveliness_lease_duration: SecNsec,
+    avoid_ros_namespace_conventions: bool,
+}
+
+#[derive(Serialize)]
+struct SecNsec {
+    sec: u64,
+    nsec: u64,
+}
+
+impl QosEntry {
+    /// The same profile as [`OFFERED_QOS`] (infinite durations as rosbag2
+    /// writes them).
+    fn offered() -> QosEntry {
+        let inf = || SecNsec {
+            sec: 9_223_372_036,
+            nsec: 854_775_807,
+        };
+        QosEntry {
+            history: "keep_last",
+            depth: 10,
+            reliability: "reliable",
+            durability: "volatile",
+            deadline: inf(),
+            lifespan: inf(),
+            liveliness: "automatic",
+            liveliness_lease_duration: inf(),
+            avoid_ros_namespace_conventions: false,
+        }
+    }
+}
+
+#[derive(Serialize)]
+struct FileInfo {
+    path: String,
+    starting_time: SinceEpoch,
+    duration: Nanos,
+    message_count: u64,
+}

@@ -1,0 +1,131 @@
+"""Recording: the node records every input and output into a rosbag2 MCAP
+bag that tools the project did not write (rosbags, mcap) read back; SIGINT
+and SIGTERM finish it, SIGKILL leaves its completed chunks readable; the
+offline simulator replays the recorded inputs and reproduces the recorded
+outputs bit for bit."""
+
+import signal
+import subprocess
+import time
+from pathlib import Path
+
+import pytest
+from mcap.stream_reader import StreamReader
+from mcap.records import Message as McapMessage
+from rosbags.highlevel import AnyReader
+
+from drillstring_sim.msg import BitState, SurfaceState, SurfaceTorque, VardCommand
+from drillstring_sim.srv import StepSimulation
+from std_srvs.srv import SetBool
+
+from conftest import ROOT, QOS
+from test_node import publisher, diag_value, t
+from diagnostic_msgs.msg import DiagnosticArray
+
+SIM = ROOT / "install" / "lib" / "drillstring_sim" / "drillstring_sim"
+
+
+def read_bag(path):
+    """Per topic: list of (log time ns, raw CDR, decoded message), via rosbags."""
+    out = {}
+    with AnyReader([Path(path)]) as reader:
+        for conn, stamp, raw in reader.messages():
+            out.setdefault(conn.topic, []).append((stamp, bytes(raw), reader.deserialize(raw, conn.msgtype)))
+    return out
+
+
+def recorded_run(ros, start_node, tmp_path, stop_signal):
+    """A paused node recording; inputs sent; 2000 steps; stopped by signal."""
+    bag = tmp_path / "bag"
+    n = start_node("params/default.yaml",
+                   ["node.record:=true", f"node.record_path:={bag}", "node.start_paused:=true",
+                    "node.publish_rate:=100.0"])
+    bits = ros.collect(BitState, n.topic("bit_state"), matched=True)
+    surf = ros.collect(SurfaceState, n.topic("surface_state"), matched=True)
+    diags = ros.collect(DiagnosticArray, "/diagnostics")
+    torque = publisher(ros, SurfaceTorque, n.topic("surface_torque"))
+    vard = publisher(ros, VardCommand, n.topic("vard_command"))
+    torque.publish(SurfaceTorque(torque=4000.0))
+    vard.publish(VardCommand(enabled=True, amplitude=5000.0, frequency=80.0))
+    ros.spin_until(lambda: diag_value(diags, "accepted_inputs") == "2", 20.0, "both inputs accepted")
+    r = ros.call(StepSimulation, n.topic("step"), StepSimulation.Request(steps=1000))
+    assert r.success
+    torque.publish(SurfaceTorque(torque=2000.0))
+    ros.spin_until(lambda: diag_value(diags, "accepted_inputs") == "3", 20.0, "the third input")
+    r = ros.call(StepSimulation, n.topic("step"), StepSimulation.Request(steps=1000))
+    assert r.success
+    ros.spin_until(lambda: len(bits) >= 200 and len(surf) >= 200, 20.0, "every state")
+    n.proc.send_signal(stop_signal)
+    assert n.proc.wait(timeout=30) == 0, n.proc.stderr.read()
+    return n, bag, bits, surf
+
+
+@pytest.mark.parametrize("stop_signal", [signal.SIGINT, signal.SIGTERM])
+def test_a_stopped_node_leaves_a_complete_bag_with_everything_it_published(ros, start_node, tmp_path, stop_signal):
+    n, bag, bits, surf = recorded_run(ros, start_node, tmp_path, stop_signal)
+    assert (bag / "metadata.yaml").exists()
+    topics = read_bag(bag)
+    # The bag also holds the state published at t = 0, before any
+    # subscriber matched; from then on it holds exactly what rclpy received.
+    rec_bits = [m for ts, raw, m in topics[n.topic("bit_state")] if ts > 0]
+    rec_surf = [m for ts, raw, m in topics[n.topic("surface_state")] if ts > 0]
+    assert len(rec_bits) == len(bits) == 200
+    assert len(rec_surf) == len(surf) == 200
+    for a, b in zip(rec_bits, bits):
+        assert (a.header.stamp.sec, a.header.stamp.nanosec) == (b.header.stamp.sec, b.header.stamp.nanosec)
+        assert (a.angular_velocity, a.axial_position, a.lateral_x, a.wob) == \
+            (b.angular_velocity, b.axial_position, b.lateral_x, b.wob)
+    for a, b in zip(rec_surf, surf):
+        assert (a.applied_torque, a.hook_load, a.rotation_speed) == (b.applied_torque, b.hook_load, b.rotation_speed)
+    # Inputs, at the sim time they took effect.
+    torques = [(ts, m.torque) for ts, raw, m in topics[n.topic("surface_torque")]]
+    assert torques == [(0, 4000.0), (1_000_000_000, 2000.0)]
+    assert [m.frequency for ts, raw, m in topics[n.topic("vard_command")]] == [80.0]
+    # /clock every 10 ms of sim time, /diagnostics stamped in sim time.
+    clocks = [ts for ts, raw, m in topics["/clock"]]
+    assert clocks == sorted(clocks) and clocks[-1] == 2_000_000_000
+    assert "/diagnostics" in topics
+
+
+def test_replaying_the_recorded_inputs_reproduces_the_outputs_bit_for_bit(ros, start_node, tmp_path):
+    n, bag, bits, surf = recorded_run(ros, start_node, tmp_path, signal.SIGINT)
+    replay = tmp_path / "replay.mcap"
+    p = subprocess.run([str(SIM), "simulate", "--params", str(ROOT / "params/default.yaml"),
+                        "--set", "node.publish_rate=100.0", "--inputs", str(bag), "--duration", "2.0",
+                        "--output", str(replay), "--namespace", n.namespace],
+                       capture_output=True, text=True, timeout=120)
+    assert p.returncode == 0, p.stderr
+    recorded, replayed = read_bag(bag), read_bag(tmp_path / "replay")
+    for name in ["bit_state", "span_lateral_displacement", "stabilizer_reactions", "surface_state",
+                 "surface_torque", "vard_command"]:
+        topic = n.topic(name)
+        a = [(ts, raw) for ts, raw, m in recorded[topic]]
+        b = [(ts, raw) for ts, raw, m in replayed[topic]]
+        assert len(a) == len(b) > 0, (topic, len(a), len(b))
+        assert a == b, f"{topic} differs"
+    assert [(ts, raw) for ts, raw, m in recorded["/clock"]] == [(ts, raw) for ts, raw, m in replayed["/clock"]]
+
+
+def test_sigkill_leaves_the_chunks_already_written_readable(ros, start_node, tmp_path):
+    bag = tmp_path / "killed"
+    n = start_node("params/default.yaml", ["node.record:=true", f"node.record_path:={bag}",
+                                           "node.real_time_factor:=2.0"])
+    bits = ros.collect(BitState, n.topic("bit_state"), matched=True)
+    # Run about 3 s of wall time, so that chunks fill and the writer's
+    # once-a-second flush has happened several times.
+    ros.spin_until(lambda: bits and t(bits[-1].header.stamp) > 6.0, 30.0, "6 s of sim time")
+    n.proc.send_signal(signal.SIGKILL)
+    n.proc.wait(timeout=10)
+    files = list(bag.glob("*.mcap"))
+    assert len(files) == 1 and not (bag / "metadata.yaml").exists()
+    stamps = []
+    with open(files[0], "rb") as f:
+        try:
+            for record in StreamReader(f, skip_magic=False).records:
+                if isinstance(record, McapMessage):
+                    stamps.append(record.log_time)
+        except Exception:
+            pass  # the tail after the last complete chunk is cut
+    # At least the first 3 s of sim time (flushed well before the kill) are
+    # there, in order, every 10 ms per state topic.
+    assert stamps and max(stamps) >= 3_000_000_000, max(stamps, default=None)
