@@ -18,6 +18,7 @@ pub mod node;
 pub mod offline;
 pub mod output;
 pub mod params;
+pub mod plot;
 pub mod realtime;
 
 pub use dynamics::Simulator;

@@ -79,6 +79,15 @@ enum Command {
         #[arg(long, default_value_t = 4.0)]
         duration: f64,
     },
+    /// Figures (PNG) from a run: a CSV written by simulate, or a bag.
+    Plot {
+        /// simulate's CSV, a bag directory or a .mcap file.
+        #[arg(long)]
+        input: String,
+        /// Directory for the PNG files.
+        #[arg(long)]
+        output_dir: String,
+    },
     /// Print the parameter table of docs/parameters.md (from the schema).
     ParamsTable,
     /// Campbell diagram: lateral natural frequencies against rotary speed,
@@ -132,6 +141,7 @@ fn main() {
             segments,
             duration,
         } => bench(&params, &set, &segments, duration),
+        Command::Plot { input, output_dir } => plot(&input, &output_dir),
         Command::ParamsTable => {
             print!("{}", drillstring_sim::params::spec::markdown_table());
             Ok(())
@@ -452,6 +462,15 @@ fn bench(path: &str, set: &[String], segments: &[usize], duration: f64) -> Resul
                 first.0
             );
         }
+    }
+    Ok(())
+}
+
+fn plot(input: &str, dir: &str) -> Result<()> {
+    let data = drillstring_sim::plot::PlotData::read(std::path::Path::new(input))?;
+    let files = drillstring_sim::plot::draw_all(&data, std::path::Path::new(dir))?;
+    for f in files {
+        println!("{}", f.display());
     }
     Ok(())
 }
