@@ -102,7 +102,7 @@ fn figures_are_drawn_from_a_csv_and_from_a_bag() {
         text += "\n";
     }
     std::fs::write(&csv, text).unwrap();
-    for (input, expect) in [(bag.clone(), 6usize), (csv.clone(), 6)] {
+    for (input, expect) in [(bag.clone(), 7usize), (csv.clone(), 8)] {
         let out = tmp("figs");
         let data = drillstring_sim::plot::PlotData::read(&input).unwrap();
         let files = drillstring_sim::plot::draw_all(&data, &out).unwrap();

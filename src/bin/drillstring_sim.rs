@@ -410,7 +410,8 @@ fn campbell(
         );
     }
     if let Some(out) = output {
-        let _ = out;
+        drillstring_sim::plot::figures::campbell(&points, &crit, std::path::Path::new(out))?;
+        println!("figure: {out}");
     }
     Ok(())
 }

@@ -51,6 +51,9 @@ pub struct PlotData {
     /// Spans between supports: (top depth, bottom depth, bodies), when known.
     pub spans: Vec<(f64, f64, Vec<usize>)>,
     pub stabilizers: Vec<StabilizerSeries>,
+    /// Axial force in each hinge over time (N, compression +): [hinge][time].
+    /// From a CSV only (bags do not carry it).
+    pub hinge_axial_force: Vec<Vec<f64>>,
 }
 
 const RPM: f64 = 60.0 / (2.0 * std::f64::consts::PI);
@@ -81,6 +84,7 @@ impl PlotData {
                 .ok_or_else(|| PlotError::Format(name.clone(), format!("no column `{k}`")))
         };
         let bodies = (0..).take_while(|i| col.contains_key(format!("x_{i}").as_str())).count();
+        let hinges = (0..).take_while(|j| col.contains_key(format!("axial_force_{j}").as_str())).count();
         let stabs = (0..).take_while(|k| col.contains_key(format!("stab_{k}_fx").as_str())).count();
         if bodies == 0 {
             return Err(PlotError::Format(name, "no body columns (x_0, ...)".into()));
@@ -97,6 +101,7 @@ impl PlotData {
             x: vec![Vec::new(); bodies],
             y: vec![Vec::new(); bodies],
             stabilizers: vec![StabilizerSeries::default(); stabs],
+            hinge_axial_force: vec![Vec::new(); hinges],
             ..Default::default()
         };
         let mut z0 = None;
@@ -117,6 +122,9 @@ impl PlotData {
             for i in 0..bodies {
                 d.x[i].push(v[cx[i]]);
                 d.y[i].push(v[cy[i]]);
+            }
+            for j in 0..hinges {
+                d.hinge_axial_force[j].push(v[col[format!("axial_force_{j}").as_str()]]);
             }
             for k in 0..stabs {
                 d.stabilizers[k].fx.push(v[col[format!("stab_{k}_fx").as_str()]]);

@@ -191,6 +191,29 @@ pub fn draw_all(d: &PlotData, dir: &Path) -> Result<Vec<PathBuf>, PlotError> {
     })?;
     out.push(p);
 
+    let p = dir.join("bit_lateral.png");
+    figure(&p, |a| {
+        let bit = d.x.len() - 1;
+        let x: Vec<f64> = d.x[bit].iter().map(|v| v * 1e3).collect();
+        let y: Vec<f64> = d.y[bit].iter().map(|v| v * 1e3).collect();
+        lines(a, "Lateral motion of the bit", "time (s)", "displacement (mm)", &[("X", t, &x), ("Y", t, &y)])
+    })?;
+    out.push(p);
+
+    if d.hinge_axial_force.len() >= 4 {
+        let p = dir.join("hinge_axial_force.png");
+        figure(&p, |a| {
+            let n = d.hinge_axial_force.len();
+            let picks = [0, n / 3, 2 * n / 3, n - 1];
+            let names: Vec<String> = picks.iter().map(|j| format!("hinge {j} (below body {j})")).collect();
+            let kn: Vec<Vec<f64>> = picks.iter().map(|j| d.hinge_axial_force[*j].iter().map(|f| f / 1e3).collect()).collect();
+            let series: Vec<(&str, &[f64], &[f64])> =
+                names.iter().zip(&kn).map(|(nm, v)| (nm.as_str(), t.as_slice(), v.as_slice())).collect();
+            lines(a, "Axial force along the string (compression positive)", "time (s)", "axial force (kN)", &series)
+        })?;
+        out.push(p);
+    }
+
     let p = dir.join("lateral.png");
     figure(&p, |a| {
         let panels = a.split_evenly((1, 2));
@@ -265,4 +288,80 @@ pub fn draw_all(d: &PlotData, dir: &Path) -> Result<Vec<PathBuf>, PlotError> {
     })?;
     out.push(p);
     Ok(out)
+}
+
+/// The Campbell diagram: lateral whirl frequencies against rotary speed,
+/// the 1x and 3x excitation lines and the critical speeds where they cross.
+pub fn campbell(
+    points: &[crate::modal::CampbellPoint],
+    critical: &[crate::modal::CriticalSpeed],
+    path: &Path,
+) -> Result<(), PlotError> {
+    REGISTER.call_once(|| {
+        let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, FONT);
+    });
+    figure(path, |a| {
+        let rpm_max = points.iter().map(|p| p.rpm).fold(0.0, f64::max).max(1.0);
+        let f_max = points
+            .iter()
+            .flat_map(|p| p.forward_hz.iter().chain(&p.backward_hz))
+            .fold(0.0f64, |m, f| m.max(*f))
+            .max(3.0 * rpm_max / 60.0 * 0.5)
+            * 1.1;
+        let mut chart = ChartBuilder::on(a)
+            .caption("Campbell diagram: lateral modes against rotary speed", ("sans-serif", 28))
+            .margin(15)
+            .x_label_area_size(55)
+            .y_label_area_size(90)
+            .build_cartesian_2d(points.first().map_or(0.0, |p| p.rpm)..rpm_max, 0.0..f_max)
+            .map_err(|e| e.to_string())?;
+        chart
+            .configure_mesh()
+            .x_desc("rotary speed (rpm)")
+            .y_desc("frequency (Hz)")
+            .label_style(("sans-serif", 18))
+            .axis_desc_style(("sans-serif", 20))
+            .draw()
+            .map_err(|e| e.to_string())?;
+        let branches = points.iter().map(|p| p.forward_hz.len().min(p.backward_hz.len())).min().unwrap_or(0);
+        for b in 0..branches {
+            let fw = COLORS[0];
+            let bw = COLORS[1];
+            let s = chart
+                .draw_series(LineSeries::new(points.iter().map(|p| (p.rpm, p.forward_hz[b])), fw.stroke_width(2)))
+                .map_err(|e| e.to_string())?;
+            if b == 0 {
+                s.label("forward whirl").legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 25, y)], fw.stroke_width(3)));
+            }
+            let s = chart
+                .draw_series(LineSeries::new(points.iter().map(|p| (p.rpm, p.backward_hz[b])), bw.stroke_width(2)))
+                .map_err(|e| e.to_string())?;
+            if b == 0 {
+                s.label("backward whirl").legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 25, y)], bw.stroke_width(3)));
+            }
+        }
+        let r0 = points.first().map_or(0.0, |p| p.rpm);
+        for (order, color) in [(1.0, BLACK), (3.0, COLORS[2])] {
+            // Ends where it leaves the frame (plotters does not clip lines).
+            let r1 = rpm_max.min(f_max * 60.0 / order);
+            chart
+                .draw_series(LineSeries::new([(r0, order * r0 / 60.0), (r1, order * r1 / 60.0)], color.stroke_width(2)))
+                .map_err(|e| e.to_string())?
+                .label(format!("{order}x rotation"))
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 25, y)], color.stroke_width(3)));
+        }
+        chart
+            .draw_series(critical.iter().map(|c| Circle::new((c.rpm, c.frequency_hz), 6, COLORS[3].filled())))
+            .map_err(|e| e.to_string())?
+            .label("critical speed")
+            .legend(|(x, y)| Circle::new((x + 12, y), 6, COLORS[3].filled()));
+        chart
+            .configure_series_labels()
+            .label_font(("sans-serif", 18))
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .position(SeriesLabelPosition::UpperLeft)
+            .draw()
+            .map_err(|e| e.to_string())
+    })
 }
