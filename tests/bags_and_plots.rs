@@ -29,7 +29,10 @@ fn run_to_bag(dir: &Path, schedule: &Schedule) {
         &mut sim,
         1500,
         schedule,
-        Publication { publish_every: 10, clock_every: 10 },
+        Publication {
+            publish_every: 10,
+            clock_every: 10,
+        },
         "hole",
         |o| {
             let it = output_record(o, &topics)?;
@@ -46,10 +49,30 @@ fn a_bag_replays_its_own_inputs_to_identical_outputs() {
     // Inputs: a torque step at 0.2 s and a VARD command at 0.5 s.
     let inputs = tmp("inputs");
     let mut b = BagWriter::create(&inputs).unwrap();
-    let torque = msgs::SurfaceTorque { torque: 4500.0, ..Default::default() };
-    b.write("/rig/surface_torque", msgs::SurfaceTorque::TYPE_NAME, 200_000_000, &torque).unwrap();
-    let vard = msgs::VardCommand { enabled: true, amplitude: 8000.0, frequency: 60.0, ..Default::default() };
-    b.write("/rig/vard_command", msgs::VardCommand::TYPE_NAME, 500_000_000, &vard).unwrap();
+    let torque = msgs::SurfaceTorque {
+        torque: 4500.0,
+        ..Default::default()
+    };
+    b.write(
+        "/rig/surface_torque",
+        msgs::SurfaceTorque::TYPE_NAME,
+        200_000_000,
+        &torque,
+    )
+    .unwrap();
+    let vard = msgs::VardCommand {
+        enabled: true,
+        amplitude: 8000.0,
+        frequency: 60.0,
+        ..Default::default()
+    };
+    b.write(
+        "/rig/vard_command",
+        msgs::VardCommand::TYPE_NAME,
+        500_000_000,
+        &vard,
+    )
+    .unwrap();
     b.finish().unwrap();
     let schedule = Schedule::from_bag(&inputs).unwrap();
     assert_eq!(schedule.len(), 2);
@@ -58,7 +81,10 @@ fn a_bag_replays_its_own_inputs_to_identical_outputs() {
     // The first bag holds the inputs it applied; replaying them gives the
     // same bag, message for message, byte for byte.
     run_to_bag(&second, &Schedule::from_bag(&first).unwrap());
-    let (a, b) = (read_messages(&first).unwrap(), read_messages(&second).unwrap());
+    let (a, b) = (
+        read_messages(&first).unwrap(),
+        read_messages(&second).unwrap(),
+    );
     assert_eq!(a.len(), b.len());
     assert!(a.len() > 700);
     assert!(a == b, "replayed outputs differ");
@@ -69,7 +95,10 @@ fn a_bag_replays_its_own_inputs_to_identical_outputs() {
     // Applied at the step boundary they were scheduled for.
     let applied: Vec<u64> = a
         .iter()
-        .filter(|m| m.type_name == msgs::SurfaceTorque::TYPE_NAME || m.type_name == msgs::VardCommand::TYPE_NAME)
+        .filter(|m| {
+            m.type_name == msgs::SurfaceTorque::TYPE_NAME
+                || m.type_name == msgs::VardCommand::TYPE_NAME
+        })
         .map(|m| m.time_ns)
         .collect();
     assert_eq!(applied, vec![200_000_000, 500_000_000]);
@@ -81,7 +110,10 @@ fn a_bag_replays_its_own_inputs_to_identical_outputs() {
 /// Width and height from a PNG's IHDR chunk.
 fn png_size(path: &Path) -> (u32, u32) {
     let b = std::fs::read(path).unwrap();
-    assert_eq!(&b[..8], &[0x89, b'P', b'N', b'G', b'\r', b'\n', 0x1a, b'\n']);
+    assert_eq!(
+        &b[..8],
+        &[0x89, b'P', b'N', b'G', b'\r', b'\n', 0x1a, b'\n']
+    );
     (
         u32::from_be_bytes([b[16], b[17], b[18], b[19]]),
         u32::from_be_bytes([b[20], b[21], b[22], b[23]]),

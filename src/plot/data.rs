@@ -70,7 +70,8 @@ impl PlotData {
 
     fn from_csv(path: &Path) -> Result<PlotData, PlotError> {
         let name = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| PlotError::Io(name.clone(), e.to_string()))?;
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| PlotError::Io(name.clone(), e.to_string()))?;
         let mut lines = text.lines();
         let header: Vec<&str> = lines
             .next()
@@ -83,9 +84,15 @@ impl PlotData {
                 .copied()
                 .ok_or_else(|| PlotError::Format(name.clone(), format!("no column `{k}`")))
         };
-        let bodies = (0..).take_while(|i| col.contains_key(format!("x_{i}").as_str())).count();
-        let hinges = (0..).take_while(|j| col.contains_key(format!("axial_force_{j}").as_str())).count();
-        let stabs = (0..).take_while(|k| col.contains_key(format!("stab_{k}_fx").as_str())).count();
+        let bodies = (0..)
+            .take_while(|i| col.contains_key(format!("x_{i}").as_str()))
+            .count();
+        let hinges = (0..)
+            .take_while(|j| col.contains_key(format!("axial_force_{j}").as_str()))
+            .count();
+        let stabs = (0..)
+            .take_while(|k| col.contains_key(format!("stab_{k}_fx").as_str()))
+            .count();
         if bodies == 0 {
             return Err(PlotError::Format(name, "no body columns (x_0, ...)".into()));
         }
@@ -93,8 +100,12 @@ impl PlotData {
         let top_w = need("omega_0")?;
         let bit_w = need(&format!("omega_{}", bodies - 1))?;
         let bit_z = need(&format!("z_{}", bodies - 1))?;
-        let cx: Vec<usize> = (0..bodies).map(|i| col[format!("x_{i}").as_str()]).collect();
-        let cy: Vec<usize> = (0..bodies).map(|i| col[format!("y_{i}").as_str()]).collect();
+        let cx: Vec<usize> = (0..bodies)
+            .map(|i| col[format!("x_{i}").as_str()])
+            .collect();
+        let cy: Vec<usize> = (0..bodies)
+            .map(|i| col[format!("y_{i}").as_str()])
+            .collect();
         let mut d = PlotData {
             source: name.clone(),
             body_depth: vec![None; bodies],
@@ -107,9 +118,19 @@ impl PlotData {
         let mut z0 = None;
         for (row, line) in lines.enumerate() {
             let v: Result<Vec<f64>, _> = line.split(',').map(str::parse::<f64>).collect();
-            let v = v.map_err(|_| PlotError::Format(name.clone(), format!("row {}: not numbers", row + 2)))?;
+            let v = v.map_err(|_| {
+                PlotError::Format(name.clone(), format!("row {}: not numbers", row + 2))
+            })?;
             if v.len() != header.len() {
-                return Err(PlotError::Format(name.clone(), format!("row {}: {} columns, header has {}", row + 2, v.len(), header.len())));
+                return Err(PlotError::Format(
+                    name.clone(),
+                    format!(
+                        "row {}: {} columns, header has {}",
+                        row + 2,
+                        v.len(),
+                        header.len()
+                    ),
+                ));
             }
             d.time.push(v[ct]);
             d.surface_rpm.push(v[top_w] * RPM);
@@ -127,8 +148,12 @@ impl PlotData {
                 d.hinge_axial_force[j].push(v[col[format!("axial_force_{j}").as_str()]]);
             }
             for k in 0..stabs {
-                d.stabilizers[k].fx.push(v[col[format!("stab_{k}_fx").as_str()]]);
-                d.stabilizers[k].fy.push(v[col[format!("stab_{k}_fy").as_str()]]);
+                d.stabilizers[k]
+                    .fx
+                    .push(v[col[format!("stab_{k}_fx").as_str()]]);
+                d.stabilizers[k]
+                    .fy
+                    .push(v[col[format!("stab_{k}_fy").as_str()]]);
             }
         }
         Ok(d)
@@ -172,12 +197,14 @@ impl PlotData {
             d.surface_rpm.push(s.rotation_speed_rpm);
             d.wob.push(b.wob);
             d.tob.push(b.tob);
-            d.bit_axial.push(b.axial_position - *z0.get_or_insert(b.axial_position));
+            d.bit_axial
+                .push(b.axial_position - *z0.get_or_insert(b.axial_position));
             if d.x.is_empty() {
                 let mut body = 0;
                 for span in &sp.spans {
                     let idx: Vec<usize> = (body..body + span.x.len()).collect();
-                    d.body_depth.extend(span.body_depth.iter().map(|z| Some(*z)));
+                    d.body_depth
+                        .extend(span.body_depth.iter().map(|z| Some(*z)));
                     d.spans.push((span.top_depth, span.bottom_depth, idx));
                     body += span.x.len();
                 }
@@ -208,7 +235,10 @@ impl PlotData {
             }
         }
         if d.time.is_empty() {
-            return Err(PlotError::Format(d.source, "no drillstring state messages in the bag".into()));
+            return Err(PlotError::Format(
+                d.source,
+                "no drillstring state messages in the bag".into(),
+            ));
         }
         Ok(d)
     }

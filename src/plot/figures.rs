@@ -85,12 +85,17 @@ fn lines(
         let color = COLORS[k % COLORS.len()];
         chart
             .draw_series(LineSeries::new(
-                x.iter().zip(y.iter()).filter(|(a, b)| a.is_finite() && b.is_finite()).map(|(a, b)| (*a, *b)),
+                x.iter()
+                    .zip(y.iter())
+                    .filter(|(a, b)| a.is_finite() && b.is_finite())
+                    .map(|(a, b)| (*a, *b)),
                 color.stroke_width(2),
             ))
             .map_err(|e| e.to_string())?
             .label(*name)
-            .legend(move |(px, py)| PathElement::new(vec![(px, py), (px + 25, py)], color.stroke_width(3)));
+            .legend(move |(px, py)| {
+                PathElement::new(vec![(px, py), (px + 25, py)], color.stroke_width(3))
+            });
     }
     chart
         .configure_series_labels()
@@ -112,7 +117,11 @@ fn spectrum_panel(
     x: &[f64],
     f_max: f64,
 ) -> Result<(), String> {
-    let dt = if time.len() > 1 { (time[time.len() - 1] - time[0]) / (time.len() - 1) as f64 } else { 1.0 };
+    let dt = if time.len() > 1 {
+        (time[time.len() - 1] - time[0]) / (time.len() - 1) as f64
+    } else {
+        1.0
+    };
     let s = amplitude_spectrum(x, dt);
     let f_max = f_max.min(0.5 / dt);
     let pts: Vec<(f64, f64)> = s
@@ -123,7 +132,11 @@ fn spectrum_panel(
         .map(|(f, a)| (*f, *a))
         .collect();
     let top = pts.iter().map(|p| p.1).fold(0.0, f64::max);
-    let title = if top > 0.0 { title.to_string() } else { format!("{title}: no motion") };
+    let title = if top > 0.0 {
+        title.to_string()
+    } else {
+        format!("{title}: no motion")
+    };
     let top = if top > 0.0 { top } else { 1.0 };
     let floor = top * 1e-6;
     let mut chart = ChartBuilder::on(area)
@@ -143,12 +156,18 @@ fn spectrum_panel(
         .draw()
         .map_err(|e| e.to_string())?;
     chart
-        .draw_series(LineSeries::new(pts.into_iter().map(|(f, a)| (f, a.max(floor))), COLORS[0].stroke_width(2)))
+        .draw_series(LineSeries::new(
+            pts.into_iter().map(|(f, a)| (f, a.max(floor))),
+            COLORS[0].stroke_width(2),
+        ))
         .map_err(|e| e.to_string())?;
     Ok(())
 }
 
-fn figure(path: &Path, draw: impl FnOnce(&DrawingArea<BitMapBackend, Shift>) -> Result<(), String>) -> Result<(), PlotError> {
+fn figure(
+    path: &Path,
+    draw: impl FnOnce(&DrawingArea<BitMapBackend, Shift>) -> Result<(), String>,
+) -> Result<(), PlotError> {
     let root = BitMapBackend::new(path, SIZE).into_drawing_area();
     root.fill(&WHITE).map_err(|e| err(path)(e.to_string()))?;
     draw(&root).map_err(err(path))?;
@@ -164,13 +183,20 @@ pub fn draw_all(d: &PlotData, dir: &Path) -> Result<Vec<PathBuf>, PlotError> {
     REGISTER.call_once(|| {
         let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, FONT);
     });
-    std::fs::create_dir_all(dir).map_err(|e| PlotError::Io(dir.display().to_string(), e.to_string()))?;
+    std::fs::create_dir_all(dir)
+        .map_err(|e| PlotError::Io(dir.display().to_string(), e.to_string()))?;
     let mut out = Vec::new();
     let t = &d.time;
 
     let p = dir.join("rotation_speed.png");
     figure(&p, |a| {
-        lines(a, "Rotation speed", "time (s)", "speed (rpm)", &[("bit", t, &d.bit_rpm), ("surface (top)", t, &d.surface_rpm)])
+        lines(
+            a,
+            "Rotation speed",
+            "time (s)",
+            "speed (rpm)",
+            &[("bit", t, &d.bit_rpm), ("surface (top)", t, &d.surface_rpm)],
+        )
     })?;
     out.push(p);
 
@@ -179,15 +205,33 @@ pub fn draw_all(d: &PlotData, dir: &Path) -> Result<Vec<PathBuf>, PlotError> {
         let panels = a.split_evenly((2, 1));
         let wob: Vec<f64> = d.wob.iter().map(|w| w / 1e3).collect();
         let tob: Vec<f64> = d.tob.iter().map(|w| w / 1e3).collect();
-        lines(&panels[0], "Weight on bit", "time (s)", "WOB (kN)", &[("WOB", t, &wob)])?;
-        lines(&panels[1], "Torque on bit", "time (s)", "TOB (kN m)", &[("TOB", t, &tob)])
+        lines(
+            &panels[0],
+            "Weight on bit",
+            "time (s)",
+            "WOB (kN)",
+            &[("WOB", t, &wob)],
+        )?;
+        lines(
+            &panels[1],
+            "Torque on bit",
+            "time (s)",
+            "TOB (kN m)",
+            &[("TOB", t, &tob)],
+        )
     })?;
     out.push(p);
 
     let p = dir.join("bit_axial.png");
     figure(&p, |a| {
         let z: Vec<f64> = d.bit_axial.iter().map(|z| z * 1e3).collect();
-        lines(a, "Axial motion of the bit", "time (s)", "axial displacement (mm, up +)", &[("bit", t, &z)])
+        lines(
+            a,
+            "Axial motion of the bit",
+            "time (s)",
+            "axial displacement (mm, up +)",
+            &[("bit", t, &z)],
+        )
     })?;
     out.push(p);
 
@@ -196,7 +240,13 @@ pub fn draw_all(d: &PlotData, dir: &Path) -> Result<Vec<PathBuf>, PlotError> {
         let bit = d.x.len() - 1;
         let x: Vec<f64> = d.x[bit].iter().map(|v| v * 1e3).collect();
         let y: Vec<f64> = d.y[bit].iter().map(|v| v * 1e3).collect();
-        lines(a, "Lateral motion of the bit", "time (s)", "displacement (mm)", &[("X", t, &x), ("Y", t, &y)])
+        lines(
+            a,
+            "Lateral motion of the bit",
+            "time (s)",
+            "displacement (mm)",
+            &[("X", t, &x), ("Y", t, &y)],
+        )
     })?;
     out.push(p);
 
@@ -205,11 +255,26 @@ pub fn draw_all(d: &PlotData, dir: &Path) -> Result<Vec<PathBuf>, PlotError> {
         figure(&p, |a| {
             let n = d.hinge_axial_force.len();
             let picks = [0, n / 3, 2 * n / 3, n - 1];
-            let names: Vec<String> = picks.iter().map(|j| format!("hinge {j} (below body {j})")).collect();
-            let kn: Vec<Vec<f64>> = picks.iter().map(|j| d.hinge_axial_force[*j].iter().map(|f| f / 1e3).collect()).collect();
-            let series: Vec<(&str, &[f64], &[f64])> =
-                names.iter().zip(&kn).map(|(nm, v)| (nm.as_str(), t.as_slice(), v.as_slice())).collect();
-            lines(a, "Axial force along the string (compression positive)", "time (s)", "axial force (kN)", &series)
+            let names: Vec<String> = picks
+                .iter()
+                .map(|j| format!("hinge {j} (below body {j})"))
+                .collect();
+            let kn: Vec<Vec<f64>> = picks
+                .iter()
+                .map(|j| d.hinge_axial_force[*j].iter().map(|f| f / 1e3).collect())
+                .collect();
+            let series: Vec<(&str, &[f64], &[f64])> = names
+                .iter()
+                .zip(&kn)
+                .map(|(nm, v)| (nm.as_str(), t.as_slice(), v.as_slice()))
+                .collect();
+            lines(
+                a,
+                "Axial force along the string (compression positive)",
+                "time (s)",
+                "axial force (kN)",
+                &series,
+            )
         })?;
         out.push(p);
     }
@@ -217,12 +282,20 @@ pub fn draw_all(d: &PlotData, dir: &Path) -> Result<Vec<PathBuf>, PlotError> {
     let p = dir.join("lateral.png");
     figure(&p, |a| {
         let panels = a.split_evenly((1, 2));
-        let radial = |i: usize| -> Vec<f64> { d.x[i].iter().zip(&d.y[i]).map(|(x, y)| x.hypot(*y) * 1e3).collect() };
+        let radial = |i: usize| -> Vec<f64> {
+            d.x[i]
+                .iter()
+                .zip(&d.y[i])
+                .map(|(x, y)| x.hypot(*y) * 1e3)
+                .collect()
+        };
         // Per span: the largest radial displacement in it at each time.
         let mut names = Vec::new();
         let mut curves = Vec::new();
         if d.spans.is_empty() {
-            let worst = (0..d.x.len()).max_by(|a, b| rms(&radial(*a)).total_cmp(&rms(&radial(*b)))).unwrap_or(0);
+            let worst = (0..d.x.len())
+                .max_by(|a, b| rms(&radial(*a)).total_cmp(&rms(&radial(*b))))
+                .unwrap_or(0);
             names.push(format!("body {worst} (largest)"));
             curves.push(radial(worst));
             names.push(format!("body {} (bit)", d.x.len() - 1));
@@ -239,19 +312,44 @@ pub fn draw_all(d: &PlotData, dir: &Path) -> Result<Vec<PathBuf>, PlotError> {
                 curves.push(c);
             }
         }
-        let series: Vec<(&str, &[f64], &[f64])> =
-            names.iter().zip(&curves).map(|(n, c)| (n.as_str(), t.as_slice(), c.as_slice())).collect();
-        lines(&panels[0], "Lateral displacement per span (largest in span)", "time (s)", "radial displacement (mm)", &series)?;
+        let series: Vec<(&str, &[f64], &[f64])> = names
+            .iter()
+            .zip(&curves)
+            .map(|(n, c)| (n.as_str(), t.as_slice(), c.as_slice()))
+            .collect();
+        lines(
+            &panels[0],
+            "Lateral displacement per span (largest in span)",
+            "time (s)",
+            "radial displacement (mm)",
+            &series,
+        )?;
         let bit = d.x.len() - 1;
-        let worst = (0..d.x.len()).max_by(|a, b| rms(&radial(*a)).total_cmp(&rms(&radial(*b)))).unwrap_or(bit);
+        let worst = (0..d.x.len())
+            .max_by(|a, b| rms(&radial(*a)).total_cmp(&rms(&radial(*b))))
+            .unwrap_or(bit);
         let label = |i: usize| match d.body_depth.get(i).copied().flatten() {
             Some(z) => format!("at {z:.1} m"),
             None => format!("body {i}"),
         };
         let mm = |v: &[f64]| -> Vec<f64> { v.iter().map(|x| x * 1e3).collect() };
-        let (bx, by, wx, wy) = (mm(&d.x[bit]), mm(&d.y[bit]), mm(&d.x[worst]), mm(&d.y[worst]));
-        let (nb, nw) = (format!("bit ({})", label(bit)), format!("largest motion ({})", label(worst)));
-        lines(&panels[1], "Whirl orbit", "x (mm)", "y (mm)", &[(nb.as_str(), &bx, &by), (nw.as_str(), &wx, &wy)])
+        let (bx, by, wx, wy) = (
+            mm(&d.x[bit]),
+            mm(&d.y[bit]),
+            mm(&d.x[worst]),
+            mm(&d.y[worst]),
+        );
+        let (nb, nw) = (
+            format!("bit ({})", label(bit)),
+            format!("largest motion ({})", label(worst)),
+        );
+        lines(
+            &panels[1],
+            "Whirl orbit",
+            "x (mm)",
+            "y (mm)",
+            &[(nb.as_str(), &bx, &by), (nw.as_str(), &wx, &wy)],
+        )
     })?;
     out.push(p);
 
@@ -270,11 +368,25 @@ pub fn draw_all(d: &PlotData, dir: &Path) -> Result<Vec<PathBuf>, PlotError> {
             let mags: Vec<Vec<f64>> = d
                 .stabilizers
                 .iter()
-                .map(|s| s.fx.iter().zip(&s.fy).map(|(x, y)| x.hypot(*y) / 1e3).collect())
+                .map(|s| {
+                    s.fx.iter()
+                        .zip(&s.fy)
+                        .map(|(x, y)| x.hypot(*y) / 1e3)
+                        .collect()
+                })
                 .collect();
-            let series: Vec<(&str, &[f64], &[f64])> =
-                names.iter().zip(&mags).map(|(n, m)| (n.as_str(), t.as_slice(), m.as_slice())).collect();
-            lines(a, "Stabilizer reactions", "time (s)", "reaction force (kN)", &series)
+            let series: Vec<(&str, &[f64], &[f64])> = names
+                .iter()
+                .zip(&mags)
+                .map(|(n, m)| (n.as_str(), t.as_slice(), m.as_slice()))
+                .collect();
+            lines(
+                a,
+                "Stabilizer reactions",
+                "time (s)",
+                "reaction force (kN)",
+                &series,
+            )
         })?;
         out.push(p);
     }
@@ -283,8 +395,22 @@ pub fn draw_all(d: &PlotData, dir: &Path) -> Result<Vec<PathBuf>, PlotError> {
     figure(&p, |a| {
         let panels = a.split_evenly((2, 1));
         let z: Vec<f64> = d.bit_axial.iter().map(|z| z * 1e3).collect();
-        spectrum_panel(&panels[0], "Spectrum of the bit's axial motion (VARD line, axial modes)", "mm", t, &z, 200.0)?;
-        spectrum_panel(&panels[1], "Spectrum of the bit's angular velocity (torsional modes)", "rad/s", t, &d.bit_omega, 50.0)
+        spectrum_panel(
+            &panels[0],
+            "Spectrum of the bit's axial motion (VARD line, axial modes)",
+            "mm",
+            t,
+            &z,
+            200.0,
+        )?;
+        spectrum_panel(
+            &panels[1],
+            "Spectrum of the bit's angular velocity (torsional modes)",
+            "rad/s",
+            t,
+            &d.bit_omega,
+            50.0,
+        )
     })?;
     out.push(p);
     Ok(out)
@@ -309,7 +435,10 @@ pub fn campbell(
             .max(3.0 * rpm_max / 60.0 * 0.5)
             * 1.1;
         let mut chart = ChartBuilder::on(a)
-            .caption("Campbell diagram: lateral modes against rotary speed", ("sans-serif", 28))
+            .caption(
+                "Campbell diagram: lateral modes against rotary speed",
+                ("sans-serif", 28),
+            )
             .margin(15)
             .x_label_area_size(55)
             .y_label_area_size(90)
@@ -323,21 +452,35 @@ pub fn campbell(
             .axis_desc_style(("sans-serif", 20))
             .draw()
             .map_err(|e| e.to_string())?;
-        let branches = points.iter().map(|p| p.forward_hz.len().min(p.backward_hz.len())).min().unwrap_or(0);
+        let branches = points
+            .iter()
+            .map(|p| p.forward_hz.len().min(p.backward_hz.len()))
+            .min()
+            .unwrap_or(0);
         for b in 0..branches {
             let fw = COLORS[0];
             let bw = COLORS[1];
             let s = chart
-                .draw_series(LineSeries::new(points.iter().map(|p| (p.rpm, p.forward_hz[b])), fw.stroke_width(2)))
+                .draw_series(LineSeries::new(
+                    points.iter().map(|p| (p.rpm, p.forward_hz[b])),
+                    fw.stroke_width(2),
+                ))
                 .map_err(|e| e.to_string())?;
             if b == 0 {
-                s.label("forward whirl").legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 25, y)], fw.stroke_width(3)));
+                s.label("forward whirl").legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 25, y)], fw.stroke_width(3))
+                });
             }
             let s = chart
-                .draw_series(LineSeries::new(points.iter().map(|p| (p.rpm, p.backward_hz[b])), bw.stroke_width(2)))
+                .draw_series(LineSeries::new(
+                    points.iter().map(|p| (p.rpm, p.backward_hz[b])),
+                    bw.stroke_width(2),
+                ))
                 .map_err(|e| e.to_string())?;
             if b == 0 {
-                s.label("backward whirl").legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 25, y)], bw.stroke_width(3)));
+                s.label("backward whirl").legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 25, y)], bw.stroke_width(3))
+                });
             }
         }
         let r0 = points.first().map_or(0.0, |p| p.rpm);
@@ -345,13 +488,22 @@ pub fn campbell(
             // Ends where it leaves the frame (plotters does not clip lines).
             let r1 = rpm_max.min(f_max * 60.0 / order);
             chart
-                .draw_series(LineSeries::new([(r0, order * r0 / 60.0), (r1, order * r1 / 60.0)], color.stroke_width(2)))
+                .draw_series(LineSeries::new(
+                    [(r0, order * r0 / 60.0), (r1, order * r1 / 60.0)],
+                    color.stroke_width(2),
+                ))
                 .map_err(|e| e.to_string())?
                 .label(format!("{order}x rotation"))
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 25, y)], color.stroke_width(3)));
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 25, y)], color.stroke_width(3))
+                });
         }
         chart
-            .draw_series(critical.iter().map(|c| Circle::new((c.rpm, c.frequency_hz), 6, COLORS[3].filled())))
+            .draw_series(
+                critical
+                    .iter()
+                    .map(|c| Circle::new((c.rpm, c.frequency_hz), 6, COLORS[3].filled())),
+            )
             .map_err(|e| e.to_string())?
             .label("critical speed")
             .legend(|(x, y)| Circle::new((x + 12, y), 6, COLORS[3].filled()));
