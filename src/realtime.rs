@@ -404,3 +404,57 @@ impl LoopStatus {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::params::Params;
+    use std::sync::mpsc;
+
+    /// If the state ever becomes non-finite, the loop reports the error,
+    /// publishes no state until reset, and a reset recovers.
+    #[test]
+    fn a_non_finite_state_stops_state_publication_until_reset() {
+        let p = Params::default();
+        let mut sim = Simulator::new(&p).unwrap();
+        let mut broken = sim.state().clone();
+        broken.bodies[3].velocity.x = f64::NAN;
+        sim.set_state(broken).unwrap();
+        let status = Arc::new(Mutex::new(LoopStatus::new(0.0)));
+        let (out_tx, out_rx) = mpsc::sync_channel(10_000);
+        let (cmd_tx, cmd_rx) = mpsc::channel();
+        let config = LoopConfig::new(p.simulation.time_step, 100.0, 100.0, 0.0, false);
+        let lp = PhysicsLoop::new(sim, "hole", config, out_tx, status.clone());
+        let thread = std::thread::spawn(move || lp.run(cmd_rx));
+        // Bounded wait for the loop to notice.
+        let deadline = Instant::now() + Duration::from_secs(10);
+        while !matches!(status.lock().unwrap().state, RunState::Error(_)) {
+            assert!(Instant::now() < deadline, "no error reported");
+            std::thread::sleep(Duration::from_millis(5));
+        }
+        // Whatever was published before the error is drained; then nothing.
+        while out_rx.try_recv().is_ok() {}
+        std::thread::sleep(Duration::from_millis(100));
+        let leaked: Vec<Output> = out_rx
+            .try_iter()
+            .filter(|o| !matches!(o, Output::Clock(_)))
+            .collect();
+        assert!(leaked.is_empty(), "state published in error: {leaked:?}");
+        let (rtx, rrx) = mpsc::channel();
+        cmd_tx.send(Command::Reset(rtx)).unwrap();
+        assert_eq!(rrx.recv_timeout(Duration::from_secs(10)).unwrap(), Ok(0.0));
+        // After the reset: running, and finite states again.
+        let mut states = 0;
+        let deadline = Instant::now() + Duration::from_secs(10);
+        while states < 5 {
+            assert!(Instant::now() < deadline, "no states after reset");
+            if let Ok(Output::BitState(b)) = out_rx.recv_timeout(Duration::from_secs(1)) {
+                assert!(b.angular_velocity.is_finite() && b.axial_position.is_finite());
+                states += 1;
+            }
+        }
+        assert_eq!(status.lock().unwrap().state, RunState::Running);
+        cmd_tx.send(Command::Shutdown).unwrap();
+        thread.join().unwrap();
+    }
+}
