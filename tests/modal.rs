@@ -186,25 +186,7 @@ fn modal_frequencies_agree_with_the_time_domain_simulator() {
     let base = fixed_free(30);
     let modes = natural_modes(&base).unwrap();
     let (fa, ft) = (of(&modes, "axial")[0], of(&modes, "torsional")[0]);
-    let kicked = scenario(
-        "thesis_spin_up",
-        &[
-            "gravity.enabled=false",
-            "top.torsional=held",
-            "hinge_damping.axial_ratio=0.02",
-            "hinge_damping.torsional_ratio=0.02",
-            "loads.names=[push, twist]",
-            "loads.push.direction=z",
-            "loads.push.depth=60.0",
-            "loads.push.magnitude=1.0e5",
-            "loads.push.duration=0.001",
-            "loads.twist.kind=torque",
-            "loads.twist.direction=z",
-            "loads.twist.depth=60.0",
-            "loads.twist.magnitude=1.0e3",
-            "loads.twist.duration=0.001",
-        ],
-    );
+    let kicked = fixed_free_kicked(30, 0.02);
     let samples = run(&kicked, 8.0, 4);
     let dt = samples[1].time - samples[0].time;
     let sa = amplitude_spectrum(&series(&samples, |s| s.bodies[29].z), dt);

@@ -12,36 +12,9 @@ use drillstring_sim::output::Sample;
 use drillstring_sim::{Params, Simulator};
 use std::f64::consts::PI;
 
-/// The collar held at the top (anchor springs in every direction), free at
-/// the bit, no gravity, no damping, kicked axially and in torsion at the bit.
-fn fixed_free(segments: usize) -> Params {
-    let n = segments.to_string();
-    scenario(
-        "thesis_spin_up",
-        &[
-            &format!("string.segments={n}"),
-            "gravity.enabled=false",
-            "top.torsional=held",
-            "hinge_damping.axial_ratio=0.0",
-            "hinge_damping.torsional_ratio=0.0",
-            "loads.names=[push, twist]",
-            "loads.push.kind=force",
-            "loads.push.direction=z",
-            "loads.push.depth=60.0",
-            "loads.push.magnitude=1.0e5",
-            "loads.push.duration=0.001",
-            "loads.twist.kind=torque",
-            "loads.twist.direction=z",
-            "loads.twist.depth=60.0",
-            "loads.twist.magnitude=1.0e3",
-            "loads.twist.duration=0.001",
-        ],
-    )
-}
-
 #[test]
 fn fixed_free_first_axial_and_torsional_frequencies_read_1_7_percent_low_at_30_bodies() {
-    let p = fixed_free(30);
+    let p = fixed_free_kicked(30, 0.0);
     let samples = run(&p, 8.0, 4);
     let dt = samples[1].time - samples[0].time;
     let axial = amplitude_spectrum(&series(&samples, |s| s.bodies[29].z), dt);

@@ -394,74 +394,74 @@ async fn serve(
             );
         }
     };
+    // One task per input topic: check, count, forward or warn.
+    fn forward<M, F>(
+        sub: ros2_client::Subscription<M>,
+        tx: mpsc::Sender<Command>,
+        rejected: Arc<Rejections>,
+        counter: fn(&Rejections) -> &std::sync::atomic::AtomicU64,
+        warn: impl Fn(InputError) + Send + 'static,
+        check: F,
+    ) where
+        M: ros2_client::Message + Send + Sync + 'static,
+        F: Fn(M) -> Result<AppliedInput, InputError> + Send + 'static,
     {
-        let (tx, rej, warn) = (cmd_tx.clone(), rejected.clone(), warn.clone());
         tokio::spawn(async move {
-            let s = sub_torque.async_stream();
+            let s = sub.async_stream();
             futures::pin_mut!(s);
             while let Some(r) = s.next().await {
-                if let Ok((m, _)) = r {
-                    match limits.surface_torque("surface_torque.torque", m.torque) {
-                        Ok(_) => {
-                            rej.accepted.fetch_add(1, Ordering::Relaxed);
-                            let _ = tx.send(Command::Input(AppliedInput::SurfaceTorque(m)));
-                        }
-                        Err(e) => {
-                            rej.surface_torque.fetch_add(1, Ordering::Relaxed);
-                            warn(e);
-                        }
+                let Ok((m, _)) = r else { continue };
+                match check(m) {
+                    Ok(input) => {
+                        rejected.accepted.fetch_add(1, Ordering::Relaxed);
+                        let _ = tx.send(Command::Input(input));
+                    }
+                    Err(e) => {
+                        counter(&rejected).fetch_add(1, Ordering::Relaxed);
+                        warn(e);
                     }
                 }
             }
         });
     }
-    {
-        let (tx, rej, warn) = (cmd_tx.clone(), rejected.clone(), warn.clone());
-        tokio::spawn(async move {
-            let s = sub_hook.async_stream();
-            futures::pin_mut!(s);
-            while let Some(r) = s.next().await {
-                if let Ok((m, _)) = r {
-                    match limits.hook_load("hook_load.load", m.load) {
-                        Ok(_) => {
-                            rej.accepted.fetch_add(1, Ordering::Relaxed);
-                            let _ = tx.send(Command::Input(AppliedInput::HookLoad(m)));
-                        }
-                        Err(e) => {
-                            rej.hook_load.fetch_add(1, Ordering::Relaxed);
-                            warn(e);
-                        }
-                    }
-                }
-            }
-        });
-    }
-    {
-        let (tx, rej, warn) = (cmd_tx.clone(), rejected.clone(), warn.clone());
-        tokio::spawn(async move {
-            let s = sub_vard.async_stream();
-            futures::pin_mut!(s);
-            while let Some(r) = s.next().await {
-                if let Ok((m, _)) = r {
-                    let cmd = VardCommand {
-                        enabled: m.enabled,
-                        amplitude: m.amplitude,
-                        frequency: m.frequency,
-                    };
-                    match limits.vard("vard_command", cmd) {
-                        Ok(_) => {
-                            rej.accepted.fetch_add(1, Ordering::Relaxed);
-                            let _ = tx.send(Command::Input(AppliedInput::Vard(m)));
-                        }
-                        Err(e) => {
-                            rej.vard_command.fetch_add(1, Ordering::Relaxed);
-                            warn(e);
-                        }
-                    }
-                }
-            }
-        });
-    }
+    forward(
+        sub_torque,
+        cmd_tx.clone(),
+        rejected.clone(),
+        |r| &r.surface_torque,
+        warn.clone(),
+        move |m: msgs::SurfaceTorque| {
+            limits.surface_torque("surface_torque.torque", m.torque)?;
+            Ok(AppliedInput::SurfaceTorque(m))
+        },
+    );
+    forward(
+        sub_hook,
+        cmd_tx.clone(),
+        rejected.clone(),
+        |r| &r.hook_load,
+        warn.clone(),
+        move |m: msgs::HookLoad| {
+            limits.hook_load("hook_load.load", m.load)?;
+            Ok(AppliedInput::HookLoad(m))
+        },
+    );
+    forward(
+        sub_vard,
+        cmd_tx.clone(),
+        rejected.clone(),
+        |r| &r.vard_command,
+        warn,
+        move |m: msgs::VardCommand| {
+            let cmd = VardCommand {
+                enabled: m.enabled,
+                amplitude: m.amplitude,
+                frequency: m.frequency,
+            };
+            limits.vard("vard_command", cmd)?;
+            Ok(AppliedInput::Vard(m))
+        },
+    );
 
     // Services: forwarded to the physics loop, answered when it has acted.
     async fn ask(

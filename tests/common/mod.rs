@@ -14,6 +14,31 @@ pub fn scenario(name: &str, sets: &[&str]) -> Params {
     }
 }
 
+/// The collar held at the top (anchor springs in every direction), free at
+/// the bit, no gravity, with axial and torsional hinge damping `ratio`,
+/// kicked axially (1e5 N) and in torsion (1e3 N m) at the bit for 1 ms.
+pub fn fixed_free_kicked(segments: usize, ratio: f64) -> Params {
+    let sets = [
+        format!("string.segments={segments}"),
+        "gravity.enabled=false".into(),
+        "top.torsional=held".into(),
+        format!("hinge_damping.axial_ratio={ratio}"),
+        format!("hinge_damping.torsional_ratio={ratio}"),
+        "loads.names=[push, twist]".into(),
+        "loads.push.direction=z".into(),
+        "loads.push.depth=60.0".into(),
+        "loads.push.magnitude=1.0e5".into(),
+        "loads.push.duration=0.001".into(),
+        "loads.twist.kind=torque".into(),
+        "loads.twist.direction=z".into(),
+        "loads.twist.depth=60.0".into(),
+        "loads.twist.magnitude=1.0e3".into(),
+        "loads.twist.duration=0.001".into(),
+    ];
+    let refs: Vec<&str> = sets.iter().map(String::as_str).collect();
+    scenario("thesis_spin_up", &refs)
+}
+
 /// Runs `p` for `duration` sim seconds and returns a sample every `every`
 /// steps (the initial state included).
 pub fn run(p: &Params, duration: f64, every: u64) -> Vec<Sample> {
