@@ -9,7 +9,7 @@ use drillstring_sim::analysis::fit::rms;
 use drillstring_sim::analysis::spectrum::amplitude_spectrum;
 use drillstring_sim::inputs::Inputs;
 use drillstring_sim::output::Sample;
-use drillstring_sim::{Params, Simulator};
+use drillstring_sim::Simulator;
 use std::f64::consts::PI;
 
 #[test]
