@@ -135,6 +135,9 @@ pub struct PhysicsLoop {
     anchor: (Instant, f64),
     window: (Instant, f64, u64),
     dropped: u64,
+    /// While stepping on request (paused, no pacing) outputs are handed over
+    /// waiting for room, so that none is dropped.
+    lossless: bool,
 }
 
 impl PhysicsLoop {
@@ -164,6 +167,7 @@ impl PhysicsLoop {
             anchor: (now, 0.0),
             window: (now, 0.0, 0),
             dropped: 0,
+            lossless: false,
             sim,
         }
     }
@@ -254,12 +258,14 @@ impl PhysicsLoop {
                 let r = if self.state != RunState::Paused {
                     Err("step works only while paused: pause first".to_string())
                 } else {
+                    self.lossless = true;
                     for _ in 0..k {
                         self.step_once();
                         if let RunState::Error(_) = self.state {
                             break;
                         }
                     }
+                    self.lossless = false;
                     match &self.state {
                         RunState::Error(e) => Err(e.clone()),
                         _ => Ok(self.sim.state().time),
@@ -291,6 +297,10 @@ impl PhysicsLoop {
     }
 
     fn send(&mut self, o: Output) {
+        if self.lossless {
+            let _ = self.out.send(o);
+            return;
+        }
         match self.out.try_send(o) {
             Ok(()) => {}
             Err(TrySendError::Full(_)) => self.dropped += 1,

@@ -130,11 +130,17 @@ fn param_value(v: &Value) -> ParameterValue {
 }
 
 fn qos_reliable(depth: usize) -> QosProfile {
+    // A full writer waits a little (on the publishing thread, never the
+    // physics thread) rather than dropping at once.
     QosProfile::publisher_default()
-        .reliability_reliable(WhenFull::Fail)
+        .reliability_reliable(WhenFull::Wait(Duration::from_millis(20)))
         .durability(Durability::Volatile)
         .history(History::KeepLast { depth })
 }
+
+/// History of the state publishers: a second of output at the default rate,
+/// so bursts (stepping on request) reach reliable readers whole.
+const OUTPUT_DEPTH: usize = 100;
 
 fn qos_subscription() -> QosProfile {
     QosProfile::subscription_default()
@@ -236,28 +242,28 @@ async fn serve(
         "bit_state",
         "drillstring_sim",
         "BitState",
-        10
+        OUTPUT_DEPTH
     );
     let pub_spans = publisher!(
         msgs::SpanLateralDisplacement,
         "span_lateral_displacement",
         "drillstring_sim",
         "SpanLateralDisplacement",
-        10
+        OUTPUT_DEPTH
     );
     let pub_stab = publisher!(
         msgs::StabilizerReactions,
         "stabilizer_reactions",
         "drillstring_sim",
         "StabilizerReactions",
-        10
+        OUTPUT_DEPTH
     );
     let pub_surf = publisher!(
         msgs::SurfaceState,
         "surface_state",
         "drillstring_sim",
         "SurfaceState",
-        10
+        OUTPUT_DEPTH
     );
     let pub_clock = publisher!(
         msgs::rosgraph_msgs::Clock,

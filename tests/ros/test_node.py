@@ -36,12 +36,22 @@ def diag_value(msgs, key):
     return None
 
 
+def phasors(times, x, freqs):
+    """Least-squares amplitudes and phases of the components of x at the
+    given frequencies (Hz), fitted jointly, so that gaps in the samples do
+    not leak one line into another."""
+    times, x = np.asarray(times), np.asarray(x)
+    cols = [np.ones_like(times)]
+    for f in freqs:
+        cols += [np.cos(2 * np.pi * f * times), np.sin(2 * np.pi * f * times)]
+    c, *_ = np.linalg.lstsq(np.column_stack(cols), x, rcond=None)
+    return [(math.hypot(c[1 + 2 * k], c[2 + 2 * k]), math.atan2(-c[2 + 2 * k], c[1 + 2 * k]))
+            for k in range(len(freqs))]
+
+
 def phasor(times, x, f):
     """Least-squares amplitude and phase of the component of x at f Hz."""
-    times, x = np.asarray(times), np.asarray(x)
-    a = np.column_stack([np.ones_like(times), np.cos(2 * np.pi * f * times), np.sin(2 * np.pi * f * times)])
-    c, *_ = np.linalg.lstsq(a, x, rcond=None)
-    return math.hypot(c[1], c[2]), math.atan2(-c[2], c[1])
+    return phasors(times, x, [f])[0]
 
 
 def wait_for_publisher(ros, topic, timeout=20.0):
@@ -127,8 +137,10 @@ def test_vard_command_puts_its_frequency_into_the_bit_axial_motion(ros, start_no
     ros.spin_until(lambda: bits and t(bits[-1].header.stamp) >= 1.5 - 1e-9, 30.0, "1.5 s of bit states")
     window = [(t(m.header.stamp), m.axial_position) for m in bits if t(m.header.stamp) >= 0.5]
     times, z = zip(*window)
-    a100, _ = phasor(times, z, 100.0)
-    others = [phasor(times, z, f)[0] for f in (40.0, 70.0, 130.0, 160.0)]
+    # Every 1 ms sample of 1 s arrives (stepping on request is lossless).
+    assert len(window) >= 1000, len(window)
+    fit = phasors(times, z, [100.0, 21.2, 40.0, 70.0, 130.0, 160.0])
+    a100, others = fit[0][0], [a for a, _ in fit[2:]]
     # Offline the line is 1.2e-5 m and 100x above its neighbours.
     assert a100 > 5e-6 and a100 > 20 * max(others), (a100, others)
 
