@@ -289,8 +289,10 @@ def test_a_use_sim_time_node_follows_clock(ros, start_node):
             ros.spin_for(0.2)
             now = follower.get_clock().now().nanoseconds * 1e-9
             latest = t(clocks[-1].clock)
-            # The follower's time is the latest /clock (one period: 10 ms).
-            assert abs(now - latest) <= 0.0101, (now, latest)
+            # The follower's time is the latest /clock it has taken: the two
+            # subscriptions share one executor but may be a message or two
+            # apart (10 ms each).
+            assert abs(now - latest) <= 0.0201, (now, latest)
         assert t(clocks[-1].clock) > 0.5
     finally:
         ros.executor.remove_node(follower)
