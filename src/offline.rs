@@ -12,7 +12,7 @@ use crate::msgs;
 use crate::msgs::convert::{stamp, MessageBuilder};
 use crate::msgs::rosgraph_msgs::Clock;
 use crate::output::Sample;
-use crate::realtime::{AppliedInput, Output};
+use crate::realtime::{state_outputs, AppliedInput, Output};
 
 /// Inputs to apply, each at the sim time (ns) of the step it starts.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -70,10 +70,9 @@ pub fn run(
     let first = Sample::capture(sim);
     let builder = MessageBuilder::new(sim.chain(), frame_id, first.bit_height);
     let publish_state = |s: &Sample, output: &mut dyn FnMut(&Output) -> Result<(), BagError>| {
-        output(&Output::BitState(builder.bit_state(s)))?;
-        output(&Output::Spans(builder.spans(s)))?;
-        output(&Output::Stabilizers(builder.stabilizers(s)))?;
-        output(&Output::Surface(builder.surface(s)))
+        state_outputs(&builder, s)
+            .iter()
+            .try_for_each(&mut *output)
     };
     publish_state(&first, &mut output)?;
     output(&Output::Clock(Clock {

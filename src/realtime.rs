@@ -34,6 +34,17 @@ pub enum Output {
     },
 }
 
+/// The state outputs of one sample, in the order the node publishes them
+/// (shared with offline runs, so their bags match the node's).
+pub fn state_outputs(builder: &MessageBuilder, s: &Sample) -> [Output; 4] {
+    [
+        Output::BitState(builder.bit_state(s)),
+        Output::Spans(builder.spans(s)),
+        Output::Stabilizers(builder.stabilizers(s)),
+        Output::Surface(builder.surface(s)),
+    ]
+}
+
 /// A validated input message.
 #[derive(Debug, Clone, PartialEq)]
 pub enum AppliedInput {
@@ -317,17 +328,9 @@ impl PhysicsLoop {
             ));
             return;
         }
-        let b = &self.builder;
-        let (bit, spans, stabs, surf) = (
-            b.bit_state(&s),
-            b.spans(&s),
-            b.stabilizers(&s),
-            b.surface(&s),
-        );
-        self.send(Output::BitState(bit));
-        self.send(Output::Spans(spans));
-        self.send(Output::Stabilizers(stabs));
-        self.send(Output::Surface(surf));
+        for o in state_outputs(&self.builder, &s) {
+            self.send(o);
+        }
         if let Ok(mut st) = self.status.lock() {
             st.last = Some(s);
         }

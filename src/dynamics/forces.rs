@@ -270,6 +270,20 @@ impl Forces {
         }
     }
 
+    /// Rotation, axis, inertial angular velocity and hinge arms of every
+    /// body for a configuration.
+    fn kinematics(&mut self, chain: &Chain, cfg: &Config) {
+        for i in 0..chain.bodies {
+            let r = cfg.orientation[i].to_rotation_matrix().into_inner();
+            let (at, ab) = chain.hinge_arms(i);
+            self.eval.rotation[i] = r;
+            self.omega_world[i] = r * cfg.omega[i];
+            self.axis[i] = r.column(2).into_owned();
+            self.arm_top[i] = r * at;
+            self.arm_bot[i] = r * ab;
+        }
+    }
+
     #[inline]
     fn side(&self, cfg: &Config, i: usize, top: bool) -> Side {
         let arm = if top {
@@ -298,16 +312,10 @@ impl Forces {
     ) {
         let n = chain.bodies;
         let seg = &chain.segment;
-        // Body kinematics, gravity and drag.
+        self.kinematics(chain, cfg);
+        // Gravity and drag.
         for i in 0..n {
-            let r = cfg.orientation[i].to_rotation_matrix().into_inner();
-            let w = r * cfg.omega[i];
-            let (at, ab) = chain.hinge_arms(i);
-            self.eval.rotation[i] = r;
-            self.omega_world[i] = w;
-            self.axis[i] = r.column(2).into_owned();
-            self.arm_top[i] = r * at;
-            self.arm_bot[i] = r * ab;
+            let w = self.omega_world[i];
             let v = cfg.velocity[i];
             self.eval.force[i] = Vector3::new(
                 -chain.drag_lateral * v.x,
@@ -509,15 +517,9 @@ pub fn energy(chain: &Chain, setup: &LoadSetup, cfg: &Config, hole_bottom: f64) 
     let n = chain.bodies;
     let seg = &chain.segment;
     let mut f = Forces::new(chain);
+    f.kinematics(chain, cfg);
     let mut e = 0.0;
     for i in 0..n {
-        let r = cfg.orientation[i].to_rotation_matrix().into_inner();
-        let (at, ab) = chain.hinge_arms(i);
-        f.eval.rotation[i] = r;
-        f.axis[i] = r.column(2).into_owned();
-        f.omega_world[i] = r * cfg.omega[i];
-        f.arm_top[i] = r * at;
-        f.arm_bot[i] = r * ab;
         let w = cfg.omega[i];
         e += 0.5 * seg.mass * cfg.velocity[i].norm_squared()
             + 0.5

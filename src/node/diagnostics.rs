@@ -139,13 +139,13 @@ pub fn status_line(status: &LoopStatus, rejected: &Rejections) -> String {
             let bit = s.bodies.last().map_or(0.0, |b| b.omega);
             let lateral = s.bodies.last().map_or(0.0, |b| b.x.hypot(b.y));
             format!(
-                "t {:8.2} s | top {:6.1} rpm | bit {:6.1} rpm | WOB {:7.1} kN | TOB {:6.2} kN m | bit lateral {:6.2} mm | RTF {:5.2} | rejected {} | {}",
+                "t {:8.2} s | top {:6.1} rpm | bit {:6.1} rpm | WOB {:7.1} kN | TOB {:6.2} kN m | bit lateral {:7.1} um | RTF {:5.2} | rejected {} | {}",
                 status.sim_time,
                 rpm(top),
                 rpm(bit),
                 s.wob / 1e3,
                 s.tob / 1e3,
-                lateral * 1e3,
+                lateral * 1e6,
                 status.real_time_factor,
                 rejected.total(),
                 state
