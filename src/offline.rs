@@ -70,9 +70,7 @@ pub fn run(
     let first = Sample::capture(sim);
     let builder = MessageBuilder::new(sim.chain(), frame_id, first.bit_height);
     let publish_state = |s: &Sample, output: &mut dyn FnMut(&Output) -> Result<(), BagError>| {
-        state_outputs(&builder, s)
-            .iter()
-            .try_for_each(&mut *output)
+        state_outputs(&builder, s).iter().try_for_each(&mut *output)
     };
     publish_state(&first, &mut output)?;
     output(&Output::Clock(Clock {
