@@ -161,6 +161,27 @@ fn name(args: &NodeArgs, relative: &str) -> Result<Name, NodeError> {
     parsed.map_err(|e| NodeError::Environment(format!("name `{n}`: {e:?}")))
 }
 
+/// Answers each request of a service server with `handle`, one at a time,
+/// until the node ends.
+fn spawn_server<Req, Resp, F, Fut>(server: ros2_client::Server<Req, Resp>, handle: F)
+where
+    Req: ros2_client::Message + Send + Sync + 'static,
+    Resp: ros2_client::Message + Send + Sync + 'static,
+    F: Fn(Req) -> Fut + Send + 'static,
+    Fut: std::future::Future<Output = Resp> + Send,
+{
+    tokio::spawn(async move {
+        let requests = server.receive_request_stream();
+        futures::pin_mut!(requests);
+        while let Some(r) = requests.next().await {
+            if let Ok((id, req)) = r {
+                let resp = handle(req).await;
+                let _ = server.async_send_response(id, resp).await;
+            }
+        }
+    });
+}
+
 /// Runs the node until SIGINT or SIGTERM. Parameters are loaded and checked
 /// before any DDS traffic.
 pub fn run(args: NodeArgs) -> Result<(), NodeError> {
@@ -484,68 +505,55 @@ async fn serve(
     }
     {
         let tx = cmd_tx.clone();
-        tokio::spawn(async move {
-            let s = srv_reset.receive_request_stream();
-            futures::pin_mut!(s);
-            while let Some(r) = s.next().await {
-                if let Ok((id, _)) = r {
-                    let res = ask(&tx, Command::Reset).await;
-                    let resp = msgs::std_srvs::TriggerResponse {
-                        success: res.is_ok(),
-                        message: match res {
-                            Ok(t) => format!("reset to the initial state (t = {t} s)"),
-                            Err(e) => e,
-                        },
-                    };
-                    let _ = srv_reset.async_send_response(id, resp).await;
+        spawn_server(srv_reset, move |_| {
+            let tx = tx.clone();
+            async move {
+                let res = ask(&tx, Command::Reset).await;
+                msgs::std_srvs::TriggerResponse {
+                    success: res.is_ok(),
+                    message: match res {
+                        Ok(t) => format!("reset to the initial state (t = {t} s)"),
+                        Err(e) => e,
+                    },
                 }
             }
         });
     }
     {
         let tx = cmd_tx.clone();
-        tokio::spawn(async move {
-            let s = srv_pause.receive_request_stream();
-            futures::pin_mut!(s);
-            while let Some(r) = s.next().await {
-                if let Ok((id, req)) = r {
-                    let res = ask(&tx, |rtx| Command::Pause(req.data, rtx)).await;
-                    let resp = msgs::std_srvs::SetBoolResponse {
-                        success: res.is_ok(),
-                        message: match res {
-                            Ok(t) => format!(
-                                "{} at t = {t} s",
-                                if req.data { "paused" } else { "running" }
-                            ),
-                            Err(e) => e,
-                        },
-                    };
-                    let _ = srv_pause.async_send_response(id, resp).await;
+        spawn_server(srv_pause, move |req: msgs::std_srvs::SetBoolRequest| {
+            let tx = tx.clone();
+            async move {
+                let res = ask(&tx, |rtx| Command::Pause(req.data, rtx)).await;
+                msgs::std_srvs::SetBoolResponse {
+                    success: res.is_ok(),
+                    message: match res {
+                        Ok(t) => format!(
+                            "{} at t = {t} s",
+                            if req.data { "paused" } else { "running" }
+                        ),
+                        Err(e) => e,
+                    },
                 }
             }
         });
     }
     {
         let tx = cmd_tx.clone();
-        tokio::spawn(async move {
-            let s = srv_step.receive_request_stream();
-            futures::pin_mut!(s);
-            while let Some(r) = s.next().await {
-                if let Ok((id, req)) = r {
-                    let res = ask(&tx, |rtx| Command::Step(req.steps, rtx)).await;
-                    let resp = match res {
-                        Ok(t) => msgs::StepSimulationResponse {
-                            success: true,
-                            message: format!("stepped {} steps", req.steps),
-                            sim_time: t,
-                        },
-                        Err(e) => msgs::StepSimulationResponse {
-                            success: false,
-                            message: e,
-                            sim_time: f64::NAN,
-                        },
-                    };
-                    let _ = srv_step.async_send_response(id, resp).await;
+        spawn_server(srv_step, move |req: msgs::StepSimulationRequest| {
+            let tx = tx.clone();
+            async move {
+                match ask(&tx, |rtx| Command::Step(req.steps, rtx)).await {
+                    Ok(t) => msgs::StepSimulationResponse {
+                        success: true,
+                        message: format!("stepped {} steps", req.steps),
+                        sim_time: t,
+                    },
+                    Err(e) => msgs::StepSimulationResponse {
+                        success: false,
+                        message: e,
+                        sim_time: f64::NAN,
+                    },
                 }
             }
         });

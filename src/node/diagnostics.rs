@@ -65,7 +65,7 @@ pub fn diagnostic_array(
         key: k.to_string(),
         value: v,
     };
-    let values = vec![
+    let mut values = vec![
         kv(
             "state",
             match status.state {
@@ -93,23 +93,18 @@ pub fn diagnostic_array(
         kv("substepped_steps", status.substepped_steps.to_string()),
         kv("dropped_outputs", status.dropped_outputs.to_string()),
         kv("rejected_inputs", rejected.total().to_string()),
-        kv(
-            "rejected_surface_torque",
-            rejected.surface_torque.load(Ordering::Relaxed).to_string(),
-        ),
-        kv(
-            "rejected_hook_load",
-            rejected.hook_load.load(Ordering::Relaxed).to_string(),
-        ),
-        kv(
-            "rejected_vard_command",
-            rejected.vard_command.load(Ordering::Relaxed).to_string(),
-        ),
-        kv(
-            "accepted_inputs",
-            rejected.accepted.load(Ordering::Relaxed).to_string(),
-        ),
     ];
+    let counters = [
+        ("rejected_surface_torque", &rejected.surface_torque),
+        ("rejected_hook_load", &rejected.hook_load),
+        ("rejected_vard_command", &rejected.vard_command),
+        ("accepted_inputs", &rejected.accepted),
+    ];
+    values.extend(
+        counters
+            .iter()
+            .map(|(k, c)| kv(k, c.load(Ordering::Relaxed).to_string())),
+    );
     DiagnosticArray {
         header: Header {
             stamp: stamp(status.sim_time),
