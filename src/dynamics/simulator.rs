@@ -62,23 +62,39 @@ pub fn cayley(th: Vector3<f64>) -> UnitQuaternion<f64> {
     UnitQuaternion::new_normalize(Quaternion::new(1.0, 0.5 * th.x, 0.5 * th.y, 0.5 * th.z))
 }
 
-/// Exponential map: the unit quaternion of rotation vector `th` (a rotation
-/// by exactly |th|). Computed as the Cayley map of th scaled by
-/// tan(x)/x, x = |th|/2, from its Taylor series while x is small (the
-/// first omitted term is below 1e-17 for x < 0.03, i.e. up to 250 rad/s at
-/// a 0.5 ms step; beyond, tan itself), so a free spin
-/// advances by exactly omega * h per step at little more than Cayley's cost.
+/// Exponential map: the unit quaternion (cos x, sin x th/|th|), x = |th|/2,
+/// of rotation vector `th` (a rotation by exactly |th|). While x is small
+/// (x^2 < 1e-3, i.e. up to 60 rad/s at a 1 ms step) cos x and sin(x)/x come
+/// from their Taylor series in x^2: the first omitted terms, x^10/10! and
+/// x^10/11!, are below 3e-22, far under an ulp, and the quaternion is then
+/// unit to rounding with no square root or division (this map runs for
+/// every body at every Newton iteration); beyond, `sin_cos` itself. A free
+/// spin advances by exactly omega * h per step.
 #[inline]
 pub fn expmap(th: Vector3<f64>) -> UnitQuaternion<f64> {
     let x2 = 0.25 * th.norm_squared();
-    let scale = if x2 < 1e-3 {
-        // tan(x)/x = 1 + x^2/3 + 2x^4/15 + 17x^6/315 + 62x^8/2835 + ...
-        1.0 + x2 * (1.0 / 3.0 + x2 * (2.0 / 15.0 + x2 * (17.0 / 315.0 + x2 * (62.0 / 2835.0))))
+    let (c, sinc) = if x2 < 1e-3 {
+        (
+            1.0 - x2 * (1.0 / 2.0 - x2 * (1.0 / 24.0 - x2 * (1.0 / 720.0 - x2 * (1.0 / 40320.0)))),
+            1.0 - x2
+                * (1.0 / 6.0 - x2 * (1.0 / 120.0 - x2 * (1.0 / 5040.0 - x2 * (1.0 / 362880.0)))),
+        )
     } else {
-        let x = x2.sqrt();
-        x.tan() / x
+        cos_sinc(x2)
     };
-    cayley(th * scale)
+    let v = th * (0.5 * sinc);
+    UnitQuaternion::new_unchecked(Quaternion::new(c, v.x, v.y, v.z))
+}
+
+/// cos x and sin(x)/x from x^2, out of line: inlined, LLVM treats the
+/// `sin_cos` intrinsic as free of side effects and hoists it above the
+/// branch of [`expmap`], so every call paid for it (seen: 6 % of a step).
+#[cold]
+#[inline(never)]
+fn cos_sinc(x2: f64) -> (f64, f64) {
+    let x = x2.sqrt();
+    let (s, c) = x.sin_cos();
+    (c, s / x)
 }
 
 /// The drillstring simulator.
@@ -517,10 +533,12 @@ impl Simulator {
                 step: self.state.steps,
             });
         }
-        self.midpoint(h);
         for i in 0..n {
             let b = &mut self.state.bodies[i];
-            let q1 = self.qm[i] * expmap(self.wm[i] * (0.5 * h));
+            // x1 = x + h vm, q1 = q exp(h wm) (= qm exp(h wm / 2)).
+            let vm = (b.velocity + self.v1[i]) * 0.5;
+            let wm = (b.omega + self.w1[i]) * 0.5;
+            let q1 = b.orientation * expmap(wm * h);
             let q1 = UnitQuaternion::new_normalize(q1.into_inner());
             count_wraps(
                 b.orientation.quaternion(),
@@ -531,7 +549,7 @@ impl Simulator {
             self.state.prev_dw[i] = self.state.last_dw[i];
             self.state.last_dv[i] = self.v1[i] - b.velocity;
             self.state.last_dw[i] = self.w1[i] - b.omega;
-            b.position += self.vm[i] * h;
+            b.position += vm * h;
             b.velocity = self.v1[i];
             b.orientation = q1;
             b.omega = self.w1[i];
@@ -598,6 +616,24 @@ mod tests {
     /// e_k: within 0.05 at 30 bodies (each iteration gains at least 20x) and
     /// 0.1 at 300 (at least 10x; seen 0.055, from the tilt coupling of the
     /// short bit body's neighbour, which S treats in its reference form).
+    /// The series branch of `expmap` and its `sin_cos` branch agree with
+    /// nalgebra's axis-angle quaternion to a few ulps on both sides of the
+    /// switch (|th| = 0.063) and far beyond it, and are unit to rounding.
+    /// 4e-16 is two ulps of 1: each component is a few rounded operations.
+    #[test]
+    fn expmap_is_the_exact_rotation_on_both_sides_of_the_series_switch() {
+        let axis = Vector3::new(0.3, -0.5, 0.8).normalize();
+        for mag in [0.0, 1e-9, 1e-4, 0.01, 0.0632, 0.0633, 0.064, 0.5, 3.0] {
+            let th = axis * mag;
+            let q = expmap(th);
+            let exact = UnitQuaternion::from_scaled_axis(th);
+            let diff = (q.into_inner() - exact.into_inner()).coords.amax();
+            assert!(diff < 4e-16, "|th| = {mag}: differs by {diff:e}");
+            let unit = (q.into_inner().norm() - 1.0).abs();
+            assert!(unit < 4e-16, "|th| = {mag}: norm off by {unit:e}");
+        }
+    }
+
     #[test]
     fn iteration_matrix_inverts_the_step_jacobian_at_the_bit() {
         // 30 bodies, and 300, where the bit body is short (0.2 m) and its
