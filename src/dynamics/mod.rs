@@ -5,6 +5,7 @@ pub mod anderson;
 pub mod banded;
 pub mod forces;
 pub mod iteration_matrix;
+pub mod predictor;
 pub mod simulator;
 pub mod state;
 pub mod statics;

@@ -431,13 +431,17 @@ impl Simulator {
             hole_bottom: self.state.hole_bottom,
             bit_angle: self.state.spin_angle(n - 1) + 0.5 * h * bit.omega.z,
         };
-        // Predictor: the last step's velocity change, scaled to this step.
+        // Predictor (see `predictor`), scaled to this step's length.
         let scale = h / self.state.last_step;
-        for i in 0..n {
-            let b = &self.state.bodies[i];
-            let st = &self.state;
-            self.v1[i] = b.velocity + (st.last_dv[i] * 2.0 - st.prev_dv[i]) * scale;
-            self.w1[i] = b.omega + (st.last_dw[i] * 2.0 - st.prev_dw[i]) * scale;
+        let st = &self.state;
+        let it = st
+            .bodies
+            .iter()
+            .zip(st.history_v.iter().zip(&st.history_w))
+            .zip(self.v1.iter_mut().zip(self.w1.iter_mut()));
+        for ((b, (hv, hw)), (v1, w1)) in it {
+            *v1 = b.velocity + hv.predict() * scale;
+            *w1 = b.omega + hw.predict() * scale;
         }
         let mut converged = false;
         let mut correction = 0.0;
@@ -533,26 +537,29 @@ impl Simulator {
                 step: self.state.steps,
             });
         }
-        for i in 0..n {
-            let b = &mut self.state.bodies[i];
+        let st = &mut self.state;
+        let it = st
+            .bodies
+            .iter_mut()
+            .zip(self.v1.iter().zip(&self.w1))
+            .zip(st.half_turn_wraps.iter_mut())
+            .zip(st.history_v.iter_mut().zip(st.history_w.iter_mut()));
+        for (((b, (v1, w1)), wraps), (hv, hw)) in it {
             // x1 = x + h vm, q1 = q exp(h wm) (= qm exp(h wm / 2)).
-            let vm = (b.velocity + self.v1[i]) * 0.5;
-            let wm = (b.omega + self.w1[i]) * 0.5;
-            let q1 = b.orientation * expmap(wm * h);
-            let q1 = UnitQuaternion::new_normalize(q1.into_inner());
-            count_wraps(
-                b.orientation.quaternion(),
-                q1.quaternion(),
-                &mut self.state.half_turn_wraps[i],
-            );
-            self.state.prev_dv[i] = self.state.last_dv[i];
-            self.state.prev_dw[i] = self.state.last_dw[i];
-            self.state.last_dv[i] = self.v1[i] - b.velocity;
-            self.state.last_dw[i] = self.w1[i] - b.omega;
+            let vm = (b.velocity + v1) * 0.5;
+            let wm = (b.omega + w1) * 0.5;
+            let q1 = (b.orientation * expmap(wm * h)).into_inner();
+            // Back to unit length: the product of two unit quaternions is
+            // off by e ~ 1e-16, and q (3 - |q|^2) / 2 has norm 1 - O(e^2),
+            // without the square root and division of a full normalisation.
+            let q1 = UnitQuaternion::new_unchecked(q1 * (0.5 * (3.0 - q1.norm_squared())));
+            count_wraps(b.orientation.quaternion(), q1.quaternion(), wraps);
+            hv.push(v1 - b.velocity);
+            hw.push(w1 - b.omega);
             b.position += vm * h;
-            b.velocity = self.v1[i];
+            b.velocity = *v1;
             b.orientation = q1;
-            b.omega = self.w1[i];
+            b.omega = *w1;
         }
         self.state.last_step = h;
         self.state.hole_bottom -= h * self.forces.eval.bit.rop;
@@ -658,8 +665,8 @@ mod tests {
             bit_angle: sim.state.spin_angle(n - 1),
         };
         for i in 0..n {
-            sim.v1[i] = sim.state.bodies[i].velocity + sim.state.last_dv[i];
-            sim.w1[i] = sim.state.bodies[i].omega + sim.state.last_dw[i];
+            sim.v1[i] = sim.state.bodies[i].velocity + sim.state.history_v[i].last();
+            sim.w1[i] = sim.state.bodies[i].omega + sim.state.history_w[i].last();
         }
         sim.residual(&ctx).unwrap();
         let (r0v, r0w) = (sim.rv.clone(), sim.rw.clone());

@@ -5,6 +5,7 @@
 
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 
+use super::predictor::DeltaHistory;
 use crate::model::Chain;
 
 /// One rigid body's state.
@@ -36,13 +37,10 @@ pub struct State {
     pub hole_bottom: f64,
     /// Phase of the VARD oscillation (rad, kept in [0, 2 pi)).
     pub vard_phase: f64,
-    /// Velocity change of the last step per body (translational, angular),
-    /// the predictor of the next Newton solve.
-    pub last_dv: Vec<Vector3<f64>>,
-    pub last_dw: Vec<Vector3<f64>>,
-    /// The velocity changes of the step before (second-order predictor).
-    pub prev_dv: Vec<Vector3<f64>>,
-    pub prev_dw: Vec<Vector3<f64>>,
+    /// Per body, the velocity changes of the last three steps
+    /// (translational, angular in the body frame): the Newton predictor.
+    pub history_v: Vec<DeltaHistory>,
+    pub history_w: Vec<DeltaHistory>,
     /// Length of the last (sub)step (s), to scale the predictor.
     pub last_step: f64,
     /// Contraction rate of the Newton iteration seen in recent steps, used
@@ -74,10 +72,8 @@ impl State {
             half_turn_wraps: vec![0; n],
             hole_bottom: -chain.length(),
             vard_phase: 0.0,
-            last_dv: vec![Vector3::zeros(); n],
-            last_dw: vec![Vector3::zeros(); n],
-            prev_dv: vec![Vector3::zeros(); n],
-            prev_dw: vec![Vector3::zeros(); n],
+            history_v: vec![DeltaHistory::default(); n],
+            history_w: vec![DeltaHistory::default(); n],
             last_step: 1.0,
             newton_rate: 1.0,
         }
