@@ -186,6 +186,77 @@ impl BlockTridiagonalLu {
     }
 }
 
+/// The right-hand sides of the chain's four systems: the two lateral
+/// planes (which share one block factor), axial and torsional.
+pub struct ChainRhs<'a> {
+    pub plane_x: &'a mut [Vector2<f64>],
+    pub plane_y: &'a mut [Vector2<f64>],
+    pub axial: &'a mut [f64],
+    pub torsion: &'a mut [f64],
+}
+
+/// The factors of the chain's four systems, eliminated together: each
+/// recurrence is a serial chain of dependent multiply-adds (latency bound),
+/// so running the four side by side in one loop lets the processor overlap
+/// them. Same operations in the same order as the separate solvers, so the
+/// same result to the bit.
+pub struct ChainFactors<'a> {
+    pub lateral: &'a BlockTridiagonalLu,
+    pub axial: &'a TridiagonalLu,
+    pub torsion: &'a TridiagonalLu,
+}
+
+impl ChainFactors<'_> {
+    fn check(&self, b: &ChainRhs) -> usize {
+        let n = b.axial.len();
+        assert!(
+            b.plane_x.len() == n
+                && b.plane_y.len() == n
+                && b.torsion.len() == n
+                && self.lateral.inv.len() == n
+                && self.axial.inv_pivot.len() == n
+                && self.torsion.inv_pivot.len() == n,
+            "chain systems of different sizes"
+        );
+        n
+    }
+
+    /// Forward elimination of all four.
+    pub fn forward(&self, b: ChainRhs) {
+        let n = self.check(&b);
+        for i in 1..n {
+            let l = self.lateral.lower[i];
+            let (px, py) = (b.plane_x[i - 1], b.plane_y[i - 1]);
+            b.plane_x[i] -= l * px;
+            b.plane_y[i] -= l * py;
+            b.axial[i] -= self.axial.lower[i] * b.axial[i - 1];
+            b.torsion[i] -= self.torsion.lower[i] * b.torsion[i - 1];
+        }
+    }
+
+    /// Back substitution of all four after [`forward`](Self::forward).
+    pub fn backward(&self, b: ChainRhs) {
+        let n = self.check(&b);
+        if n == 0 {
+            return;
+        }
+        let k = n - 1;
+        b.plane_x[k] = self.lateral.inv[k] * b.plane_x[k];
+        b.plane_y[k] = self.lateral.inv[k] * b.plane_y[k];
+        b.axial[k] *= self.axial.inv_pivot[k];
+        b.torsion[k] *= self.torsion.inv_pivot[k];
+        for i in (0..k).rev() {
+            let (inv, off) = (self.lateral.inv[i], self.lateral.off[i]);
+            let (px, py) = (b.plane_x[i + 1], b.plane_y[i + 1]);
+            b.plane_x[i] = inv * (b.plane_x[i] - off * px);
+            b.plane_y[i] = inv * (b.plane_y[i] - off * py);
+            let (a, t) = (self.axial, self.torsion);
+            b.axial[i] = (b.axial[i] - a.off[i] * b.axial[i + 1]) * a.inv_pivot[i];
+            b.torsion[i] = (b.torsion[i] - t.off[i] * b.torsion[i + 1]) * t.inv_pivot[i];
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -263,5 +334,60 @@ mod tests {
             assert!((x[i][0] - expected[2 * i]).abs() < 1e-13);
             assert!((x[i][1] - expected[2 * i + 1]).abs() < 1e-13);
         }
+    }
+
+    /// The fused elimination does what the four separate ones do, to the
+    /// bit (same operations, same order).
+    #[test]
+    fn fused_chain_elimination_equals_the_separate_solves() {
+        let n = 9;
+        let mut lat = BlockTridiagonal::zeros(n);
+        let mut ax = Tridiagonal::zeros(n);
+        let mut tor = Tridiagonal::zeros(n);
+        for i in 0..n {
+            lat.diag[i] = Matrix2::new(4.0 + i as f64, 0.3, 0.3, 2.0);
+            ax.diag[i] = 3.0 + 0.2 * i as f64;
+            tor.diag[i] = 2.0 + 0.1 * i as f64;
+        }
+        for i in 0..n - 1 {
+            lat.add_link(i, Vector2::new(-1.0, 0.5), Vector2::new(1.0, 0.5), 0.8);
+            ax.add_link(i, 1.1);
+            tor.add_link(i, 0.6 + 0.01 * i as f64);
+        }
+        let (lat, ax, tor) = (
+            lat.factor().unwrap(),
+            ax.factor().unwrap(),
+            tor.factor().unwrap(),
+        );
+        let v2 = |k: f64| -> Vec<Vector2<f64>> {
+            (0..n)
+                .map(|i| Vector2::new((k * i as f64).cos(), (k + i as f64).sin()))
+                .collect()
+        };
+        let v1 = |k: f64| -> Vec<f64> { (0..n).map(|i| (k * i as f64 + 0.3).sin()).collect() };
+        let (mut px, mut py, mut z, mut t) = (v2(0.7), v2(1.3), v1(0.4), v1(0.9));
+        let (mut ex, mut ey, mut ez, mut et) = (px.clone(), py.clone(), z.clone(), t.clone());
+        lat.solve(&mut ex);
+        lat.solve(&mut ey);
+        ax.solve(&mut ez);
+        tor.solve(&mut et);
+        let f = ChainFactors {
+            lateral: &lat,
+            axial: &ax,
+            torsion: &tor,
+        };
+        f.forward(ChainRhs {
+            plane_x: &mut px,
+            plane_y: &mut py,
+            axial: &mut z,
+            torsion: &mut t,
+        });
+        f.backward(ChainRhs {
+            plane_x: &mut px,
+            plane_y: &mut py,
+            axial: &mut z,
+            torsion: &mut t,
+        });
+        assert_eq!((px, py, z, t), (ex, ey, ez, et));
     }
 }

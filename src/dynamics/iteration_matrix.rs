@@ -20,7 +20,9 @@
 
 use nalgebra::{Matrix3, Matrix6, Vector2, Vector3, Vector6};
 
-use super::banded::{BlockTridiagonal, BlockTridiagonalLu, Tridiagonal, TridiagonalLu};
+use super::banded::{
+    BlockTridiagonal, BlockTridiagonalLu, ChainFactors, ChainRhs, Tridiagonal, TridiagonalLu,
+};
 use crate::model::{Chain, Joint};
 
 /// Scales of mass, damping and stiffness in S.
@@ -90,6 +92,23 @@ struct Rest {
 }
 
 impl Rest {
+    /// The four systems' factors and right-hand sides.
+    fn systems(&mut self) -> (ChainFactors<'_>, ChainRhs<'_>) {
+        (
+            ChainFactors {
+                lateral: &self.lateral,
+                axial: &self.axial,
+                torsion: &self.torsion,
+            },
+            ChainRhs {
+                plane_x: &mut self.plane_x,
+                plane_y: &mut self.plane_y,
+                axial: &mut self.line_z,
+                torsion: &mut self.line_t,
+            },
+        )
+    }
+
     /// Loads -[rv; rw] into the four systems and eliminates forward.
     fn forward(&mut self, rv: &[Vector3<f64>], rw: &[Vector3<f64>]) {
         for (i, (v, w)) in rv.iter().zip(rw).enumerate() {
@@ -98,10 +117,8 @@ impl Rest {
             self.line_z[i] = -v.z;
             self.line_t[i] = -w.z;
         }
-        self.lateral.forward(&mut self.plane_x);
-        self.lateral.forward(&mut self.plane_y);
-        self.axial.forward(&mut self.line_z);
-        self.torsion.forward(&mut self.line_t);
+        let (factors, rhs) = self.systems();
+        factors.forward(rhs);
     }
 
     /// The forward-eliminated right-hand side at the last body, as an
@@ -123,10 +140,8 @@ impl Rest {
 
     /// Back substitution, and the result into rv, rw.
     fn backward(&mut self, rv: &mut [Vector3<f64>], rw: &mut [Vector3<f64>]) {
-        self.lateral.backward(&mut self.plane_x);
-        self.lateral.backward(&mut self.plane_y);
-        self.axial.backward(&mut self.line_z);
-        self.torsion.backward(&mut self.line_t);
+        let (factors, rhs) = self.systems();
+        factors.backward(rhs);
         for (i, (v, w)) in rv.iter_mut().zip(rw.iter_mut()).enumerate() {
             let (px, py) = (self.plane_x[i], self.plane_y[i]);
             *v = Vector3::new(px[0], py[0], self.line_z[i]);
