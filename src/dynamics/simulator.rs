@@ -616,13 +616,6 @@ pub fn set_spin(chain: &Chain, state: &mut State, spin: f64) {
 mod tests {
     use super::*;
 
-    /// The modified Newton iteration converges as fast as the iteration
-    /// matrix S approximates the true Jacobian J of the step residual. For
-    /// each unknown of the bit body (the body with the most couplings: CG
-    /// offset, stabilizer, follower mud force), S^-1 J e_k must be close to
-    /// e_k: within 0.05 at 30 bodies (each iteration gains at least 20x) and
-    /// 0.1 at 300 (at least 10x; seen 0.055, from the tilt coupling of the
-    /// short bit body's neighbour, which S treats in its reference form).
     /// The series branch of `expmap` and its `sin_cos` branch agree with
     /// nalgebra's axis-angle quaternion to a few ulps on both sides of the
     /// switch (|th| = 0.063) and far beyond it, and are unit to rounding.
@@ -641,6 +634,13 @@ mod tests {
         }
     }
 
+    /// The modified Newton iteration converges as fast as the iteration
+    /// matrix S approximates the true Jacobian J of the step residual. For
+    /// each unknown of the bit body (the body with the most couplings: CG
+    /// offset, stabilizer, follower mud force), S^-1 J e_k must be close to
+    /// e_k: within 0.05 at 30 bodies (each iteration gains at least 20x) and
+    /// 0.1 at 300 (at least 10x; seen 0.055, from the tilt coupling of the
+    /// short bit body's neighbour, which S treats in its reference form).
     #[test]
     fn iteration_matrix_inverts_the_step_jacobian_at_the_bit() {
         // 30 bodies, and 300, where the bit body is short (0.2 m) and its
