@@ -78,6 +78,11 @@ enum Command {
         /// Sim seconds per run (after a 0.5 s warm-up that is not timed).
         #[arg(long, default_value_t = 4.0)]
         duration: f64,
+        /// Timed runs per segment count: the best and the median are
+        /// printed (the machine may be shared; the best is the machine's,
+        /// the median what a busy one gives).
+        #[arg(long, default_value_t = 5)]
+        repeat: usize,
     },
     /// Figures (PNG) from a run: a CSV written by simulate, or a bag.
     Plot {
@@ -140,7 +145,8 @@ fn main() {
             set,
             segments,
             duration,
-        } => bench(&params, &set, &segments, duration),
+            repeat,
+        } => bench(&params, &set, &segments, duration, repeat),
         Command::Plot { input, output_dir } => plot(&input, &output_dir),
         Command::ParamsTable => {
             print!("{}", drillstring_sim::params::spec::markdown_table());
@@ -416,48 +422,75 @@ fn campbell(
     Ok(())
 }
 
-fn bench(path: &str, set: &[String], segments: &[usize], duration: f64) -> Result<()> {
+fn bench(
+    path: &str,
+    set: &[String],
+    segments: &[usize],
+    duration: f64,
+    repeat: usize,
+) -> Result<()> {
     if !(duration.is_finite() && duration > 0.0) {
         bail!("--duration {duration} must be a positive number of seconds");
     }
-    println!("drillstring_sim bench: {path}, {duration} s of sim time per run, one thread");
+    if repeat == 0 {
+        bail!("--repeat 0: at least one timed run is needed");
+    }
     println!(
-        "{:>8}  {:>10}  {:>12}  {:>14}  {:>12}  {:>10}",
-        "segments", "step (s)", "RTF", "us per step", "ns/step/body", "iter/step"
+        "drillstring_sim bench: {path}, {duration} s of sim time per run, best and median of {repeat} runs, one thread"
+    );
+    println!(
+        "{:>8}  {:>10}  {:>10}  {:>10}  {:>12}  {:>14}  {:>10}",
+        "segments",
+        "step (s)",
+        "RTF best",
+        "RTF median",
+        "us per step",
+        "ns/step/body",
+        "iter/step"
     );
     let mut per_body = Vec::new();
     for &n in segments {
         let mut all = set.to_vec();
         all.push(format!("string.segments={n}"));
         let (params, _) = Params::load(path, &all)?;
-        let mut sim = Simulator::new(&params)?;
-        sim.run_until(0.5)?;
-        let before = sim.stats();
-        let h = sim.time_step();
-        let steps = (duration / h).round() as u64;
-        let start = std::time::Instant::now();
-        for _ in 0..steps {
-            sim.step()?;
+        let mut walls = Vec::with_capacity(repeat);
+        let mut iterations = 0.0;
+        let mut h = params.simulation.time_step;
+        let mut steps = 0;
+        for _ in 0..repeat {
+            let mut sim = Simulator::new(&params)?;
+            sim.run_until(0.5)?;
+            let before = sim.stats();
+            h = sim.time_step();
+            steps = (duration / h).round().max(1.0) as u64;
+            let start = std::time::Instant::now();
+            for _ in 0..steps {
+                sim.step()?;
+            }
+            walls.push(start.elapsed().as_secs_f64());
+            // The same work every run (deterministic): one count serves.
+            iterations = (sim.stats().iterations - before.iterations) as f64 / steps as f64;
         }
-        let wall = start.elapsed().as_secs_f64();
-        let after = sim.stats();
-        let per_step = wall / steps as f64;
+        walls.sort_by(f64::total_cmp);
+        let (best, median) = (walls[0], walls[walls.len() / 2]);
+        let per_step = best / steps as f64;
         let ns_body = per_step * 1e9 / n as f64;
         per_body.push((n, ns_body));
         println!(
-            "{:>8}  {:>10}  {:>12.1}  {:>14.2}  {:>12.1}  {:>10.2}",
+            "{:>8}  {:>10}  {:>10.1}  {:>10.1}  {:>12.2}  {:>14.1}  {:>10.2}",
             n,
             h,
-            duration / wall,
+            duration / best,
+            duration / median,
             per_step * 1e6,
             ns_body,
-            (after.iterations - before.iterations) as f64 / steps as f64
+            iterations
         );
     }
     if let (Some(first), Some(last)) = (per_body.first(), per_body.last()) {
         if last.0 > first.0 {
             println!(
-                "cost per body per step at N={} is {:.2}x that at N={} (1.00 = linear in N)",
+                "cost per body per step (best runs) at N={} is {:.2}x that at N={} (1.00 = linear in N)",
                 last.0,
                 last.1 / first.1,
                 first.0
