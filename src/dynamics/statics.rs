@@ -6,6 +6,7 @@
 
 use nalgebra::Vector3;
 
+use super::anderson::Anderson;
 use super::forces::{Config, Forces, LoadSetup, StepContext};
 use super::iteration_matrix::{BitState, IterationMatrix, Preload, Scales};
 use super::simulator::{cayley, StepError};
@@ -16,6 +17,8 @@ use crate::params::Params;
 
 /// Largest number of iterations before giving up.
 const MAX_ITERATIONS: usize = 400;
+/// Corrections Anderson mixing remembers.
+const ANDERSON_DEPTH: usize = 5;
 
 /// Solves for the equilibrium closest to `start`; fails if there is none
 /// (a string free to fall, or a buckled one).
@@ -60,10 +63,33 @@ pub fn equilibrium(
     let mut forces = Forces::new(chain);
     let zeros = vec![Vector3::zeros(); n];
     let mut pos: Vec<_> = state.bodies.iter().map(|b| b.position).collect();
-    let mut ori: Vec<_> = state.bodies.iter().map(|b| b.orientation).collect();
+    let start_ori: Vec<_> = state.bodies.iter().map(|b| b.orientation).collect();
+    let mut ori = start_ori.clone();
     let mut rv = vec![Vector3::zeros(); n];
     let mut rw = vec![Vector3::zeros(); n];
     let length_scale = chain.segment.length;
+    // The unknowns as one flat vector for Anderson mixing: per body the
+    // position and the rotation vector from the start orientation (body
+    // frame; static tilts are small, so corrections add to it to first
+    // order, and the fixed point, zero correction, is the same). The matrix
+    // leaves out the follower mud forces on the bodies' lateral surfaces;
+    // with a CG offset and long bodies that leaves a soft direction the
+    // plain iteration crawls along (seen: 8 bodies, 0.99 per iteration).
+    let mut x = vec![0.0; 6 * n];
+    let mut f = vec![0.0; 6 * n];
+    let weights = (0..6 * n)
+        .map(|k| {
+            if k % 6 < 3 {
+                1.0
+            } else {
+                length_scale * length_scale
+            }
+        })
+        .collect();
+    let mut mixer = Anderson::new(weights, ANDERSON_DEPTH);
+    for (i, p) in pos.iter().enumerate() {
+        x[6 * i..6 * i + 3].copy_from_slice(p.as_slice());
+    }
     for _ in 0..MAX_ITERATIONS {
         let ctx = StepContext {
             t0: 0.0,
@@ -129,11 +155,18 @@ pub fn equilibrium(
             // twisted: rotation about the axis is held (with the top or the
             // bit free in torsion it is otherwise a neutral direction that the
             // bit's CG offset would let the iteration wander along).
-            rw[i].z = 0.0;
-            pos[i] += rv[i];
             let r = forces.eval.rotation[i];
-            ori[i] *= cayley(r.transpose() * rw[i]);
-            largest = largest.max(rv[i].amax()).max(rw[i].amax() * length_scale);
+            let mut dth = r.transpose() * rw[i];
+            dth.z = 0.0;
+            f[6 * i..6 * i + 3].copy_from_slice(rv[i].as_slice());
+            f[6 * i + 3..6 * i + 6].copy_from_slice(dth.as_slice());
+            largest = largest.max(rv[i].amax()).max(dth.amax() * length_scale);
+        }
+        mixer.update(&mut x, &f);
+        for i in 0..n {
+            let v = &x[6 * i..6 * i + 6];
+            pos[i] = Vector3::new(v[0], v[1], v[2]);
+            ori[i] = start_ori[i] * cayley(Vector3::new(v[3], v[4], v[5]));
         }
         if !largest.is_finite() || largest > 1.0e3 * chain.length() {
             break;
