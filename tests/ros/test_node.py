@@ -183,7 +183,11 @@ def test_clock_advances_with_the_stamps_and_the_rates(ros, start_node):
     assert np.all(np.abs(np.diff(ct) - 0.01) < 1e-9), np.diff(ct)[:5]
     assert np.all(np.abs(np.diff(bt) - 0.02) < 1e-9)
     # Every state stamp is a /clock instant (both are on the step grid).
-    assert set(np.round(bt, 6)) <= set(np.round(ct, 6)) | {0.0}
+    # Only stamps inside the span of /clock received: the two topics arrive
+    # independently, so the newest state may be here before its /clock.
+    inside = bt[(bt >= ct.min()) & (bt <= ct.max())]
+    assert len(inside) > 70, (len(inside), len(bt))
+    assert set(np.round(inside, 6)) <= set(np.round(ct, 6))
     # Real-time factor 1: sim time follows the wall clock (10 % for load).
     assert abs((sim1 - sim0) / (wall1 - wall0) - 1.0) < 0.1
 
