@@ -455,14 +455,12 @@ fn bench(
         let (params, _) = Params::load(path, &all)?;
         let mut walls = Vec::with_capacity(repeat);
         let mut iterations = 0.0;
-        let mut h = params.simulation.time_step;
-        let mut steps = 0;
+        let h = params.simulation.time_step;
+        let steps = (duration / h).round().max(1.0) as u64;
         for _ in 0..repeat {
             let mut sim = Simulator::new(&params)?;
             sim.run_until(0.5)?;
             let before = sim.stats();
-            h = sim.time_step();
-            steps = (duration / h).round().max(1.0) as u64;
             let start = std::time::Instant::now();
             for _ in 0..steps {
                 sim.step()?;
