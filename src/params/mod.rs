@@ -3,6 +3,7 @@
 //! schema alone cannot make (ID < OD, stabilizers within the string, ...).
 
 pub mod error;
+pub mod qos;
 pub mod source;
 pub mod spec;
 pub mod value;
@@ -251,7 +252,7 @@ impl Default for Params {
 impl Params {
     /// Reads a params file, applies `key=value` overrides, validates.
     pub fn load(path: &str, overrides: &[String]) -> Result<(Params, ParamSet), ParamError> {
-        let names = vec![NODE_NAME.to_string()];
+        let names = vec![NODE_NAME.to_string(), format!("/drillstring/{NODE_NAME}")];
         let mut set = ParamSet::from_file(path, &names)?;
         for o in overrides {
             set.apply_override(o)?;
@@ -406,6 +407,16 @@ impl Params {
             clearance: set.f64("stabilizers.clearance"),
         };
         let depths_text = Value::FloatList(stabilizers.depths.clone()).to_string();
+        if stabilizers.depths.len() > string.segments {
+            return Err(ParamError::Invalid {
+                key: "stabilizers.depths".into(),
+                value: format!("a list of {} depths", stabilizers.depths.len()),
+                reason: format!(
+                    "more stabilizers than bodies (string.segments = {}): each stabilizer supports the body at its depth, and a rigid body is held by one support as well as by several; allowed are at most {} stabilizers",
+                    string.segments, string.segments
+                ),
+            });
+        }
         for (i, d) in stabilizers.depths.iter().enumerate() {
             if *d <= 0.0 || *d > string.length {
                 return Err(ParamError::Invalid {
@@ -536,7 +547,7 @@ impl Params {
             publish_rate: set.f64("node.publish_rate"),
             clock_rate: set.f64("node.clock_rate"),
             diagnostics_rate: set.f64("node.diagnostics_rate"),
-            real_time_factor: set.f64("node.real_time_factor"),
+            real_time_factor: check_real_time_factor(set.f64("node.real_time_factor"))?,
             start_paused: set.bool("node.start_paused"),
             frame_id: set.str("node.frame_id"),
             record: set.bool("node.record"),
@@ -558,6 +569,30 @@ impl Params {
             node,
         })
     }
+}
+
+/// The smallest positive real-time factor: below it a step of sim time
+/// would take longer than a wall-clock day at the default step, which no one
+/// means (0 is "as fast as possible").
+pub const MIN_REAL_TIME_FACTOR: f64 = 1.0e-6;
+
+/// Checks a real-time factor the same way at start and at run time: the
+/// schema's range, and 0 or at least [`MIN_REAL_TIME_FACTOR`].
+pub fn check_real_time_factor(rtf: f64) -> Result<f64, ParamError> {
+    const KEY: &str = "node.real_time_factor";
+    let spec = source::lookup(KEY)?;
+    source::check(KEY, spec, Value::Float(rtf))?;
+    if rtf != 0.0 && rtf < MIN_REAL_TIME_FACTOR {
+        return Err(ParamError::OutOfRange {
+            key: KEY.into(),
+            value: format!("{rtf:?}"),
+            allowed: format!(
+                "0 (as fast as possible) or a double in [{MIN_REAL_TIME_FACTOR:e}, {:e}]",
+                1.0e6
+            ),
+        });
+    }
+    Ok(rtf)
 }
 
 fn invalid(key: &str, value: f64, reason: String) -> ParamError {

@@ -5,6 +5,7 @@
 use std::collections::BTreeMap;
 
 use super::error::ParamError;
+use super::qos;
 use super::spec::{self, Kind, Spec};
 use super::value::Value;
 
@@ -16,6 +17,8 @@ pub const NODE_NAME: &str = "drillstring_sim";
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct ParamSet {
     values: BTreeMap<String, Value>,
+    /// `qos_overrides.*` keys, each checked (see [`qos`]).
+    qos: BTreeMap<String, Value>,
 }
 
 impl ParamSet {
@@ -27,10 +30,7 @@ impl ParamSet {
     /// Reads a params file. `node_names` are the section names that apply
     /// (besides `/**`), e.g. `drillstring_sim` and `/drillstring/drillstring_sim`.
     pub fn from_file(path: &str, node_names: &[String]) -> Result<Self, ParamError> {
-        let text = std::fs::read_to_string(path).map_err(|e| ParamError::File {
-            path: path.to_string(),
-            reason: e.to_string(),
-        })?;
+        let text = read_params_file(path)?;
         let mut set = ParamSet::new();
         set.merge_yaml(&text, path, node_names)?;
         Ok(set)
@@ -54,13 +54,18 @@ impl ParamSet {
         let top = doc
             .as_mapping()
             .ok_or_else(|| layout("the top level must be a mapping of node names".into()))?;
+        // Sections whose name is a pattern (`/**`, `/**/drillstring_sim`,
+        // `/drillstring/*`) apply first, in file order, then the node's own
+        // names, so that node-specific values win as in rcl.
         let mut sections = Vec::new();
-        // `/**` applies first, then the node's own sections, so that the
-        // node-specific values win as in rcl.
-        let wanted: Vec<String> = std::iter::once("/**".to_string())
-            .chain(node_names.iter().cloned())
-            .collect();
-        for name in &wanted {
+        for (k, v) in top {
+            if let Some(name) = k.as_str() {
+                if name.contains('*') && node_names.iter().any(|n| section_matches(name, n)) {
+                    sections.push((name.to_string(), v));
+                }
+            }
+        }
+        for name in node_names {
             for (k, v) in top {
                 if k.as_str() == Some(name.as_str()) {
                     sections.push((name.clone(), v));
@@ -72,8 +77,10 @@ impl ParamSet {
                 .keys()
                 .filter_map(|k| k.as_str().map(str::to_string))
                 .collect();
+            let mut wanted = vec!["/**".to_string()];
+            wanted.extend(node_names.iter().cloned());
             return Err(layout(format!(
-                "no section for this node: expected one of {} with `ros__parameters:` below it, found {:?}",
+                "no section for this node: expected one of {} (or a pattern with * or ** matching it) with `ros__parameters:` below it, found {:?}",
                 wanted.join(", "),
                 found
             )));
@@ -113,6 +120,11 @@ impl ParamSet {
 
     /// Sets one parameter after checking key, type and range.
     pub fn set(&mut self, key: &str, value: Value) -> Result<(), ParamError> {
+        if key.starts_with(qos::PREFIX) {
+            let value = qos::check(key, value)?;
+            self.qos.insert(key.to_string(), value);
+            return Ok(());
+        }
         let spec = lookup(key)?;
         let value = check(key, spec, value)?;
         self.values.insert(key.to_string(), value);
@@ -154,7 +166,15 @@ impl ParamSet {
                 out.push((key, v));
             }
         }
+        out.extend(self.qos.iter().map(|(k, v)| (k.clone(), v.clone())));
         out
+    }
+
+    /// The QoS overrides given, by topic and endpoint.
+    pub fn qos_overrides(
+        &self,
+    ) -> Result<BTreeMap<(String, qos::Role), qos::QosOverride>, ParamError> {
+        qos::collect(self.qos.iter())
     }
 
     /// Names of the scripted loads.
@@ -227,6 +247,45 @@ fn flatten(
             Ok(())
         }
     }
+}
+
+/// Reads a params file, refusing what is not a regular file (a FIFO or a
+/// device would block the reader forever).
+pub fn read_params_file(path: &str) -> Result<String, ParamError> {
+    let file_error = |reason: String| ParamError::File {
+        path: path.to_string(),
+        reason,
+    };
+    let meta = std::fs::metadata(path).map_err(|e| file_error(e.to_string()))?;
+    if !meta.is_file() {
+        return Err(file_error(
+            "not a regular file (a params file must be a YAML file, not a FIFO, device or directory)"
+                .into(),
+        ));
+    }
+    std::fs::read_to_string(path).map_err(|e| file_error(e.to_string()))
+}
+
+/// Whether a params-file section name applies to the node named `name`
+/// (its fully qualified name, or its bare name). As in rcl, `*` stands for
+/// one name token and `**` for any number of them (including none).
+pub fn section_matches(pattern: &str, name: &str) -> bool {
+    fn tokens(s: &str) -> Vec<&str> {
+        s.split('/').filter(|t| !t.is_empty()).collect()
+    }
+    fn rec(p: &[&str], n: &[&str]) -> bool {
+        match p.split_first() {
+            None => n.is_empty(),
+            Some((&"**", rest)) => (0..=n.len()).any(|i| rec(rest, &n[i..])),
+            Some((t, rest)) => match n.split_first() {
+                Some((first, tail)) => (*t == "*" || t == first) && rec(rest, tail),
+                None => false,
+            },
+        }
+    }
+    // A pattern and a name are compared as absolute names.
+    rec(&tokens(pattern), &tokens(name))
+        && (pattern.starts_with('/') == name.starts_with('/') || pattern.starts_with("/**"))
 }
 
 /// The spec governing a key: a fixed key or a scripted-load field.

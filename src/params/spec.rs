@@ -186,12 +186,18 @@ pub const SPECS: &[Spec] = &[
     spec("node.publish_rate", Kind::Float { min: 0.0, max: 1.0e5, min_open: true, max_open: false }, D::Float(100.0), "Hz (sim time)", "Rate of bit_state, span_lateral_displacement, stabilizer_reactions and surface_state."),
     spec("node.clock_rate", Kind::Float { min: 0.0, max: 1.0e5, min_open: true, max_open: false }, D::Float(100.0), "Hz (sim time)", "Rate of /clock."),
     spec("node.diagnostics_rate", Kind::Float { min: 0.0, max: 1.0e3, min_open: true, max_open: false }, D::Float(1.0), "Hz (wall time)", "Rate of /diagnostics."),
-    spec("node.real_time_factor", nonneg(1.0e6), D::Float(1.0), "-", "Sim seconds per wall second: 1 paces to the wall clock, 0 runs as fast as possible."),
+    spec("node.real_time_factor", nonneg(1.0e6), D::Float(1.0), "-", "Sim seconds per wall second: 1 paces to the wall clock, 0 runs as fast as possible; a positive value must be at least 1e-6 (one sim second per 11.6 wall days). Can be changed while running."),
     spec("node.start_paused", Kind::Bool, D::Bool(false), "-", "Start paused (step with the step service)."),
     spec("node.frame_id", Kind::Choice(&["hole"]), D::Str("hole"), "-", "frame_id in the headers: the inertial hole frame, Z up along the hole axis."),
     spec("node.record", Kind::Bool, D::Bool(false), "-", "Record every input and output into a rosbag2 MCAP bag."),
     spec("node.record_path", Kind::Text, D::Str(""), "-", "Bag directory to create (empty: drillstring_<UTC time>)."),
+    // --- ROS ---
+    spec("use_sim_time", Kind::Bool, D::Bool(false), "-", "ROS's use_sim_time (launch files set it on every node). This node is the clock source: it stamps every output with sim time and publishes /clock whatever the value, so true (what a sim-time system sets) and false are both accepted at start; it is read-only while running."),
 ];
+
+/// The keys that may change while the node runs (through the parameter
+/// services); every other key is read-only there.
+pub const RUNTIME_KEYS: &[&str] = &["node.real_time_factor"];
 
 /// Fields of each scripted load `loads.<name>.<field>`.
 pub const LOAD_FIELDS: &[Spec] = &[
@@ -224,8 +230,17 @@ pub fn allowed(kind: &Kind) -> String {
             min_open,
             max_open,
         } => {
-            let lo = if *min_open { "(" } else { "[" };
-            let hi = if *max_open { ")" } else { "]" };
+            // An infinite bound is never allowed (values must be finite).
+            let lo = if *min_open || min.is_infinite() {
+                "("
+            } else {
+                "["
+            };
+            let hi = if *max_open || max.is_infinite() {
+                ")"
+            } else {
+                "]"
+            };
             format!("a double in {lo}{}, {}{hi}", fmt_num(*min), fmt_num(*max))
         }
         Kind::Int { min, max } => format!("an integer in [{min}, {max}]"),
