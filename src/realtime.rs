@@ -149,6 +149,23 @@ pub struct PhysicsLoop {
     /// While stepping on request (paused, no pacing) outputs are handed over
     /// waiting for room, so that none is dropped.
     lossless: bool,
+    /// The step request being worked off, slice by slice.
+    stepping: Option<StepJob>,
+}
+
+/// The longest the loop works or waits before it looks at commands again.
+pub const SLICE: Duration = Duration::from_millis(20);
+
+/// The most steps one step request may ask for (10^4 s of sim time at the
+/// default 1 ms step; a minute of wall time at full speed).
+pub const MAX_STEPS_PER_REQUEST: u64 = 10_000_000;
+
+/// A step request in progress.
+#[derive(Debug)]
+struct StepJob {
+    requested: u32,
+    remaining: u32,
+    reply: Sender<Result<f64, String>>,
 }
 
 impl PhysicsLoop {
@@ -179,11 +196,15 @@ impl PhysicsLoop {
             window: (now, 0.0, 0),
             dropped: 0,
             lossless: false,
+            stepping: None,
             sim,
         }
     }
 
     /// Runs until a `Shutdown` command or until the command channel closes.
+    /// The loop never blocks for long: pacing waits and stepping on request
+    /// run in slices of at most [`SLICE`], with commands handled between
+    /// them, so services, rate changes and shutdown act at once.
     pub fn run(mut self, commands: Receiver<Command>) {
         self.publish_state();
         self.publish_clock();
@@ -201,9 +222,18 @@ impl PhysicsLoop {
                     Err(TryRecvError::Disconnected) => return,
                 }
             }
-            if self.state != RunState::Running {
+            if self.stepping.is_some() {
+                self.step_slice();
                 self.update_status(false);
-                match commands.recv_timeout(Duration::from_millis(20)) {
+                continue;
+            }
+            let wait = match self.state {
+                RunState::Running => self.time_until_due(),
+                _ => Some(Duration::from_millis(20)),
+            };
+            if let Some(wait) = wait {
+                self.update_status(false);
+                match commands.recv_timeout(wait.min(SLICE)) {
                     Ok(c) => {
                         if !self.handle(c) {
                             return;
@@ -215,9 +245,52 @@ impl PhysicsLoop {
                 continue;
             }
             self.step_once();
-            self.pace();
             self.update_status(false);
         }
+    }
+
+    /// Runs steps of the pending step request for at most [`SLICE`] of wall
+    /// time; answers the request when it is done or the state failed.
+    fn step_slice(&mut self) {
+        let Some(mut remaining) = self.stepping.as_ref().map(|j| j.remaining) else {
+            return;
+        };
+        let start = Instant::now();
+        while remaining > 0 && start.elapsed() < SLICE {
+            self.step_once();
+            remaining -= 1;
+            if let RunState::Error(_) = self.state {
+                break;
+            }
+        }
+        if let Some(job) = self.stepping.as_mut() {
+            job.remaining = remaining;
+        }
+        let failed = matches!(self.state, RunState::Error(_));
+        if remaining == 0 || failed {
+            self.finish_stepping(None);
+        }
+    }
+
+    /// Ends the pending step request (if any): answers it with the time
+    /// reached, the state's error, or `interrupted`.
+    fn finish_stepping(&mut self, interrupted: Option<&str>) {
+        let Some(job) = self.stepping.take() else {
+            return;
+        };
+        self.lossless = false;
+        let r = match (&self.state, interrupted) {
+            (RunState::Error(e), _) => Err(e.clone()),
+            (_, Some(why)) => Err(format!(
+                "interrupted by {why} after {} of {} steps (t = {} s)",
+                job.requested - job.remaining,
+                job.requested,
+                self.sim.state().time
+            )),
+            _ => Ok(self.sim.state().time),
+        };
+        self.update_status(true);
+        let _ = job.reply.send(r);
     }
 
     fn handle(&mut self, c: Command) -> bool {
@@ -232,6 +305,7 @@ impl PhysicsLoop {
                 self.reanchor();
             }
             Command::Reset(reply) => {
+                self.finish_stepping(Some("a reset"));
                 let r = self.sim.reset().map_err(|e| e.to_string());
                 self.inputs = *self.sim.inputs();
                 if r.is_ok() {
@@ -257,6 +331,7 @@ impl PhysicsLoop {
                         Ok(self.sim.state().time)
                     }
                     (_, false) => {
+                        self.finish_stepping(Some("resuming"));
                         self.state = RunState::Running;
                         self.reanchor();
                         Ok(self.sim.state().time)
@@ -266,24 +341,31 @@ impl PhysicsLoop {
                 let _ = reply.send(r);
             }
             Command::Step(k, reply) => {
-                let r = if self.state != RunState::Paused {
-                    Err("step works only while paused: pause first".to_string())
+                let refused = if self.state != RunState::Paused {
+                    Some("step works only while paused: pause first".to_string())
+                } else if self.stepping.is_some() {
+                    Some("a step request is still running: wait for its answer".to_string())
+                } else if u64::from(k) > MAX_STEPS_PER_REQUEST {
+                    Some(format!(
+                        "steps = {k}: allowed is at most {MAX_STEPS_PER_REQUEST} steps per request (ask again to go on)"
+                    ))
                 } else {
-                    self.lossless = true;
-                    for _ in 0..k {
-                        self.step_once();
-                        if let RunState::Error(_) = self.state {
-                            break;
-                        }
-                    }
-                    self.lossless = false;
-                    match &self.state {
-                        RunState::Error(e) => Err(e.clone()),
-                        _ => Ok(self.sim.state().time),
-                    }
+                    None
                 };
-                self.update_status(true);
-                let _ = reply.send(r);
+                match refused {
+                    Some(e) => {
+                        let _ = reply.send(Err(e));
+                    }
+                    None => {
+                        self.lossless = true;
+                        self.stepping = Some(StepJob {
+                            requested: k,
+                            remaining: k,
+                            reply,
+                        });
+                        self.step_slice();
+                    }
+                }
             }
             Command::Shutdown => return false,
         }
@@ -350,20 +432,31 @@ impl PhysicsLoop {
         );
     }
 
-    /// Sleeps until wall time catches up with sim time / RTF. Falling more
-    /// than a quarter second behind re-anchors instead of bursting.
-    fn pace(&mut self) {
+    /// How long to wait before the next step is due at the real-time
+    /// factor, or `None` if it is due now. Falling more than a quarter
+    /// second behind re-anchors instead of bursting.
+    fn time_until_due(&mut self) -> Option<Duration> {
         let rtf = self.config.real_time_factor;
         if rtf <= 0.0 {
-            return;
+            return None;
         }
-        let sim_elapsed = self.sim.state().time - self.anchor.1;
-        let target = self.anchor.0 + Duration::from_secs_f64((sim_elapsed / rtf).max(0.0));
+        let sim_elapsed = (self.sim.state().time - self.anchor.1).max(0.0);
         let now = Instant::now();
+        // A tiny factor makes the due time overflow a Duration: then the
+        // step is simply not due within any wait.
+        let Ok(offset) = Duration::try_from_secs_f64(sim_elapsed / rtf) else {
+            return Some(SLICE);
+        };
+        let Some(target) = self.anchor.0.checked_add(offset) else {
+            return Some(SLICE);
+        };
         if target > now {
-            std::thread::sleep(target - now);
-        } else if now - target > Duration::from_millis(250) {
-            self.reanchor();
+            Some(target - now)
+        } else {
+            if now - target > Duration::from_millis(250) {
+                self.reanchor();
+            }
+            None
         }
     }
 
