@@ -95,13 +95,24 @@ impl NodeArgs {
                                     reason: "the namespace must be absolute (start with /)".into(),
                                 });
                             }
-                            out.namespace = if to.len() > 1 {
+                            let ns: String = if to.len() > 1 {
                                 to.trim_end_matches('/').into()
                             } else {
                                 "/".into()
                             };
+                            check_namespace(&ns).map_err(|reason| ArgsError::Invalid {
+                                arg: kv.clone(),
+                                reason,
+                            })?;
+                            out.namespace = ns;
                         }
-                        "__node" | "__name" => out.node_name = to.into(),
+                        "__node" | "__name" => {
+                            check_token(to).map_err(|reason| ArgsError::Invalid {
+                                arg: kv.clone(),
+                                reason: format!("node name: {reason}"),
+                            })?;
+                            out.node_name = to.into()
+                        }
                         _ => out.remaps.push((from.into(), to.into())),
                     }
                     i += 1;
@@ -143,6 +154,42 @@ impl NodeArgs {
     }
 }
 
+/// One token of a ROS name: letters, digits and underscores, not starting
+/// with a digit, no double underscore (rmw's rules; the DDS library panics
+/// on some names it does not check).
+fn check_token(t: &str) -> Result<(), String> {
+    if t.is_empty() {
+        return Err("an empty name token (as in `//`) is not allowed".into());
+    }
+    if t.starts_with(|c: char| c.is_ascii_digit()) {
+        return Err(format!("`{t}` starts with a digit"));
+    }
+    if let Some(c) = t
+        .chars()
+        .find(|c| !(c.is_ascii_alphanumeric() || *c == '_'))
+    {
+        return Err(format!(
+            "`{t}` holds {c:?}: allowed are letters, digits and underscores"
+        ));
+    }
+    if t.contains("__") {
+        return Err(format!("`{t}` holds a double underscore"));
+    }
+    Ok(())
+}
+
+/// An absolute namespace: `/` or `/tok(/tok)*`.
+fn check_namespace(ns: &str) -> Result<(), String> {
+    if ns == "/" {
+        return Ok(());
+    }
+    ns.strip_prefix('/')
+        .ok_or_else(|| "the namespace must be absolute (start with /)".to_string())?
+        .split('/')
+        .try_for_each(check_token)
+        .map_err(|e| format!("namespace `{ns}`: {e}"))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -162,5 +209,25 @@ mod tests {
         assert!(parse("--ros-args -p novalue").is_err());
         assert!(parse("--ros-args -r __ns:=relative").is_err());
         assert!(parse("--bogus").is_err());
+    }
+
+    #[test]
+    fn malformed_namespaces_and_names_are_refused_with_the_reason() {
+        for (arg, needle) in [
+            ("__ns:=/a//b", "empty name token"),
+            ("__ns:=/a/1b", "starts with a digit"),
+            ("__ns:=/a-b", "allowed are letters"),
+            ("__ns:=/a__b", "double underscore"),
+            ("__node:=x.y", "allowed are letters"),
+        ] {
+            let e = parse(&format!("--ros-args -r {arg}"))
+                .unwrap_err()
+                .to_string();
+            assert!(e.contains(needle), "{arg}: {e}");
+        }
+        assert_eq!(
+            parse("--ros-args -r __ns:=/a/b_c/").unwrap().namespace,
+            "/a/b_c"
+        );
     }
 }

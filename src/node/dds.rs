@@ -20,11 +20,14 @@ use ros2_client::{
 use thiserror::Error;
 
 use super::args::NodeArgs;
+use super::describe;
 use super::diagnostics::{diagnostic_array, status_line, Rejections};
+use super::throttle::{Throttle, WARN_PERIOD};
 use crate::bag::recorder::{output_record, RecordItem, Recorder, Topics};
 use crate::inputs::{InputError, InputLimits, VardCommand};
 use crate::msgs;
-use crate::params::{ParamError, ParamSet, Params, Value};
+use crate::params::qos::{self, QosOverride, Role};
+use crate::params::{check_real_time_factor, ParamError, ParamSet, Params, Value};
 use crate::realtime::{AppliedInput, Command, LoopConfig, LoopStatus, Output, PhysicsLoop};
 use crate::Simulator;
 
@@ -71,10 +74,7 @@ pub fn load_params(args: &NodeArgs) -> Result<(Params, ParamSet), NodeError> {
     let names = vec![args.node_name.clone(), args.fully_qualified()];
     let mut set = ParamSet::new();
     for f in &args.params_files {
-        let text = std::fs::read_to_string(f).map_err(|e| ParamError::File {
-            path: f.clone(),
-            reason: e.to_string(),
-        })?;
+        let text = crate::params::source::read_params_file(f)?;
         set.merge_yaml(&text, f, &names)?;
     }
     for o in &args.overrides {
@@ -149,6 +149,47 @@ fn qos_subscription() -> QosProfile {
         .history(History::KeepLast { depth: 10 })
 }
 
+/// The fully qualified name of a topic of the node (as `qos_overrides`
+/// keys name it).
+fn fully_qualified_topic(args: &NodeArgs, relative: &str) -> String {
+    let n = args.remap(relative);
+    if n.starts_with('/') {
+        n
+    } else if args.namespace == "/" {
+        format!("/{n}")
+    } else {
+        format!("{}/{n}", args.namespace)
+    }
+}
+
+/// `base` with the policies a `qos_overrides` entry sets.
+fn overridden(base: QosProfile, o: Option<&QosOverride>) -> QosProfile {
+    let Some(o) = o else { return base };
+    let mut q = base;
+    let depth = o.depth.or(match q.history {
+        History::KeepLast { depth } => Some(depth),
+        History::KeepAll => None,
+    });
+    match (o.history, depth) {
+        (Some(qos::History::KeepAll), _) => q = q.history(History::KeepAll),
+        (_, Some(depth)) => q = q.history(History::KeepLast { depth }),
+        (_, None) => {}
+    }
+    match o.reliability {
+        Some(qos::Reliability::Reliable) => {
+            q = q.reliability_reliable(WhenFull::Wait(Duration::from_millis(20)))
+        }
+        Some(qos::Reliability::BestEffort) => q = q.reliability_best_effort(),
+        None => {}
+    }
+    match o.durability {
+        Some(qos::Durability::Volatile) => q = q.durability(Durability::Volatile),
+        Some(qos::Durability::TransientLocal) => q = q.durability(Durability::TransientLocal),
+        None => {}
+    }
+    q
+}
+
 fn name(args: &NodeArgs, relative: &str) -> Result<Name, NodeError> {
     let n = args.remap(relative);
     let parsed = if n.starts_with('/') {
@@ -217,12 +258,19 @@ async fn serve(
     let started = Arc::new(std::sync::atomic::AtomicBool::new(false));
     let started_v = started.clone();
     let options = options
+        .parameter_describer(Box::new(|name, value| Some(describe::descriptor(name, value))))
         .parameter_validator(Box::new(move |name, value| match (name, value) {
             _ if !started_v.load(Ordering::SeqCst) => Ok(()),
-            ("node.real_time_factor", ParameterValue::Double(r)) if r.is_finite() && *r >= 0.0 => Ok(()),
+            // The same check as at start.
+            ("node.real_time_factor", ParameterValue::Double(r)) => {
+                check_real_time_factor(*r).map(|_| ()).map_err(|e| e.to_string())
+            }
             ("node.real_time_factor", v) => Err(format!(
-                "node.real_time_factor = {v:?}: allowed is a double in [0, inf) (0: as fast as possible)"
+                "node.real_time_factor = {v:?}: wrong type, expected a double (0: as fast as possible)"
             )),
+            ("use_sim_time", _) => Err(
+                "use_sim_time is read-only while the node runs: this node is the clock source (it publishes /clock and stamps every output with sim time whatever the value)".into()
+            ),
             (n, _) => Err(format!(
                 "parameter `{n}` is fixed while the node runs (only node.real_time_factor can change); restart the node with the new value"
             )),
@@ -245,13 +293,20 @@ async fn serve(
     let log = node.logging_handle();
 
     // Publishers.
+    let qos_overrides = set.qos_overrides()?;
+    let qos_for = |relative: &str, role: Role, base: QosProfile| {
+        overridden(
+            base,
+            qos_overrides.get(&(fully_qualified_topic(&args, relative), role)),
+        )
+    };
     macro_rules! publisher {
         ($t:ty, $name:expr, $pkg:expr, $ty:expr, $depth:expr) => {{
             let topic = node
                 .create_topic(
                     &name(&args, $name)?,
                     MessageTypeName::new($pkg, $ty),
-                    &qos_reliable($depth),
+                    &qos_for($name, Role::Publisher, qos_reliable($depth)),
                 )
                 .map_err(dds($name))?;
             node.create_publisher::<$t>(&topic, None)
@@ -308,7 +363,7 @@ async fn serve(
                 .create_topic(
                     &name(&args, $name)?,
                     MessageTypeName::new("drillstring_sim", $ty),
-                    &qos_subscription(),
+                    &qos_for($name, Role::Subscription, qos_subscription()),
                 )
                 .map_err(dds($name))?;
             node.create_subscription::<$t>(&topic, None)
@@ -411,14 +466,24 @@ async fn serve(
     // Inputs: validated here, latched by the physics loop at the next step.
     let rejected = Arc::new(Rejections::default());
     let limits = InputLimits::new(&params);
-    let warn = {
-        let log = Arc::new(node.logging_handle());
-        move |e: InputError| {
-            rosout!(
-                *log,
-                LogLevel::Warn,
-                "{e}; the last good input stays in force"
-            );
+    let log_handle = Arc::new(node.logging_handle());
+    let warner = |topic: &'static str| {
+        let log = log_handle.clone();
+        let throttle = Mutex::new(Throttle::new(WARN_PERIOD));
+        move |text: String| {
+            let Ok(mut t) = throttle.lock() else { return };
+            if let Some(suppressed) = t.admit(std::time::Instant::now()) {
+                let more = if suppressed > 0 {
+                    format!(" ({suppressed} more on {topic} since the last warning)")
+                } else {
+                    String::new()
+                };
+                rosout!(
+                    *log,
+                    LogLevel::Warn,
+                    "{topic}: {text}; the last good input stays in force{more}"
+                );
+            }
         }
     };
     // One task per input topic: check, count, forward or warn.
@@ -427,7 +492,7 @@ async fn serve(
         tx: mpsc::Sender<Command>,
         rejected: Arc<Rejections>,
         counter: fn(&Rejections) -> &std::sync::atomic::AtomicU64,
-        warn: impl Fn(InputError) + Send + 'static,
+        warn: impl Fn(String) + Send + 'static,
         check: F,
     ) where
         M: ros2_client::Message + Send + Sync + 'static,
@@ -437,7 +502,18 @@ async fn serve(
             let s = sub.async_stream();
             futures::pin_mut!(s);
             while let Some(r) = s.next().await {
-                let Ok((m, _)) = r else { continue };
+                // A sample that does not decode (truncated, garbage, empty)
+                // is counted and warned about like a refused value; the
+                // next sample is unaffected.
+                let m = match r {
+                    Ok((m, _)) => m,
+                    Err(e) => {
+                        counter(&rejected).fetch_add(1, Ordering::Relaxed);
+                        rejected.undecodable.fetch_add(1, Ordering::Relaxed);
+                        warn(format!("a sample does not decode as its type: {e}"));
+                        continue;
+                    }
+                };
                 match check(m) {
                     Ok(input) => {
                         rejected.accepted.fetch_add(1, Ordering::Relaxed);
@@ -445,7 +521,7 @@ async fn serve(
                     }
                     Err(e) => {
                         counter(&rejected).fetch_add(1, Ordering::Relaxed);
-                        warn(e);
+                        warn(e.to_string());
                     }
                 }
             }
@@ -456,7 +532,7 @@ async fn serve(
         cmd_tx.clone(),
         rejected.clone(),
         |r| &r.surface_torque,
-        warn.clone(),
+        warner("surface_torque"),
         move |m: msgs::SurfaceTorque| {
             limits.surface_torque("surface_torque.torque", m.torque)?;
             Ok(AppliedInput::SurfaceTorque(m))
@@ -467,7 +543,7 @@ async fn serve(
         cmd_tx.clone(),
         rejected.clone(),
         |r| &r.hook_load,
-        warn.clone(),
+        warner("hook_load"),
         move |m: msgs::HookLoad| {
             limits.hook_load("hook_load.load", m.load)?;
             Ok(AppliedInput::HookLoad(m))
@@ -478,7 +554,7 @@ async fn serve(
         cmd_tx.clone(),
         rejected.clone(),
         |r| &r.vard_command,
-        warn,
+        warner("vard_command"),
         move |m: msgs::VardCommand| {
             let cmd = VardCommand {
                 enabled: m.enabled,

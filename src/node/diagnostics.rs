@@ -14,6 +14,9 @@ pub struct Rejections {
     pub surface_torque: AtomicU64,
     pub hook_load: AtomicU64,
     pub vard_command: AtomicU64,
+    /// Samples (on any input topic) that did not decode as their type;
+    /// also counted in their topic's counter.
+    pub undecodable: AtomicU64,
     pub accepted: AtomicU64,
 }
 
@@ -98,6 +101,7 @@ pub fn diagnostic_array(
         ("rejected_surface_torque", &rejected.surface_torque),
         ("rejected_hook_load", &rejected.hook_load),
         ("rejected_vard_command", &rejected.vard_command),
+        ("undecodable_inputs", &rejected.undecodable),
         ("accepted_inputs", &rejected.accepted),
     ];
     values.extend(

@@ -6,6 +6,8 @@
 
 pub mod args;
 mod dds;
+mod describe;
 mod diagnostics;
+mod throttle;
 
 pub use dds::{run, NodeError};
