@@ -113,11 +113,11 @@ def start_node(request):
     started = []
     counter = [0]
 
-    def start(params="params/default.yaml", overrides=(), extra=()):
+    def start(params="params/default.yaml", overrides=(), extra=(), namespace=None):
         counter[0] += 1
         # A valid ROS namespace: letters, digits, single underscores.
         base = re.sub(r"[^A-Za-z0-9]+", "_", request.node.name)[:30].strip("_")
-        ns = f"/t_{base}_{counter[0]}"
+        ns = namespace or f"/t_{base}_{counter[0]}"
         n = NodeProcess(ns, params, overrides, extra)
         started.append(n)
         return n

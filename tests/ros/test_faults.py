@@ -1,0 +1,162 @@
+"""Faults a hostile or careless peer can cause, and what the node promises:
+undecodable samples are counted and warned about and do not affect later
+ones; warnings are throttled; tiny or huge real-time factors and huge step
+requests neither panic nor block services and signals; malformed names and
+non-regular params files are refused before any DDS traffic."""
+
+import math
+import os
+import signal
+import subprocess
+import time
+
+import pytest
+
+from diagnostic_msgs.msg import DiagnosticArray
+from drillstring_sim.msg import SurfaceTorque, BitState
+from drillstring_sim.srv import StepSimulation
+from rcl_interfaces.msg import Log
+from rcl_interfaces.srv import GetParameters, SetParameters
+from rclpy.parameter import Parameter
+from rosgraph_msgs.msg import Clock
+from std_srvs.srv import SetBool
+
+from conftest import NODE, ROOT, QOS
+from test_node import diag_value, publisher, t
+
+
+def set_rtf(ros, n, value):
+    req = SetParameters.Request(parameters=[Parameter("node.real_time_factor", value=value).to_parameter_msg()])
+    return ros.call(SetParameters, f"{n.namespace}/drillstring_sim/set_parameters", req).results[0]
+
+
+def test_an_empty_sample_does_not_silence_its_publisher(ros, start_node):
+    n = start_node("params/thesis_spin_up.yaml", ["node.start_paused:=true"])
+    diags = ros.collect(DiagnosticArray, "/diagnostics")
+    logs = ros.collect(Log, "/rosout")
+    torque = publisher(ros, SurfaceTorque, n.topic("surface_torque"))
+    # A zero-length sample, then garbage and a truncated payload (CDR
+    # header and 3 of the torque's 8 bytes), all from the same publisher.
+    torque.publish(b"")
+    torque.publish(b"\x00\x01\x00\x00\x01\x02\x03")
+    torque.publish(b"\xff\xfe\xfd")
+    ros.spin_until(lambda: diag_value(diags, "undecodable_inputs") == "3", 20.0, "3 undecodable samples counted")
+    assert diag_value(diags, "rejected_surface_torque") == "3"
+    # The next good command from the same publisher is taken.
+    torque.publish(SurfaceTorque(torque=2500.0))
+    ros.spin_until(lambda: diag_value(diags, "accepted_inputs") == "1", 20.0, "the good command after them")
+    ros.spin_until(lambda: any(m.level == 30 and "does not decode" in m.msg for m in logs), 20.0, "a warning")
+
+
+def test_rejection_warnings_are_throttled_and_all_counted(ros, start_node):
+    n = start_node(overrides=["node.start_paused:=true"])
+    diags = ros.collect(DiagnosticArray, "/diagnostics")
+    logs = ros.collect(Log, "/rosout")
+    torque = publisher(ros, SurfaceTorque, n.topic("surface_torque"))
+    t0 = time.monotonic()
+    for _ in range(3000):
+        torque.publish(SurfaceTorque(torque=float("nan")))
+    # The node's reader keeps the last 10 samples: a burst this fast loses
+    # some there; what arrives is refused and counted. Wait until the count
+    # stops growing.
+    def settled(last=[None, 0.0]):
+        v = diag_value(diags, "rejected_surface_torque")
+        if v != last[0]:
+            last[0], last[1] = v, time.monotonic()
+        return v is not None and int(v) >= 100 and time.monotonic() - last[1] > 2.5
+    ros.spin_until(settled, 60.0, "the rejections counted")
+    counted = int(diag_value(diags, "rejected_surface_torque"))
+    elapsed = time.monotonic() - t0
+    warnings = [m for m in logs if m.level == 30 and "surface_torque" in m.msg]
+    # A burst of 10, then at most one per second.
+    assert 10 <= len(warnings) <= 10 + elapsed + 1, (len(warnings), elapsed, counted)
+    assert len(warnings) < counted
+    if counted > 11:
+        # The next warning after a quiet second reports how many were held.
+        torque.publish(SurfaceTorque(torque=float("nan")))
+        ros.spin_until(lambda: any("more on surface_torque" in m.msg for m in logs), 5.0,
+                       "a warning with the count of those held back")
+
+
+@pytest.mark.parametrize("value", ["1e-300", "1e-9", "2e6", "inf"])
+def test_a_real_time_factor_out_of_range_is_refused_at_start(value):
+    cmd = [str(NODE), "--ros-args", "--params-file", str(ROOT / "params/default.yaml"),
+           "-p", f"node.real_time_factor:={value}"]
+    p = subprocess.run(cmd, capture_output=True, text=True, timeout=30)
+    assert p.returncode == 2, (p.returncode, p.stderr)
+    assert "node.real_time_factor" in p.stderr, p.stderr
+    assert "inf]" not in p.stderr, p.stderr
+
+
+def test_rate_changes_act_at_once_and_tiny_rates_never_freeze_the_node(ros, start_node):
+    n = start_node()
+    clocks = ros.collect(Clock, "/clock")
+    ros.spin_until(lambda: len(clocks) > 5, 20.0, "/clock")
+    for bad in [1e-300, 2e6, float("inf"), float("nan")]:
+        r = set_rtf(ros, n, bad)
+        assert not r.successful and "node.real_time_factor" in r.reason, (bad, r.reason)
+    assert set_rtf(ros, n, 1e-6).successful
+    ros.spin_for(0.5)
+    frozen = t(clocks[-1].clock)
+    # Services still answer, and a new rate acts at once: at 1.0 the sim
+    # gains its first half second within a second of the answer.
+    assert set_rtf(ros, n, 1.0).successful
+    ros.spin_until(lambda: t(clocks[-1].clock) > frozen + 0.5, 1.5, "the sim running again")
+    assert n.proc.poll() is None
+
+
+def test_a_huge_step_request_is_refused_and_a_long_one_is_interruptible(ros, start_node):
+    n = start_node(overrides=["node.start_paused:=true"])
+    r = ros.call(StepSimulation, n.topic("step"), StepSimulation.Request(steps=4_000_000_000))
+    assert not r.success and "at most" in r.message, r.message
+    client = ros.node.create_client(StepSimulation, n.topic("step"))
+    ros.spin_until(client.service_is_ready, 20.0, "step")
+    long_step = client.call_async(StepSimulation.Request(steps=9_000_000))
+    ros.spin_for(1.0)
+    # While it runs, other services answer, and resuming interrupts it.
+    t0 = time.monotonic()
+    r = ros.call(SetBool, n.topic("pause"), SetBool.Request(data=False))
+    assert r.success and time.monotonic() - t0 < 2.0
+    ros.spin_until(long_step.done, 5.0, "the interrupted step request's answer")
+    assert not long_step.result().success and "interrupted" in long_step.result().message
+
+
+@pytest.mark.parametrize("overrides", [["node.real_time_factor:=1e-6"], ["node.start_paused:=true"]])
+def test_sigint_and_sigterm_stop_the_node_promptly(ros, start_node, overrides):
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        n = start_node(overrides=overrides)
+        ros.call(GetParameters, f"{n.namespace}/drillstring_sim/get_parameters",
+                 GetParameters.Request(names=["string.segments"]))
+        if "start_paused" in overrides[0]:
+            client = ros.node.create_client(StepSimulation, n.topic("step"))
+            client.call_async(StepSimulation.Request(steps=9_000_000))
+            ros.spin_for(0.5)
+        t0 = time.monotonic()
+        n.proc.send_signal(sig)
+        n.proc.wait(timeout=10)
+        assert time.monotonic() - t0 < 5.0
+        assert n.proc.returncode == 0, n.proc.stderr.read()
+
+
+@pytest.mark.parametrize("ns,needle", [("/a//b", "empty name token"), ("/a/9b", "starts with a digit"),
+                                        ("/a-b", "letters, digits")])
+def test_a_malformed_namespace_is_refused_before_dds(ns, needle):
+    p = subprocess.run([str(NODE), "--ros-args", "-r", f"__ns:={ns}"], capture_output=True, text=True, timeout=30)
+    assert p.returncode == 2 and needle in p.stderr, (p.returncode, p.stderr)
+
+
+def test_a_fifo_params_file_is_refused_not_waited_on(tmp_path):
+    fifo = tmp_path / "params.yaml"
+    os.mkfifo(fifo)
+    for cmd in ([str(NODE), "--ros-args", "--params-file", str(fifo)],
+                [str(ROOT / "target/release/drillstring_sim"), "simulate", "--params", str(fifo), "--duration", "0.01",
+                 "--output", str(tmp_path / "o.csv")]):
+        p = subprocess.run(cmd, capture_output=True, text=True, timeout=30)
+        assert p.returncode != 0 and "not a regular file" in p.stderr, (cmd, p.stderr)
+
+
+def test_more_stabilizers_than_bodies_are_refused():
+    depths = "[" + ", ".join(str(0.1 * (i + 1)) for i in range(40)) + "]"
+    p = subprocess.run([str(NODE), "--ros-args", "--params-file", str(ROOT / "params/default.yaml"),
+                        "-p", f"stabilizers.depths:={depths}"], capture_output=True, text=True, timeout=30)
+    assert p.returncode == 2 and "stabilizers.depths" in p.stderr and "at most 30" in p.stderr, p.stderr

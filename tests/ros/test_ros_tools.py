@@ -1,0 +1,156 @@
+"""What the ROS 2 command-line tools do against the node, done with rclpy
+the way they do it: list and describe every parameter (`ros2 param list`,
+`describe`, `dump`), a new client process per service call, one type per
+topic (`ros2 topic echo /clock`, `ros2 bag record -a`), params files as
+written for rcl (use_sim_time, qos_overrides, wildcard node sections), and
+the rosout logger name."""
+
+import os
+import subprocess
+import sys
+import textwrap
+import time
+
+import rclpy
+from rclpy.parameter import Parameter
+
+from rcl_interfaces.msg import Log, ParameterType
+from rcl_interfaces.srv import DescribeParameters, GetParameters, ListParameters, SetParameters
+from drillstring_sim.msg import BitState
+
+from conftest import NODE, ROOT, QOS
+
+
+def wait_for_service_node(ros, n):
+    """The node's parameter services are up (the node is fully started)."""
+    ros.call(GetParameters, f"{n.namespace}/drillstring_sim/get_parameters",
+             GetParameters.Request(names=["string.segments"]))
+
+
+def test_list_and_describe_every_parameter(ros, start_node):
+    n = start_node("params/thesis_unbalance.yaml")
+    service = f"{n.namespace}/drillstring_sim"
+    listed = ros.call(ListParameters, f"{service}/list_parameters", ListParameters.Request())
+    names = list(listed.result.names)
+    # Every key of the schema is listed (the reply is ~2 KB: it is sent in
+    # fragments, which never reached Fast DDS before the RustDDS fix).
+    assert len(names) > 70 and "string.segments" in names and "use_sim_time" in names, names
+    values = ros.call(GetParameters, f"{service}/get_parameters", GetParameters.Request(names=names)).values
+    assert len(values) == len(names) and all(v.type != ParameterType.PARAMETER_NOT_SET for v in values)
+    described = ros.call(DescribeParameters, f"{service}/describe_parameters",
+                         DescribeParameters.Request(names=names)).descriptors
+    assert [d.name for d in described] == names
+    by_name = {d.name: d for d in described}
+    for d in described:
+        assert d.description and "not implemented" not in d.description, d
+        assert d.read_only == (d.name != "node.real_time_factor"), d.name
+        assert d.type == values[names.index(d.name)].type
+    seg = by_name["string.segments"]
+    assert (seg.integer_range[0].from_value, seg.integer_range[0].to_value) == (2, 5000)
+    rtf = by_name["node.real_time_factor"]
+    assert (rtf.floating_point_range[0].from_value, rtf.floating_point_range[0].to_value) == (0.0, 1.0e6)
+    assert "m" in by_name["string.length"].description and by_name["string.length"].floating_point_range
+    assert "one of" in by_name["top.axial"].additional_constraints
+
+
+CALL_ONCE = textwrap.dedent("""
+    import sys, time, rclpy
+    from rcl_interfaces.srv import GetParameters
+    rclpy.init()
+    node = rclpy.create_node("one_call")
+    client = node.create_client(GetParameters, sys.argv[1])
+    deadline = time.monotonic() + 20
+    while not client.service_is_ready() and time.monotonic() < deadline:
+        rclpy.spin_once(node, timeout_sec=0.01)
+    t0 = time.monotonic()
+    future = client.call_async(GetParameters.Request(names=["string.segments"]))
+    while not future.done() and time.monotonic() < deadline:
+        rclpy.spin_once(node, timeout_sec=0.01)
+    print(time.monotonic() - t0 if future.done() else "timeout")
+""")
+
+
+def test_first_service_call_of_a_new_process_is_fast(ros, start_node):
+    n = start_node()
+    wait_for_service_node(ros, n)
+    latencies = []
+    for _ in range(4):
+        # A new process per call, as every `ros2 param get` is.
+        p = subprocess.run([sys.executable, "-c", CALL_ONCE, f"{n.namespace}/drillstring_sim/get_parameters"],
+                           capture_output=True, text=True, timeout=60, env=os.environ.copy())
+        assert p.returncode == 0, p.stderr
+        latencies.append(float(p.stdout.strip().splitlines()[-1]))
+    # Loopback: discovery is done when the service is ready; what is left is
+    # one request and one reply (was 3 s: the Fast DDS heartbeat period).
+    assert max(latencies) < 0.3, latencies
+
+
+def test_clock_has_one_type(ros, start_node):
+    n = start_node()
+    wait_for_service_node(ros, n)
+    ros.spin_until(lambda: ros.node.count_subscribers(n.topic("surface_torque")) > 0, 20.0, "the node's readers")
+    ros.spin_for(0.5)
+    types = dict(ros.node.get_topic_names_and_types())
+    assert types["/clock"] == ["rosgraph_msgs/msg/Clock"], types["/clock"]
+    for name, ts in types.items():
+        assert len(ts) == 1, (name, ts)
+
+
+def test_a_params_file_written_for_rcl_is_accepted(ros, start_node, tmp_path):
+    ns_probe = f"/rcl_params_{os.getpid()}"
+    params = tmp_path / "rcl.yaml"
+    params.write_text(textwrap.dedent(f"""
+        /**:
+          ros__parameters:
+            use_sim_time: true
+            qos_overrides:
+              {ns_probe}/bit_state:
+                publisher:
+                  depth: 7
+                  reliability: best_effort
+        /**/drillstring_sim:
+          ros__parameters:
+            string:
+              segments: 20
+        drillstring_sim:
+          ros__parameters:
+            node:
+              real_time_factor: 2.0
+    """))
+    n = start_node(str(params), namespace=ns_probe)
+    service = f"{n.namespace}/drillstring_sim"
+    r = ros.call(GetParameters, f"{service}/get_parameters",
+                 GetParameters.Request(names=["use_sim_time", "string.segments", "node.real_time_factor",
+                                              f"qos_overrides.{ns_probe}/bit_state.publisher.depth"]))
+    assert r.values[0].bool_value is True
+    assert r.values[1].integer_value == 20
+    assert r.values[2].double_value == 2.0
+    assert r.values[3].integer_value == 7
+    # The override is applied: the node offers bit_state best effort.
+    ros.spin_until(lambda: ros.node.get_publishers_info_by_topic(n.topic("bit_state")), 20.0, "bit_state")
+    info = ros.node.get_publishers_info_by_topic(n.topic("bit_state"))[0]
+    assert info.qos_profile.reliability == rclpy.qos.ReliabilityPolicy.BEST_EFFORT
+    # use_sim_time is read-only while running, with the reason.
+    req = SetParameters.Request(parameters=[Parameter("use_sim_time", value=False).to_parameter_msg()])
+    res = ros.call(SetParameters, f"{service}/set_parameters", req).results[0]
+    assert not res.successful and "clock source" in res.reason, res.reason
+    # -p use_sim_time:=false is accepted too (launch_ros's SetUseSimTime).
+    m = start_node(overrides=["use_sim_time:=false"])
+    wait_for_service_node(ros, m)
+    assert m.proc.poll() is None
+
+
+def test_a_bad_qos_override_exits_naming_the_key(tmp_path):
+    params = tmp_path / "bad_qos.yaml"
+    params.write_text("/**:\n  ros__parameters:\n    qos_overrides:\n      /x/bit_state:\n        publisher:\n          depth: 0\n")
+    p = subprocess.run([str(NODE), "--ros-args", "--params-file", str(params)], capture_output=True, text=True, timeout=30)
+    assert p.returncode == 2
+    assert "qos_overrides./x/bit_state.publisher.depth" in p.stderr and "[1, 10000]" in p.stderr, p.stderr
+
+
+def test_rosout_logger_name_holds_the_namespace(ros, start_node):
+    logs = ros.collect(Log, "/rosout")
+    n = start_node()
+    expected = n.namespace.strip("/").replace("/", ".") + ".drillstring_sim"
+    ros.spin_until(lambda: any(m.name == expected and "running" in m.msg for m in logs), 20.0,
+                   f"the running message from logger {expected}")
