@@ -229,7 +229,7 @@ impl PhysicsLoop {
             }
             let wait = match self.state {
                 RunState::Running => self.time_until_due(),
-                _ => Some(Duration::from_millis(20)),
+                _ => Some(SLICE),
             };
             if let Some(wait) = wait {
                 self.update_status(false);

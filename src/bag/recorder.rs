@@ -28,19 +28,22 @@ pub struct Topics {
     pub diagnostics: String,
 }
 
+/// A topic name resolved in `namespace` (absolute names stay as they are),
+/// e.g. `bit_state` in `/drillstring` is `/drillstring/bit_state`.
+pub fn fully_qualified(namespace: &str, name: &str) -> String {
+    if name.starts_with('/') {
+        name.to_string()
+    } else if namespace == "/" {
+        format!("/{name}")
+    } else {
+        format!("{namespace}/{name}")
+    }
+}
+
 impl Topics {
     /// Names under a namespace (`/drillstring` by default), after `remap`.
     pub fn new(namespace: &str, remap: impl Fn(&str) -> String) -> Topics {
-        let full = |n: &str| {
-            let n = remap(n);
-            if n.starts_with('/') {
-                n
-            } else if namespace == "/" {
-                format!("/{n}")
-            } else {
-                format!("{namespace}/{n}")
-            }
-        };
+        let full = |n: &str| fully_qualified(namespace, &remap(n));
         Topics {
             bit_state: full("bit_state"),
             spans: full("span_lateral_displacement"),

@@ -48,8 +48,8 @@ keeps all traffic on the loopback interface.";
 impl NodeArgs {
     pub fn parse(args: &[String]) -> Result<NodeArgs, ArgsError> {
         let mut out = NodeArgs {
-            namespace: "/drillstring".into(),
-            node_name: "drillstring_sim".into(),
+            namespace: crate::params::NODE_NAMESPACE.into(),
+            node_name: crate::params::NODE_NAME.into(),
             ..Default::default()
         };
         let mut ros = false;

@@ -23,7 +23,7 @@ use super::args::NodeArgs;
 use super::describe;
 use super::diagnostics::{diagnostic_array, status_line, Rejections};
 use super::throttle::{Throttle, WARN_PERIOD};
-use crate::bag::recorder::{output_record, RecordItem, Recorder, Topics};
+use crate::bag::recorder::{fully_qualified, output_record, RecordItem, Recorder, Topics};
 use crate::inputs::{InputError, InputLimits, VardCommand};
 use crate::msgs;
 use crate::params::qos::{self, QosOverride, Role};
@@ -147,19 +147,6 @@ fn qos_subscription() -> QosProfile {
         .reliability_reliable(WhenFull::DEFAULT)
         .durability(Durability::Volatile)
         .history(History::KeepLast { depth: 10 })
-}
-
-/// The fully qualified name of a topic of the node (as `qos_overrides`
-/// keys name it).
-fn fully_qualified_topic(args: &NodeArgs, relative: &str) -> String {
-    let n = args.remap(relative);
-    if n.starts_with('/') {
-        n
-    } else if args.namespace == "/" {
-        format!("/{n}")
-    } else {
-        format!("{}/{n}", args.namespace)
-    }
 }
 
 /// `base` with the policies a `qos_overrides` entry sets.
@@ -297,7 +284,10 @@ async fn serve(
     let qos_for = |relative: &str, role: Role, base: QosProfile| {
         overridden(
             base,
-            qos_overrides.get(&(fully_qualified_topic(&args, relative), role)),
+            qos_overrides.get(&(
+                fully_qualified(&args.namespace, &args.remap(relative)),
+                role,
+            )),
         )
     };
     macro_rules! publisher {

@@ -9,7 +9,7 @@ pub mod spec;
 pub mod value;
 
 pub use error::ParamError;
-pub use source::{ParamSet, NODE_NAME};
+pub use source::{ParamSet, NODE_NAME, NODE_NAMESPACE};
 pub use value::Value;
 
 /// Geometry and material of the string.
@@ -252,7 +252,10 @@ impl Default for Params {
 impl Params {
     /// Reads a params file, applies `key=value` overrides, validates.
     pub fn load(path: &str, overrides: &[String]) -> Result<(Params, ParamSet), ParamError> {
-        let names = vec![NODE_NAME.to_string(), format!("/drillstring/{NODE_NAME}")];
+        let names = vec![
+            NODE_NAME.to_string(),
+            format!("{NODE_NAMESPACE}/{NODE_NAME}"),
+        ];
         let mut set = ParamSet::from_file(path, &names)?;
         for o in overrides {
             set.apply_override(o)?;
@@ -571,9 +574,9 @@ impl Params {
     }
 }
 
-/// The smallest positive real-time factor: below it a step of sim time
-/// would take longer than a wall-clock day at the default step, which no one
-/// means (0 is "as fast as possible").
+/// The smallest positive real-time factor: one sim second per 11.6 wall
+/// days; below it a run makes no visible progress, which no one means (0 is
+/// "as fast as possible").
 pub const MIN_REAL_TIME_FACTOR: f64 = 1.0e-6;
 
 /// Checks a real-time factor the same way at start and at run time: the
@@ -583,12 +586,15 @@ pub fn check_real_time_factor(rtf: f64) -> Result<f64, ParamError> {
     let spec = source::lookup(KEY)?;
     source::check(KEY, spec, Value::Float(rtf))?;
     if rtf != 0.0 && rtf < MIN_REAL_TIME_FACTOR {
+        let max = match spec.kind {
+            spec::Kind::Float { max, .. } => max,
+            _ => f64::INFINITY,
+        };
         return Err(ParamError::OutOfRange {
             key: KEY.into(),
             value: format!("{rtf:?}"),
             allowed: format!(
-                "0 (as fast as possible) or a double in [{MIN_REAL_TIME_FACTOR:e}, {:e}]",
-                1.0e6
+                "0 (as fast as possible) or a double in [{MIN_REAL_TIME_FACTOR:e}, {max:e}]"
             ),
         });
     }

@@ -51,9 +51,18 @@ pub struct QosOverride {
 
 const POLICIES: &str = "history, depth, reliability, durability";
 
+/// One policy setting of an override.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Policy {
+    History(History),
+    Depth(usize),
+    Reliability(Reliability),
+    Durability(Durability),
+}
+
 /// Checks one `qos_overrides.*` key and its value; returns the value to keep.
 pub fn check(key: &str, value: Value) -> Result<Value, ParamError> {
-    let (_topic, _role, _apply) = parse(key, &value)?;
+    parse(key, &value)?;
     Ok(value)
 }
 
@@ -63,15 +72,19 @@ pub fn collect<'a>(
 ) -> Result<BTreeMap<(String, Role), QosOverride>, ParamError> {
     let mut out: BTreeMap<(String, Role), QosOverride> = BTreeMap::new();
     for (key, value) in entries {
-        let (topic, role, apply) = parse(key, value)?;
-        apply(out.entry((topic, role)).or_default());
+        let (topic, role, policy) = parse(key, value)?;
+        let o = out.entry((topic, role)).or_default();
+        match policy {
+            Policy::History(h) => o.history = Some(h),
+            Policy::Depth(d) => o.depth = Some(d),
+            Policy::Reliability(r) => o.reliability = Some(r),
+            Policy::Durability(d) => o.durability = Some(d),
+        }
     }
     Ok(out)
 }
 
-type Apply = Box<dyn FnOnce(&mut QosOverride)>;
-
-fn parse(key: &str, value: &Value) -> Result<(String, Role, Apply), ParamError> {
+fn parse(key: &str, value: &Value) -> Result<(String, Role, Policy), ParamError> {
     let invalid = |reason: String| ParamError::Invalid {
         key: key.to_string(),
         value: value.to_string(),
@@ -105,73 +118,78 @@ fn parse(key: &str, value: &Value) -> Result<(String, Role, Apply), ParamError> 
             )))
         }
     };
-    let text = |allowed: &str| -> Result<String, ParamError> {
-        match value {
-            Value::Str(s) => Ok(s.clone()),
-            v => Err(ParamError::WrongType {
-                key: key.to_string(),
-                value: v.to_string(),
-                given: v.type_name().into(),
-                allowed: allowed.into(),
-            }),
-        }
-    };
-    let apply: Apply = match policy {
-        "depth" => match value {
-            Value::Int(d) if (1..=10_000).contains(d) => {
-                let d = *d as usize;
-                Box::new(move |o| o.depth = Some(d))
+    let policy = match policy {
+        "depth" => {
+            let allowed = "an integer in [1, 10000]";
+            match value {
+                Value::Int(d) if (1..=10_000).contains(d) => Policy::Depth(*d as usize),
+                Value::Int(_) => return Err(out_of_range(key, value, allowed)),
+                v => return Err(wrong_type(key, v, allowed)),
             }
-            Value::Int(_) => {
-                return Err(ParamError::OutOfRange {
-                    key: key.to_string(),
-                    value: value.to_string(),
-                    allowed: "an integer in [1, 10000]".into(),
-                })
-            }
-            v => {
-                return Err(ParamError::WrongType {
-                    key: key.to_string(),
-                    value: v.to_string(),
-                    given: v.type_name().into(),
-                    allowed: "an integer in [1, 10000]".into(),
-                })
-            }
-        },
-        "history" => {
-            let allowed = "one of keep_last, keep_all";
-            let h = match text(allowed)?.as_str() {
-                "keep_last" | "system_default" => History::KeepLast,
-                "keep_all" => History::KeepAll,
-                _ => return Err(out_of_range(key, value, allowed)),
-            };
-            Box::new(move |o| o.history = Some(h))
         }
-        "reliability" => {
-            let allowed = "one of reliable, best_effort";
-            let r = match text(allowed)?.as_str() {
-                "reliable" | "system_default" => Reliability::Reliable,
-                "best_effort" => Reliability::BestEffort,
-                _ => return Err(out_of_range(key, value, allowed)),
-            };
-            Box::new(move |o| o.reliability = Some(r))
-        }
-        "durability" => {
-            let allowed = "one of volatile, transient_local";
-            let d = match text(allowed)?.as_str() {
-                "volatile" | "system_default" => Durability::Volatile,
-                "transient_local" => Durability::TransientLocal,
-                _ => return Err(out_of_range(key, value, allowed)),
-            };
-            Box::new(move |o| o.durability = Some(d))
-        }
+        "history" => Policy::History(choice(
+            key,
+            value,
+            &[
+                ("keep_last", History::KeepLast),
+                ("keep_all", History::KeepAll),
+                ("system_default", History::KeepLast),
+            ],
+        )?),
+        "reliability" => Policy::Reliability(choice(
+            key,
+            value,
+            &[
+                ("reliable", Reliability::Reliable),
+                ("best_effort", Reliability::BestEffort),
+                ("system_default", Reliability::Reliable),
+            ],
+        )?),
+        "durability" => Policy::Durability(choice(
+            key,
+            value,
+            &[
+                ("volatile", Durability::Volatile),
+                ("transient_local", Durability::TransientLocal),
+                ("system_default", Durability::Volatile),
+            ],
+        )?),
         other => {
             return Err(invalid(format!(
                 "`{other}` is not a QoS policy this node overrides: allowed are {POLICIES}"
             )))
         }
     };
-    Ok((topic.to_string(), role, apply))
+    Ok((topic.to_string(), role, policy))
+}
+
+/// The value of a string policy from its named choices; the error lists
+/// them (`system_default`, rcl's spelling of the default, is the last and
+/// not listed).
+fn choice<T: Copy>(key: &str, value: &Value, choices: &[(&str, T)]) -> Result<T, ParamError> {
+    let names: Vec<&str> = choices
+        .iter()
+        .map(|(n, _)| *n)
+        .filter(|n| *n != "system_default")
+        .collect();
+    let allowed = format!("one of {}", names.join(", "));
+    match value {
+        Value::Str(s) => choices
+            .iter()
+            .find(|(n, _)| n == s)
+            .map(|(_, t)| *t)
+            .ok_or_else(|| out_of_range(key, value, &allowed)),
+        v => Err(wrong_type(key, v, &allowed)),
+    }
+}
+
+fn wrong_type(key: &str, value: &Value, allowed: &str) -> ParamError {
+    ParamError::WrongType {
+        key: key.to_string(),
+        value: value.to_string(),
+        given: value.type_name().into(),
+        allowed: allowed.into(),
+    }
 }
 
 fn out_of_range(key: &str, value: &Value, allowed: &str) -> ParamError {

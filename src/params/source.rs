@@ -12,6 +12,9 @@ use super::value::Value;
 /// The node name whose section of a params file is read.
 pub const NODE_NAME: &str = "drillstring_sim";
 
+/// The node's namespace unless remapped (`-r __ns:=`).
+pub const NODE_NAMESPACE: &str = "/drillstring";
+
 /// Parameters given explicitly (file and overrides), each already checked
 /// for key, type and range. Absent keys take the schema default.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -283,7 +286,9 @@ pub fn section_matches(pattern: &str, name: &str) -> bool {
             },
         }
     }
-    // A pattern and a name are compared as absolute names.
+    // An absolute pattern matches the fully qualified name, a bare one the
+    // bare name; a pattern starting with `/**` covers every namespace and so
+    // the bare name too.
     rec(&tokens(pattern), &tokens(name))
         && (pattern.starts_with('/') == name.starts_with('/') || pattern.starts_with("/**"))
 }
@@ -455,5 +460,35 @@ pub fn check(key: &str, spec: &Spec, value: Value) -> Result<Value, ParamError> 
             }
             ref v => Err(wrong(v)),
         },
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::section_matches;
+
+    #[test]
+    fn section_patterns_match_as_rcl_wildcards() {
+        let fq = "/drillstring/drillstring_sim";
+        for p in [
+            "/**",
+            "/**/drillstring_sim",
+            "/drillstring/*",
+            "/*/drillstring_sim",
+            "/drillstring/**",
+        ] {
+            assert!(section_matches(p, fq), "{p}");
+        }
+        for p in [
+            "/*",
+            "/other/*",
+            "/**/other",
+            "/drillstring/*/drillstring_sim",
+        ] {
+            assert!(!section_matches(p, fq), "{p}");
+        }
+        assert!(section_matches("/**", "drillstring_sim"));
+        assert!(section_matches("*", "drillstring_sim"));
+        assert!(!section_matches("/*", "drillstring_sim"));
     }
 }
