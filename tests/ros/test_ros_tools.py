@@ -62,11 +62,14 @@ CALL_ONCE = textwrap.dedent("""
     deadline = time.monotonic() + 20
     while not client.service_is_ready() and time.monotonic() < deadline:
         rclpy.spin_once(node, timeout_sec=0.01)
+    if not client.service_is_ready():
+        print("service not ready within 20 s")
+        sys.exit(0)
     t0 = time.monotonic()
     future = client.call_async(GetParameters.Request(names=["string.segments"]))
-    while not future.done() and time.monotonic() < deadline:
+    while not future.done() and time.monotonic() < t0 + 20:
         rclpy.spin_once(node, timeout_sec=0.01)
-    print(time.monotonic() - t0 if future.done() else "timeout")
+    print(time.monotonic() - t0 if future.done() else "no reply within 20 s")
 """)
 
 
@@ -79,14 +82,16 @@ def test_first_service_call_of_a_new_process_is_fast(ros, start_node):
         p = subprocess.run([sys.executable, "-c", CALL_ONCE, f"{n.namespace}/drillstring_sim/get_parameters"],
                            capture_output=True, text=True, timeout=60, env=os.environ.copy())
         assert p.returncode == 0, p.stderr
-        latencies.append(float(p.stdout.strip().splitlines()[-1]))
+        last = p.stdout.strip().splitlines()[-1]
+        assert last[0].isdigit(), last
+        latencies.append(float(last))
     # Loopback: discovery is done when the service is ready; what is left is
     # one request and one reply (was 3 s every time: the Fast DDS heartbeat
-    # period). The typical call is tens of ms. A reply written before
-    # RustDDS has matched the new client's reply reader still comes late
-    # now and then (one in ~20 calls took 0.4 s): that is bounded here by
-    # 1 s, and open in issue 10 (the server should wait for the requester's
-    # reader to match, as rmw_fastrtps does).
+    # period). The typical call is tens of ms. A request can arrive before
+    # the node has discovered the client's reply reader; the reply then waits
+    # for that match (it was lost before: the call hung, seen in CI). That
+    # wait is one discovery round trip on loopback, so every call stays
+    # under 1 s.
     latencies.sort()
     assert latencies[len(latencies) // 2] < 0.1, latencies
     assert latencies[-1] < 1.0, latencies
