@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# Prints one SHA-256 per params file and output kind: the CSV and the bag
+# (MCAP and metadata.yaml) that `drillstring_sim simulate` writes for 5 s of
+# sim time. A refactor that must not change the physics or the recorded
+# bytes keeps every line the same: run it with the old and the new binary
+# and diff, or against the record taken before the core reshape (issue 9):
+#   scripts/output_hashes.sh | diff - tests/output_hashes.txt
+# A change meant to change the physics re-records that file in its commit.
+# Usage: scripts/output_hashes.sh [BINARY]
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+bin="${1:-$root/target/release/drillstring_sim}"
+out="$(mktemp -d)"
+trap 'rm -rf "$out"' EXIT
+cd "$root"
+for f in params/*.yaml; do
+  n="$(basename "$f" .yaml)"
+  "$bin" simulate --params "$f" --duration 5 --output "$out/$n.csv" >/dev/null 2>&1
+  "$bin" simulate --params "$f" --duration 5 --output "$out/$n.mcap" >/dev/null 2>&1
+  echo "$n.csv $(sha256sum <"$out/$n.csv" | cut -c1-64)"
+  echo "$n.mcap $(cat "$out/$n/${n}_0.mcap" "$out/$n/metadata.yaml" | sha256sum | cut -c1-64)"
+done
