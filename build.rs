@@ -35,7 +35,6 @@ fn main() {
                     &format!("drillstring_sim/msg/{name}"),
                     &text,
                     &rel,
-                    None,
                 );
             } else {
                 let (req, resp) = text
@@ -48,7 +47,6 @@ fn main() {
                     &format!("{service}_Request"),
                     req,
                     &rel,
-                    Some(0),
                 );
                 emit(
                     &mut code,
@@ -56,7 +54,6 @@ fn main() {
                     &format!("{service}_Response"),
                     resp,
                     &rel,
-                    Some(1),
                 );
             }
         }
@@ -94,14 +91,7 @@ fn rust_type(ros: &str, file: &str) -> String {
     }
 }
 
-fn emit(
-    code: &mut String,
-    rust_name: &str,
-    ros_name: &str,
-    text: &str,
-    file: &str,
-    part: Option<usize>,
-) {
+fn emit(code: &mut String, rust_name: &str, ros_name: &str, text: &str, file: &str) {
     let mut fields = Vec::new();
     for line in text.lines() {
         let line = line.split('#').next().unwrap_or("").trim();
@@ -138,15 +128,8 @@ fn emit(
         code,
         "    pub const TYPE_NAME: &'static str = {ros_name:?};"
     );
-    let definition = match part {
-        None => text.to_string(),
-        Some(k) => text
-            .split("\n---")
-            .nth(k)
-            .unwrap_or("")
-            .trim_start_matches('\n')
-            .to_string(),
-    };
+    // A service's part comes without its `---` line (split in main).
+    let definition = text.trim_start_matches('\n').to_string();
     let _ = writeln!(
         code,
         "    /// The definition text, as in the `.msg` / `.srv` file."
@@ -155,13 +138,5 @@ fn emit(
         code,
         "    pub const DEFINITION: &'static str = {definition:?};"
     );
-    let _ = writeln!(code, "    /// Field names and ROS types, in order.");
-    let _ = write!(
-        code,
-        "    pub const FIELDS: &'static [(&'static str, &'static str)] = &["
-    );
-    for (ty, name) in &fields {
-        let _ = write!(code, "({name:?}, {ty:?}), ");
-    }
-    let _ = writeln!(code, "];\n}}\n");
+    let _ = writeln!(code, "}}\n");
 }

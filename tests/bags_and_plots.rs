@@ -92,10 +92,17 @@ fn a_bag_replays_its_own_inputs_to_identical_outputs() {
     // (mcap before 0.26 wrote its schemas and channels in HashMap order, so
     // two bags of the same run differed).
     let file = |d: &Path| {
-        let name = d.file_name().and_then(|n| n.to_str()).unwrap_or_default().to_string();
+        let name = d
+            .file_name()
+            .and_then(|n| n.to_str())
+            .unwrap_or_default()
+            .to_string();
         std::fs::read(d.join(format!("{name}_0.mcap"))).unwrap()
     };
-    assert!(file(&first) == file(&second), "two bags of the same run differ in bytes");
+    assert!(
+        file(&first) == file(&second),
+        "two bags of the same run differ in bytes"
+    );
     // The inputs changed the run: it differs from one without them.
     let none = tmp("none");
     run_to_bag(&none, &Schedule::default());

@@ -252,62 +252,6 @@ pub fn complete_definition(type_name: &str) -> Option<String> {
 mod tests {
     use super::*;
 
-    /// Field names and types of a `.msg` text, in order.
-    fn parse(text: &str) -> Vec<(String, String)> {
-        text.lines()
-            .map(|l| l.split('#').next().unwrap_or("").trim())
-            .filter(|l| !l.is_empty())
-            .map(|l| {
-                let mut w = l.split_whitespace();
-                (w.next().unwrap().to_string(), w.next().unwrap().to_string())
-            })
-            .map(|(t, n)| (n, t))
-            .collect()
-    }
-
-    /// The serde field order of a value, via JSON object keys.
-    fn serde_fields<T: serde::Serialize>(v: &T) -> Vec<String> {
-        match serde_json::to_value(v).unwrap() {
-            serde_json::Value::Object(m) => m.keys().cloned().collect(),
-            _ => vec![],
-        }
-    }
-
-    fn check<T: serde::Serialize + Default>(file: &str, fields: &[(&str, &str)]) {
-        let text = std::fs::read_to_string(file).unwrap();
-        let from_file = parse(&text);
-        let declared: Vec<(String, String)> = fields
-            .iter()
-            .map(|(n, t)| (n.to_string(), t.to_string()))
-            .collect();
-        assert_eq!(from_file, declared, "{file}: fields differ");
-        let names: Vec<String> = from_file.iter().map(|(n, _)| n.clone()).collect();
-        let mut serde_names = serde_fields(&T::default());
-        // serde_json sorts object keys unless preserve_order: compare sets
-        // and rely on the generated struct order for CDR (checked by the
-        // rclpy tests, which decode every field).
-        serde_names.sort();
-        let mut sorted = names.clone();
-        sorted.sort();
-        assert_eq!(serde_names, sorted, "{file}: serde fields differ");
-    }
-
-    #[test]
-    fn rust_message_types_match_the_msg_files() {
-        check::<BitState>("msg/BitState.msg", BitState::FIELDS);
-        check::<SpanLateral>("msg/SpanLateral.msg", SpanLateral::FIELDS);
-        check::<SpanLateralDisplacement>(
-            "msg/SpanLateralDisplacement.msg",
-            SpanLateralDisplacement::FIELDS,
-        );
-        check::<StabilizerReaction>("msg/StabilizerReaction.msg", StabilizerReaction::FIELDS);
-        check::<StabilizerReactions>("msg/StabilizerReactions.msg", StabilizerReactions::FIELDS);
-        check::<SurfaceState>("msg/SurfaceState.msg", SurfaceState::FIELDS);
-        check::<SurfaceTorque>("msg/SurfaceTorque.msg", SurfaceTorque::FIELDS);
-        check::<HookLoad>("msg/HookLoad.msg", HookLoad::FIELDS);
-        check::<VardCommand>("msg/VardCommand.msg", VardCommand::FIELDS);
-    }
-
     #[test]
     fn complete_definition_lists_each_dependency_once() {
         let d = complete_definition(SpanLateralDisplacement::TYPE_NAME).unwrap();

@@ -1,0 +1,253 @@
+//! The Rust message types agree with what rosidl generated from the same
+//! `.msg` / `.srv` files (and, for the standard types written out by hand,
+//! with the installed ROS packages): field names, types and order of the
+//! definition text the MCAP schemas carry, the serde field order (the CDR
+//! order), and the CDR size of a default value against the layout rosidl
+//! describes. rosidl's type descriptions (`share/<pkg>/<kind>/<Type>.json`)
+//! are written by `scripts/setup.sh`; this test needs them.
+
+use std::path::{Path, PathBuf};
+
+use drillstring_sim::msgs::{self, diagnostic_msgs, rosgraph_msgs, std_msgs, std_srvs};
+use serde::Serialize;
+use serde_json::Value;
+
+const ROOT: &str = env!("CARGO_MANIFEST_DIR");
+
+/// rosidl's description of `type_name` (`pkg/kind/Type`, or a service's
+/// `pkg/srv/Type_Request`): its fields as (name, type_id, capacity, nested).
+fn rosidl_fields(type_name: &str) -> Vec<(String, u64, u64, String)> {
+    let mut parts = type_name.split('/');
+    let (pkg, kind, ty) = (
+        parts.next().unwrap(),
+        parts.next().unwrap(),
+        parts.next().unwrap(),
+    );
+    let file_ty = ty
+        .strip_suffix("_Request")
+        .or_else(|| ty.strip_suffix("_Response"))
+        .unwrap_or(ty);
+    let candidates: Vec<PathBuf> = ["install", ".venv"]
+        .iter()
+        .map(|prefix| {
+            Path::new(ROOT)
+                .join(prefix)
+                .join("share")
+                .join(pkg)
+                .join(kind)
+                .join(format!("{file_ty}.json"))
+        })
+        .collect();
+    let path = candidates.iter().find(|p| p.exists()).unwrap_or_else(|| {
+        panic!(
+            "no rosidl type description for {type_name} at {candidates:?}: run scripts/setup.sh (it builds the interfaces this test compares against)"
+        )
+    });
+    let json: Value = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let msg = &json["type_description_msg"];
+    let all = std::iter::once(&msg["type_description"])
+        .chain(msg["referenced_type_descriptions"].as_array().unwrap());
+    let description = all
+        .into_iter()
+        .find(|d| d["type_name"] == type_name)
+        .unwrap_or_else(|| panic!("{type_name} not described in {}", path.display()));
+    description["fields"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|f| {
+            let t = &f["type"];
+            (
+                f["name"].as_str().unwrap().to_string(),
+                t["type_id"].as_u64().unwrap(),
+                t["capacity"].as_u64().unwrap(),
+                t["nested_type_name"].as_str().unwrap().to_string(),
+            )
+        })
+        .collect()
+}
+
+/// rosidl's field type id of a `.msg` primitive (rosidl
+/// `type_description_interfaces/msg/FieldType`).
+fn primitive_id(ros: &str) -> Option<u64> {
+    Some(match ros {
+        "int8" => 2,
+        "uint8" | "char" => 3,
+        "int16" => 4,
+        "uint16" => 5,
+        "int32" => 6,
+        "uint32" => 7,
+        "int64" => 8,
+        "uint64" => 9,
+        "float32" => 10,
+        "float64" => 11,
+        "bool" => 15,
+        "byte" => 16,
+        "string" => 17,
+        "wstring" => 18,
+        _ => return None,
+    })
+}
+
+/// The fields of a definition text as rosidl would describe them: constants
+/// skipped, nested names made full (`pkg/msg/Type`), arrays as rosidl's
+/// id offsets (+48 fixed, +96 bounded, +144 unbounded).
+fn definition_fields(type_name: &str, text: &str) -> Vec<(String, u64, u64, String)> {
+    let pkg = type_name.split('/').next().unwrap();
+    text.lines()
+        .map(|l| l.split('#').next().unwrap_or("").trim())
+        .filter(|l| !l.is_empty())
+        .filter(|l| !l.split_whitespace().nth(1).unwrap_or("").contains('='))
+        .map(|l| {
+            let mut w = l.split_whitespace();
+            let (ty, name) = (w.next().unwrap(), w.next().unwrap());
+            let (base, offset, capacity) = match ty.split_once('[') {
+                None => (ty, 0, 0),
+                Some((b, "]")) => (b, 144, 0),
+                Some((b, rest)) => {
+                    let n = rest.trim_end_matches(']');
+                    match n.strip_prefix("<=") {
+                        Some(n) => (b, 96, n.parse().unwrap()),
+                        None => (b, 48, n.parse().unwrap()),
+                    }
+                }
+            };
+            let (id, nested) = match primitive_id(base) {
+                Some(id) => (id, String::new()),
+                None => {
+                    let nested = match base.split_once('/') {
+                        Some((p, t)) => format!("{p}/msg/{t}"),
+                        None => format!("{pkg}/msg/{base}"),
+                    };
+                    (1, nested)
+                }
+            };
+            (name.to_string(), id + offset, capacity, nested)
+        })
+        .collect()
+}
+
+/// The serde field names of a value, in serialization (CDR) order.
+fn serde_order<T: Serialize>(v: &T) -> Vec<String> {
+    match serde_yaml::to_value(v).unwrap() {
+        serde_yaml::Value::Mapping(m) => {
+            m.keys().map(|k| k.as_str().unwrap().to_string()).collect()
+        }
+        other => panic!("not a struct: {other:?}"),
+    }
+}
+
+/// The CDR size of a default value of `type_name` (zeros, empty strings and
+/// sequences) from rosidl's layout: primitives aligned to their size,
+/// strings and sequences a 4-byte length (strings also their NUL).
+fn default_cdr_size(type_name: &str, offset: usize) -> usize {
+    let align = |at: usize, n: usize| at.div_ceil(n) * n;
+    let mut at = offset;
+    for (_, id, capacity, nested) in rosidl_fields(type_name) {
+        let (base, array) = (id % 48, id / 48);
+        let element = |at: usize| -> usize {
+            match base {
+                1 => default_cdr_size(&nested, at),
+                2 | 3 | 15 | 16 => at + 1,
+                4 | 5 => align(at, 2) + 2,
+                6 | 7 | 10 => align(at, 4) + 4,
+                8 | 9 | 11 => align(at, 8) + 8,
+                17 => align(at, 4) + 5,
+                other => panic!("{type_name}: field type {other} not handled"),
+            }
+        };
+        at = match array {
+            0 => element(at),
+            1 => (0..capacity).fold(at, |a, _| element(a)),
+            _ => align(at, 4) + 4,
+        };
+    }
+    at
+}
+
+fn check<T: Serialize + Default>(type_name: &str, definition: &str) {
+    let expected = rosidl_fields(type_name);
+    assert_eq!(
+        definition_fields(type_name, definition),
+        expected,
+        "{type_name}: the definition text differs from rosidl's"
+    );
+    let names: Vec<String> = expected.iter().map(|f| f.0.clone()).collect();
+    assert_eq!(
+        serde_order(&T::default()),
+        names,
+        "{type_name}: Rust fields (CDR order) differ from rosidl's"
+    );
+    let body = cdr_encoding::to_vec::<T, byteorder::LittleEndian>(&T::default()).unwrap();
+    assert_eq!(
+        body.len(),
+        default_cdr_size(type_name, 0),
+        "{type_name}: CDR size of a default value differs from rosidl's layout (a field of another width?)"
+    );
+}
+
+#[test]
+fn every_message_type_matches_rosidl() {
+    use msgs::*;
+    check::<BitState>(BitState::TYPE_NAME, BitState::DEFINITION);
+    check::<SpanLateral>(SpanLateral::TYPE_NAME, SpanLateral::DEFINITION);
+    check::<SpanLateralDisplacement>(
+        SpanLateralDisplacement::TYPE_NAME,
+        SpanLateralDisplacement::DEFINITION,
+    );
+    check::<StabilizerReaction>(
+        StabilizerReaction::TYPE_NAME,
+        StabilizerReaction::DEFINITION,
+    );
+    check::<StabilizerReactions>(
+        StabilizerReactions::TYPE_NAME,
+        StabilizerReactions::DEFINITION,
+    );
+    check::<SurfaceState>(SurfaceState::TYPE_NAME, SurfaceState::DEFINITION);
+    check::<SurfaceTorque>(SurfaceTorque::TYPE_NAME, SurfaceTorque::DEFINITION);
+    check::<HookLoad>(HookLoad::TYPE_NAME, HookLoad::DEFINITION);
+    check::<VardCommand>(VardCommand::TYPE_NAME, VardCommand::DEFINITION);
+    check::<StepSimulationRequest>(
+        StepSimulationRequest::TYPE_NAME,
+        StepSimulationRequest::DEFINITION,
+    );
+    check::<StepSimulationResponse>(
+        StepSimulationResponse::TYPE_NAME,
+        StepSimulationResponse::DEFINITION,
+    );
+}
+
+#[test]
+fn the_standard_types_written_out_here_match_their_ros_packages() {
+    check::<std_msgs::Time>(std_msgs::Time::TYPE_NAME, std_msgs::Time::DEFINITION);
+    check::<std_msgs::Header>(std_msgs::Header::TYPE_NAME, std_msgs::Header::DEFINITION);
+    check::<rosgraph_msgs::Clock>(
+        rosgraph_msgs::Clock::TYPE_NAME,
+        rosgraph_msgs::Clock::DEFINITION,
+    );
+    check::<diagnostic_msgs::KeyValue>(
+        diagnostic_msgs::KeyValue::TYPE_NAME,
+        diagnostic_msgs::KeyValue::DEFINITION,
+    );
+    check::<diagnostic_msgs::DiagnosticStatus>(
+        diagnostic_msgs::DiagnosticStatus::TYPE_NAME,
+        diagnostic_msgs::DiagnosticStatus::DEFINITION,
+    );
+    check::<diagnostic_msgs::DiagnosticArray>(
+        diagnostic_msgs::DiagnosticArray::TYPE_NAME,
+        diagnostic_msgs::DiagnosticArray::DEFINITION,
+    );
+    check::<std_srvs::TriggerRequest>(
+        "std_srvs/srv/Trigger_Request",
+        "uint8 structure_needs_at_least_one_member\n",
+    );
+    check::<std_srvs::TriggerResponse>(
+        "std_srvs/srv/Trigger_Response",
+        "bool success\nstring message\n",
+    );
+    check::<std_srvs::SetBoolRequest>("std_srvs/srv/SetBool_Request", "bool data\n");
+    check::<std_srvs::SetBoolResponse>(
+        "std_srvs/srv/SetBool_Response",
+        "bool success\nstring message\n",
+    );
+}
