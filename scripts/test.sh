@@ -9,6 +9,8 @@ scripts/setup.sh
 echo "== cargo fmt --check, clippy"
 cargo fmt --all -- --check
 cargo clippy --release --all-targets -- -D warnings
+echo "== cargo doc --no-deps (warnings denied)"
+RUSTDOCFLAGS="-D warnings" cargo doc --release --no-deps --quiet
 echo "== Rust tests (cargo test --release)"
 cargo test --release
 echo "== rclpy tests (pytest tests/ros)"

@@ -85,31 +85,6 @@ impl Spectrum {
         };
         self.freq[k] + delta.clamp(-0.5, 0.5) * self.resolution
     }
-
-    /// Largest amplitude in the band [f0, f1] Hz.
-    pub fn band_max(&self, f0: f64, f1: f64) -> f64 {
-        self.freq
-            .iter()
-            .zip(&self.amplitude)
-            .filter(|(f, _)| **f >= f0 && **f <= f1)
-            .map(|(_, a)| *a)
-            .fold(0.0, f64::max)
-    }
-
-    /// Local maxima at or above `f_min` whose amplitude exceeds `fraction`
-    /// of the largest one, by frequency (interpolated).
-    pub fn peaks(&self, f_min: f64, fraction: f64) -> Vec<f64> {
-        let top = self.amplitude[self.peak_index(f_min)];
-        (1..self.amplitude.len() - 1)
-            .filter(|&k| {
-                self.freq[k] >= f_min
-                    && self.amplitude[k] >= fraction * top
-                    && self.amplitude[k] > self.amplitude[k - 1]
-                    && self.amplitude[k] >= self.amplitude[k + 1]
-            })
-            .map(|k| self.refine(k))
-            .collect()
-    }
 }
 
 #[cfg(test)]

@@ -91,10 +91,6 @@ impl BagWriter {
         })
     }
 
-    pub fn dir(&self) -> &Path {
-        &self.dir
-    }
-
     fn mcap(&mut self) -> Result<&mut mcap::Writer<BufWriter<File>>, BagError> {
         self.mcap.as_mut().ok_or(BagError::Closed)
     }
@@ -188,14 +184,6 @@ impl BagWriter {
         self.mcap()?
             .flush()
             .map_err(|e| BagError::Mcap(e.to_string()))
-    }
-
-    /// Messages written so far, per topic.
-    pub fn counts(&self) -> BTreeMap<String, u64> {
-        self.channels
-            .iter()
-            .map(|(t, c)| (t.clone(), c.count))
-            .collect()
     }
 
     /// Writes the MCAP summary and footer and `metadata.yaml`.

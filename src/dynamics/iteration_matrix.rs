@@ -390,10 +390,6 @@ impl IterationMatrix {
         Ok(m)
     }
 
-    pub fn scales(&self) -> Scales {
-        self.scales
-    }
-
     fn factor_lateral(
         base: &BlockTridiagonal,
         links: &[StabilizerLink],

@@ -213,10 +213,6 @@ impl Simulator {
         self.params.simulation.time_step
     }
 
-    pub fn lateral_refactorizations(&self) -> u64 {
-        self.matrices.iter().map(|m| m.refactorizations).sum()
-    }
-
     /// Latches inputs: they apply from the next step on.
     pub fn set_inputs(&mut self, inputs: Inputs) {
         self.inputs = inputs;

@@ -40,8 +40,6 @@ pub struct BitRockState {
     pub rop: f64,
     /// Depth of cut per revolution the weight on bit sustains (m).
     pub depth_of_cut: f64,
-    /// Hole bottom height at the step's midpoint (m).
-    pub hole_bottom_mid: f64,
     pub in_contact: bool,
     /// d WOB / d(bit height), negative of the contact stiffness, for the
     /// iteration matrix (N/m, >= 0 as a stiffness).
@@ -109,7 +107,6 @@ impl BitRock {
         let in_contact = penetration > 0.0 && raw > 0.0;
         let wob = if in_contact { raw } else { 0.0 };
         let rop = if in_contact { rop } else { 0.0 };
-        let hole_mid = hole_bottom - h / 2.0 * rop;
         let w_friction = wob.min(wf_max);
         let w_cut = wob - w_friction;
         // The depth of cut the weight on bit sustains; the torque both
@@ -126,7 +123,6 @@ impl BitRock {
             tob: (t_cut + t_friction) * sign,
             rop,
             depth_of_cut,
-            hole_bottom_mid: hole_mid,
             in_contact,
             contact_stiffness: if in_contact { k } else { 0.0 },
             contact_damping: if in_contact { c } else { 0.0 },

@@ -71,7 +71,7 @@ impl MessageBuilder {
             hole_depth: s.hole_depth,
             rotation_angle: bit.phi,
             angular_velocity: bit.omega,
-            rpm: bit.omega * 60.0 / (2.0 * std::f64::consts::PI),
+            rpm: crate::units::rpm(bit.omega),
             lateral_x: bit.x,
             lateral_y: bit.y,
             radial_displacement: bit.x.hypot(bit.y),
@@ -134,7 +134,7 @@ impl MessageBuilder {
         SurfaceState {
             header: self.header(s),
             rotation_speed: top.omega,
-            rotation_speed_rpm: top.omega * 60.0 / (2.0 * std::f64::consts::PI),
+            rotation_speed_rpm: crate::units::rpm(top.omega),
             applied_torque: s.surface_torque,
             hook_load: s.hook_load,
             top_axial_position: s.top_height,

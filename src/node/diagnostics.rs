@@ -133,7 +133,7 @@ pub fn status_line(status: &LoopStatus, rejected: &Rejections) -> String {
     };
     match &status.last {
         Some(s) => {
-            let rpm = |w: f64| w * 60.0 / (2.0 * std::f64::consts::PI);
+            let rpm = crate::units::rpm;
             let top = s.bodies.first().map_or(0.0, |b| b.omega);
             let bit = s.bodies.last().map_or(0.0, |b| b.omega);
             let lateral = s.bodies.last().map_or(0.0, |b| b.x.hypot(b.y));

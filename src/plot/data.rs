@@ -45,13 +45,13 @@ pub struct PlotData {
     pub bit_axial: Vec<f64>,
     /// Depth (m) of each body, when known.
     pub body_depth: Vec<Option<f64>>,
-    /// Lateral position of each body over time (m): [body][time].
+    /// Lateral position of each body over time (m): `[body][time]`.
     pub x: Vec<Vec<f64>>,
     pub y: Vec<Vec<f64>>,
     /// Spans between supports: (top depth, bottom depth, bodies), when known.
     pub spans: Vec<(f64, f64, Vec<usize>)>,
     pub stabilizers: Vec<StabilizerSeries>,
-    /// Axial force in each hinge over time (N, compression +): [hinge][time].
+    /// Axial force in each hinge over time (N, compression +): `[hinge][time]`.
     /// From a CSV only (bags do not carry it).
     pub hinge_axial_force: Vec<Vec<f64>>,
 }

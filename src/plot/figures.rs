@@ -11,6 +11,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::data::{PlotData, PlotError};
+use crate::analysis::fit::rms;
 use crate::analysis::spectrum::amplitude_spectrum;
 
 const FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
@@ -172,10 +173,6 @@ fn figure(
     root.fill(&WHITE).map_err(|e| err(path)(e.to_string()))?;
     draw(&root).map_err(err(path))?;
     root.present().map_err(|e| err(path)(e.to_string()))
-}
-
-fn rms(v: &[f64]) -> f64 {
-    (v.iter().map(|x| x * x).sum::<f64>() / v.len().max(1) as f64).sqrt()
 }
 
 /// Draws every figure into `dir`; returns the files written.
