@@ -13,8 +13,10 @@ use super::writer::{to_cdr, BagWriter};
 use super::BagError;
 use crate::msgs;
 use crate::realtime::{AppliedInput, Output};
+pub use crate::topics::fully_qualified;
+use crate::topics::{self as table};
 
-/// Full topic names of the node.
+/// Full topic names of the node (the [`crate::topics`] table resolved).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Topics {
     pub bit_state: String,
@@ -28,32 +30,20 @@ pub struct Topics {
     pub diagnostics: String,
 }
 
-/// A topic name resolved in `namespace` (absolute names stay as they are),
-/// e.g. `bit_state` in `/drillstring` is `/drillstring/bit_state`.
-pub fn fully_qualified(namespace: &str, name: &str) -> String {
-    if name.starts_with('/') {
-        name.to_string()
-    } else if namespace == "/" {
-        format!("/{name}")
-    } else {
-        format!("{namespace}/{name}")
-    }
-}
-
 impl Topics {
     /// Names under a namespace (`/drillstring` by default), after `remap`.
     pub fn new(namespace: &str, remap: impl Fn(&str) -> String) -> Topics {
         let full = |n: &str| fully_qualified(namespace, &remap(n));
         Topics {
-            bit_state: full("bit_state"),
-            spans: full("span_lateral_displacement"),
-            stabilizers: full("stabilizer_reactions"),
-            surface: full("surface_state"),
-            surface_torque: full("surface_torque"),
-            hook_load: full("hook_load"),
-            vard_command: full("vard_command"),
-            clock: full("/clock"),
-            diagnostics: full("/diagnostics"),
+            bit_state: full(table::BIT_STATE.name),
+            spans: full(table::SPANS.name),
+            stabilizers: full(table::STABILIZERS.name),
+            surface: full(table::SURFACE.name),
+            surface_torque: full(table::SURFACE_TORQUE.name),
+            hook_load: full(table::HOOK_LOAD.name),
+            vard_command: full(table::VARD_COMMAND.name),
+            clock: full(table::CLOCK.name),
+            diagnostics: full(table::DIAGNOSTICS.name),
         }
     }
 }
@@ -90,48 +80,33 @@ pub fn output_record(o: &Output, t: &Topics) -> Result<RecordItem, BagError> {
     match o {
         Output::BitState(m) => item(
             &t.bit_state,
-            msgs::BitState::TYPE_NAME,
+            table::BIT_STATE.type_name,
             ns(&m.header.stamp),
             m,
         ),
-        Output::Spans(m) => item(
-            &t.spans,
-            msgs::SpanLateralDisplacement::TYPE_NAME,
-            ns(&m.header.stamp),
-            m,
-        ),
+        Output::Spans(m) => item(&t.spans, table::SPANS.type_name, ns(&m.header.stamp), m),
         Output::Stabilizers(m) => item(
             &t.stabilizers,
-            msgs::StabilizerReactions::TYPE_NAME,
+            table::STABILIZERS.type_name,
             ns(&m.header.stamp),
             m,
         ),
-        Output::Surface(m) => item(
-            &t.surface,
-            msgs::SurfaceState::TYPE_NAME,
-            ns(&m.header.stamp),
-            m,
-        ),
-        Output::Clock(m) => item(
-            &t.clock,
-            msgs::rosgraph_msgs::Clock::TYPE_NAME,
-            ns(&m.clock),
-            m,
-        ),
+        Output::Surface(m) => item(&t.surface, table::SURFACE.type_name, ns(&m.header.stamp), m),
+        Output::Clock(m) => item(&t.clock, table::CLOCK.type_name, ns(&m.clock), m),
         Output::Input { time, input } => {
             let time_ns = ns(&msgs::convert::stamp(*time));
             match input {
                 AppliedInput::SurfaceTorque(m) => item(
                     &t.surface_torque,
-                    msgs::SurfaceTorque::TYPE_NAME,
+                    table::SURFACE_TORQUE.type_name,
                     time_ns,
                     m,
                 ),
                 AppliedInput::HookLoad(m) => {
-                    item(&t.hook_load, msgs::HookLoad::TYPE_NAME, time_ns, m)
+                    item(&t.hook_load, table::HOOK_LOAD.type_name, time_ns, m)
                 }
                 AppliedInput::Vard(m) => {
-                    item(&t.vard_command, msgs::VardCommand::TYPE_NAME, time_ns, m)
+                    item(&t.vard_command, table::VARD_COMMAND.type_name, time_ns, m)
                 }
             }
         }

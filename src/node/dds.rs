@@ -23,12 +23,13 @@ use super::args::NodeArgs;
 use super::describe;
 use super::diagnostics::{diagnostic_array, status_line, Rejections};
 use super::throttle::{Throttle, WARN_PERIOD};
-use crate::bag::recorder::{fully_qualified, output_record, RecordItem, Recorder, Topics};
+use crate::bag::recorder::{output_record, RecordItem, Recorder, Topics};
 use crate::inputs::{InputError, InputLimits, VardCommand};
 use crate::msgs;
 use crate::params::qos::{self, QosOverride, Role};
 use crate::params::{check_real_time_factor, ParamError, ParamSet, Params, Value};
 use crate::realtime::{AppliedInput, Command, LoopConfig, LoopStatus, Output, PhysicsLoop};
+use crate::topics::{self, fully_qualified};
 use crate::Simulator;
 
 /// Why the node could not start or run.
@@ -138,15 +139,11 @@ fn qos_reliable(depth: usize) -> QosProfile {
         .history(History::KeepLast { depth })
 }
 
-/// History of the state publishers: a second of output at the default rate,
-/// so bursts (stepping on request) reach reliable readers whole.
-const OUTPUT_DEPTH: usize = 100;
-
-fn qos_subscription() -> QosProfile {
+fn qos_subscription(depth: usize) -> QosProfile {
     QosProfile::subscription_default()
         .reliability_reliable(WhenFull::DEFAULT)
         .durability(Durability::Volatile)
-        .history(History::KeepLast { depth: 10 })
+        .history(History::KeepLast { depth })
 }
 
 /// `base` with the policies a `qos_overrides` entry sets.
@@ -291,78 +288,46 @@ async fn serve(
         )
     };
     macro_rules! publisher {
-        ($t:ty, $name:expr, $pkg:expr, $ty:expr, $depth:expr) => {{
+        ($t:ty, $topic:expr) => {{
+            let spec: topics::Topic = $topic;
+            let (package, ty) = spec.package_and_type();
             let topic = node
                 .create_topic(
-                    &name(&args, $name)?,
-                    MessageTypeName::new($pkg, $ty),
-                    &qos_for($name, Role::Publisher, qos_reliable($depth)),
+                    &name(&args, spec.name)?,
+                    MessageTypeName::new(package, ty),
+                    &qos_for(spec.name, Role::Publisher, qos_reliable(spec.depth)),
                 )
-                .map_err(dds($name))?;
+                .map_err(dds(spec.name))?;
             node.create_publisher::<$t>(&topic, None)
-                .map_err(dds($name))?
+                .map_err(dds(spec.name))?
         }};
     }
-    let pub_bit = publisher!(
-        msgs::BitState,
-        "bit_state",
-        "drillstring_sim",
-        "BitState",
-        OUTPUT_DEPTH
-    );
-    let pub_spans = publisher!(
-        msgs::SpanLateralDisplacement,
-        "span_lateral_displacement",
-        "drillstring_sim",
-        "SpanLateralDisplacement",
-        OUTPUT_DEPTH
-    );
-    let pub_stab = publisher!(
-        msgs::StabilizerReactions,
-        "stabilizer_reactions",
-        "drillstring_sim",
-        "StabilizerReactions",
-        OUTPUT_DEPTH
-    );
-    let pub_surf = publisher!(
-        msgs::SurfaceState,
-        "surface_state",
-        "drillstring_sim",
-        "SurfaceState",
-        OUTPUT_DEPTH
-    );
-    let pub_clock = publisher!(
-        msgs::rosgraph_msgs::Clock,
-        "/clock",
-        "rosgraph_msgs",
-        "Clock",
-        1
-    );
-    let pub_diag = publisher!(
-        msgs::diagnostic_msgs::DiagnosticArray,
-        "/diagnostics",
-        "diagnostic_msgs",
-        "DiagnosticArray",
-        10
-    );
+    let pub_bit = publisher!(msgs::BitState, topics::BIT_STATE);
+    let pub_spans = publisher!(msgs::SpanLateralDisplacement, topics::SPANS);
+    let pub_stab = publisher!(msgs::StabilizerReactions, topics::STABILIZERS);
+    let pub_surf = publisher!(msgs::SurfaceState, topics::SURFACE);
+    let pub_clock = publisher!(msgs::rosgraph_msgs::Clock, topics::CLOCK);
+    let pub_diag = publisher!(msgs::diagnostic_msgs::DiagnosticArray, topics::DIAGNOSTICS);
 
     // Subscriptions.
     macro_rules! subscription {
-        ($t:ty, $name:expr, $ty:expr) => {{
+        ($t:ty, $topic:expr) => {{
+            let spec: topics::Topic = $topic;
+            let (package, ty) = spec.package_and_type();
             let topic = node
                 .create_topic(
-                    &name(&args, $name)?,
-                    MessageTypeName::new("drillstring_sim", $ty),
-                    &qos_for($name, Role::Subscription, qos_subscription()),
+                    &name(&args, spec.name)?,
+                    MessageTypeName::new(package, ty),
+                    &qos_for(spec.name, Role::Subscription, qos_subscription(spec.depth)),
                 )
-                .map_err(dds($name))?;
+                .map_err(dds(spec.name))?;
             node.create_subscription::<$t>(&topic, None)
-                .map_err(dds($name))?
+                .map_err(dds(spec.name))?
         }};
     }
-    let sub_torque = subscription!(msgs::SurfaceTorque, "surface_torque", "SurfaceTorque");
-    let sub_hook = subscription!(msgs::HookLoad, "hook_load", "HookLoad");
-    let sub_vard = subscription!(msgs::VardCommand, "vard_command", "VardCommand");
+    let sub_torque = subscription!(msgs::SurfaceTorque, topics::SURFACE_TORQUE);
+    let sub_hook = subscription!(msgs::HookLoad, topics::HOOK_LOAD);
+    let sub_vard = subscription!(msgs::VardCommand, topics::VARD_COMMAND);
 
     // Services.
     let srv_qos = qos_reliable(10).reliability_reliable(WhenFull::DEFAULT);
@@ -522,7 +487,7 @@ async fn serve(
         cmd_tx.clone(),
         rejected.clone(),
         |r| &r.surface_torque,
-        warner("surface_torque"),
+        warner(topics::SURFACE_TORQUE.name),
         move |m: msgs::SurfaceTorque| {
             limits.surface_torque("surface_torque.torque", m.torque)?;
             Ok(AppliedInput::SurfaceTorque(m))
@@ -533,7 +498,7 @@ async fn serve(
         cmd_tx.clone(),
         rejected.clone(),
         |r| &r.hook_load,
-        warner("hook_load"),
+        warner(topics::HOOK_LOAD.name),
         move |m: msgs::HookLoad| {
             limits.hook_load("hook_load.load", m.load)?;
             Ok(AppliedInput::HookLoad(m))
@@ -544,14 +509,14 @@ async fn serve(
         cmd_tx.clone(),
         rejected.clone(),
         |r| &r.vard_command,
-        warner("vard_command"),
+        warner(topics::VARD_COMMAND.name),
         move |m: msgs::VardCommand| {
             let cmd = VardCommand {
                 enabled: m.enabled,
                 amplitude: m.amplitude,
                 frequency: m.frequency,
             };
-            limits.vard("vard_command", cmd)?;
+            limits.vard(topics::VARD_COMMAND.name, cmd)?;
             Ok(AppliedInput::Vard(m))
         },
     );
