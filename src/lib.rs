@@ -20,6 +20,7 @@ pub mod output;
 pub mod params;
 pub mod plot;
 pub mod realtime;
+pub mod runner;
 pub mod topics;
 pub mod units;
 

@@ -4,15 +4,14 @@
 //! a callback in the order the node publishes them, so a bag written here
 //! matches one the node recorded, message for message.
 
+use std::cell::RefCell;
 use std::path::Path;
 
 use crate::bag::{read_messages, BagError};
 use crate::dynamics::{Simulator, StepError};
 use crate::msgs;
-use crate::msgs::convert::{stamp, MessageBuilder};
-use crate::msgs::rosgraph_msgs::Clock;
-use crate::output::Sample;
-use crate::realtime::{state_outputs, AppliedInput, Output};
+use crate::msgs::convert::stamp;
+use crate::runner::{AppliedInput, Output, Publication, RunError, Runner};
 
 /// Inputs to apply, each at the sim time (ns) of the step it starts.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -48,67 +47,47 @@ impl Schedule {
     }
 }
 
-/// Publication schedule, as the node's: state every `publish_every` steps,
-/// /clock every `clock_every` steps, both also at the start.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Publication {
-    pub publish_every: u64,
-    pub clock_every: u64,
-}
-
-/// Runs `steps` steps, calling `output` with every output in the node's
-/// order and `each_step` after every step.
+/// Runs `steps` steps of `sim` (returned at the end), calling `output` with
+/// every output in the node's order and `each_step` after every step.
 pub fn run(
-    sim: &mut Simulator,
+    sim: Simulator,
     steps: u64,
     schedule: &Schedule,
     publication: Publication,
     frame_id: &str,
     mut output: impl FnMut(&Output) -> Result<(), BagError>,
     mut each_step: impl FnMut(&Simulator, u64) -> Result<(), BagError>,
-) -> Result<(), OfflineError> {
-    let first = Sample::capture(sim);
-    let builder = MessageBuilder::new(sim.chain(), frame_id, first.bit_height);
-    let publish_state = |s: &Sample, output: &mut dyn FnMut(&Output) -> Result<(), BagError>| {
-        state_outputs(&builder, s).iter().try_for_each(&mut *output)
+) -> Result<Simulator, OfflineError> {
+    let mut runner = Runner::new(sim, frame_id, publication);
+    // The first failure of `output` ends the run after the current step.
+    let failed: RefCell<Option<BagError>> = RefCell::new(None);
+    let mut emit = |o: Output| {
+        let mut f = failed.borrow_mut();
+        if f.is_none() {
+            if let Err(e) = output(&o) {
+                *f = Some(e);
+            }
+        }
     };
-    publish_state(&first, &mut output)?;
-    output(&Output::Clock(Clock {
-        clock: stamp(sim.state().time),
-    }))?;
+    runner.publish_now(&mut emit)?;
     let mut next = 0usize;
-    let mut inputs = *sim.inputs();
     for _ in 0..steps {
-        let now_ns = stamp(sim.state().time).nanos().max(0) as u64;
+        let now_ns = stamp(runner.sim().state().time).nanos().max(0) as u64;
         while next < schedule.items.len() && schedule.items[next].0 <= now_ns {
-            let input = schedule.items[next].1.clone();
-            input.apply(&mut inputs);
-            output(&Output::Input {
-                time: sim.state().time,
-                input,
-            })?;
+            let record = runner.latch(schedule.items[next].1.clone());
+            emit(record);
             next += 1;
         }
-        if *sim.inputs() != inputs {
-            sim.set_inputs(inputs);
+        runner.step(&mut emit)?;
+        if let Some(e) = failed.borrow_mut().take() {
+            return Err(e.into());
         }
-        sim.step()?;
-        let k = sim.state().steps;
-        if k % publication.publish_every == 0 {
-            let s = Sample::capture(sim);
-            if !s.is_finite() {
-                return Err(OfflineError::NonFinite(s.time));
-            }
-            publish_state(&s, &mut output)?;
-        }
-        if k % publication.clock_every == 0 {
-            output(&Output::Clock(Clock {
-                clock: stamp(sim.state().time),
-            }))?;
-        }
-        each_step(sim, k)?;
+        each_step(runner.sim(), runner.sim().state().steps)?;
     }
-    Ok(())
+    if let Some(e) = failed.borrow_mut().take() {
+        return Err(e.into());
+    }
+    Ok(runner.into_sim())
 }
 
 /// Why an offline run stopped.
@@ -120,4 +99,13 @@ pub enum OfflineError {
     Bag(#[from] BagError),
     #[error("the state became non-finite at t = {0} s")]
     NonFinite(f64),
+}
+
+impl From<RunError> for OfflineError {
+    fn from(e: RunError) -> OfflineError {
+        match e {
+            RunError::Step(e) => OfflineError::Step(e),
+            RunError::NonFinite(t) => OfflineError::NonFinite(t),
+        }
+    }
 }

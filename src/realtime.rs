@@ -9,66 +9,8 @@ use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
 use crate::dynamics::Simulator;
-use crate::inputs::{Inputs, VardCommand};
-use crate::msgs::convert::{stamp, MessageBuilder};
-use crate::msgs::rosgraph_msgs::Clock;
-use crate::msgs::{
-    BitState, HookLoad as HookLoadMsg, SpanLateralDisplacement, StabilizerReactions, SurfaceState,
-    SurfaceTorque as SurfaceTorqueMsg, VardCommand as VardCommandMsg,
-};
 use crate::output::Sample;
-
-/// A published output, stamped with sim time, or an input as it was applied
-/// (for the recorder: replaying these at their times reproduces a run).
-#[derive(Debug, Clone, PartialEq)]
-pub enum Output {
-    BitState(BitState),
-    Spans(SpanLateralDisplacement),
-    Stabilizers(StabilizerReactions),
-    Surface(SurfaceState),
-    Clock(Clock),
-    /// An input taking effect from the step that starts at `time` (s).
-    Input {
-        time: f64,
-        input: AppliedInput,
-    },
-}
-
-/// The state outputs of one sample, in the order the node publishes them
-/// (shared with offline runs, so their bags match the node's).
-pub fn state_outputs(builder: &MessageBuilder, s: &Sample) -> [Output; 4] {
-    [
-        Output::BitState(builder.bit_state(s)),
-        Output::Spans(builder.spans(s)),
-        Output::Stabilizers(builder.stabilizers(s)),
-        Output::Surface(builder.surface(s)),
-    ]
-}
-
-/// A validated input message.
-#[derive(Debug, Clone, PartialEq)]
-pub enum AppliedInput {
-    SurfaceTorque(SurfaceTorqueMsg),
-    HookLoad(HookLoadMsg),
-    Vard(VardCommandMsg),
-}
-
-impl AppliedInput {
-    /// Latches the input into the simulator's inputs.
-    pub fn apply(&self, inputs: &mut Inputs) {
-        match self {
-            AppliedInput::SurfaceTorque(m) => inputs.surface_torque = m.torque,
-            AppliedInput::HookLoad(m) => inputs.hook_load = m.load,
-            AppliedInput::Vard(m) => {
-                inputs.vard = VardCommand {
-                    enabled: m.enabled,
-                    amplitude: m.amplitude,
-                    frequency: m.frequency,
-                }
-            }
-        }
-    }
-}
+use crate::runner::{AppliedInput, Output, Publication, RunError, Runner};
 
 /// A request to the physics loop. Replies go back on the given channel.
 #[derive(Debug)]
@@ -113,10 +55,7 @@ pub struct LoopStatus {
 /// Rates and pacing of the loop.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LoopConfig {
-    /// Publish state every this many steps.
-    pub publish_every: u64,
-    /// Publish /clock every this many steps.
-    pub clock_every: u64,
+    pub publication: Publication,
     pub real_time_factor: f64,
     pub start_paused: bool,
 }
@@ -124,31 +63,47 @@ pub struct LoopConfig {
 impl LoopConfig {
     /// Steps between publications for rates in sim-time Hz.
     pub fn new(h: f64, publish_rate: f64, clock_rate: f64, rtf: f64, paused: bool) -> LoopConfig {
-        let every = |rate: f64| ((1.0 / (rate * h)).round() as u64).max(1);
         LoopConfig {
-            publish_every: every(publish_rate),
-            clock_every: every(clock_rate),
+            publication: Publication::from_rates(h, publish_rate, clock_rate),
             real_time_factor: rtf,
             start_paused: paused,
         }
     }
 }
 
-/// The loop's state.
-pub struct PhysicsLoop {
-    sim: Simulator,
-    builder: MessageBuilder,
-    config: LoopConfig,
-    inputs: Inputs,
+/// Where the loop's outputs go: a bounded queue it never waits on, except
+/// while stepping on request.
+struct Sink {
     out: SyncSender<Output>,
-    status: Arc<Mutex<LoopStatus>>,
-    state: RunState,
-    anchor: (Instant, f64),
-    window: (Instant, f64, u64),
     dropped: u64,
     /// While stepping on request (paused, no pacing) outputs are handed over
     /// waiting for room, so that none is dropped.
     lossless: bool,
+}
+
+impl Sink {
+    fn send(&mut self, o: Output) {
+        if self.lossless {
+            let _ = self.out.send(o);
+            return;
+        }
+        match self.out.try_send(o) {
+            Ok(()) => {}
+            Err(TrySendError::Full(_)) => self.dropped += 1,
+            Err(TrySendError::Disconnected(_)) => {}
+        }
+    }
+}
+
+/// The loop's state.
+pub struct PhysicsLoop {
+    runner: Runner,
+    config: LoopConfig,
+    sink: Sink,
+    status: Arc<Mutex<LoopStatus>>,
+    state: RunState,
+    anchor: (Instant, f64),
+    window: (Instant, f64, u64),
     /// The step request being worked off, slice by slice.
     stepping: Option<StepJob>,
 }
@@ -176,9 +131,6 @@ impl PhysicsLoop {
         out: SyncSender<Output>,
         status: Arc<Mutex<LoopStatus>>,
     ) -> PhysicsLoop {
-        let first = Sample::capture(&sim);
-        let builder = MessageBuilder::new(sim.chain(), frame_id, first.bit_height);
-        let inputs = *sim.inputs();
         let state = if config.start_paused {
             RunState::Paused
         } else {
@@ -186,18 +138,18 @@ impl PhysicsLoop {
         };
         let now = Instant::now();
         PhysicsLoop {
-            builder,
+            runner: Runner::new(sim, frame_id, config.publication),
             config,
-            inputs,
-            out,
+            sink: Sink {
+                out,
+                dropped: 0,
+                lossless: false,
+            },
             status,
             state,
             anchor: (now, 0.0),
             window: (now, 0.0, 0),
-            dropped: 0,
-            lossless: false,
             stepping: None,
-            sim,
         }
     }
 
@@ -206,8 +158,7 @@ impl PhysicsLoop {
     /// run in slices of at most [`SLICE`], with commands handled between
     /// them, so services, rate changes and shutdown act at once.
     pub fn run(mut self, commands: Receiver<Command>) {
-        self.publish_state();
-        self.publish_clock();
+        self.publish_now();
         self.update_status(true);
         loop {
             // Commands first: inputs latch at this step boundary.
@@ -278,16 +229,16 @@ impl PhysicsLoop {
         let Some(job) = self.stepping.take() else {
             return;
         };
-        self.lossless = false;
+        self.sink.lossless = false;
         let r = match (&self.state, interrupted) {
             (RunState::Error(e), _) => Err(e.clone()),
             (_, Some(why)) => Err(format!(
                 "interrupted by {why} after {} of {} steps (t = {} s)",
                 job.requested - job.remaining,
                 job.requested,
-                self.sim.state().time
+                self.runner.sim().state().time
             )),
-            _ => Ok(self.sim.state().time),
+            _ => Ok(self.runner.sim().state().time),
         };
         self.update_status(true);
         let _ = job.reply.send(r);
@@ -296,9 +247,8 @@ impl PhysicsLoop {
     fn handle(&mut self, c: Command) -> bool {
         match c {
             Command::Input(input) => {
-                input.apply(&mut self.inputs);
-                let time = self.sim.state().time;
-                self.send(Output::Input { time, input });
+                let record = self.runner.latch(input);
+                self.sink.send(record);
             }
             Command::RealTimeFactor(r) => {
                 self.config.real_time_factor = r;
@@ -306,8 +256,7 @@ impl PhysicsLoop {
             }
             Command::Reset(reply) => {
                 self.finish_stepping(Some("a reset"));
-                let r = self.sim.reset().map_err(|e| e.to_string());
-                self.inputs = *self.sim.inputs();
+                let r = self.runner.reset().map_err(|e| e.to_string());
                 if r.is_ok() {
                     self.state = if self.config.start_paused || self.state == RunState::Paused {
                         RunState::Paused
@@ -315,11 +264,10 @@ impl PhysicsLoop {
                         RunState::Running
                     };
                     self.reanchor();
-                    self.publish_state();
-                    self.publish_clock();
+                    self.publish_now();
                 }
                 self.update_status(true);
-                let _ = reply.send(r.map(|_| self.sim.state().time));
+                let _ = reply.send(r.map(|_| self.runner.sim().state().time));
             }
             Command::Pause(pause, reply) => {
                 let r = match (&self.state, pause) {
@@ -328,13 +276,13 @@ impl PhysicsLoop {
                     }
                     (_, true) => {
                         self.state = RunState::Paused;
-                        Ok(self.sim.state().time)
+                        Ok(self.runner.sim().state().time)
                     }
                     (_, false) => {
                         self.finish_stepping(Some("resuming"));
                         self.state = RunState::Running;
                         self.reanchor();
-                        Ok(self.sim.state().time)
+                        Ok(self.runner.sim().state().time)
                     }
                 };
                 self.update_status(true);
@@ -357,7 +305,7 @@ impl PhysicsLoop {
                         let _ = reply.send(Err(e));
                     }
                     None => {
-                        self.lossless = true;
+                        self.sink.lossless = true;
                         self.stepping = Some(StepJob {
                             requested: k,
                             remaining: k,
@@ -373,63 +321,42 @@ impl PhysicsLoop {
     }
 
     fn step_once(&mut self) {
-        if *self.sim.inputs() != self.inputs {
-            self.sim.set_inputs(self.inputs);
-        }
-        if let Err(e) = self.sim.step() {
-            self.state = RunState::Error(e.to_string());
-            return;
-        }
-        let steps = self.sim.state().steps;
-        if steps % self.config.publish_every == 0 {
-            self.publish_state();
-        }
-        if steps % self.config.clock_every == 0 {
-            self.publish_clock();
+        let sink = &mut self.sink;
+        match self.runner.step(&mut |o| sink.send(o)) {
+            Ok(Some(sample)) => self.record_last(sample),
+            Ok(None) => {}
+            Err(e) => self.fail(e),
         }
     }
 
-    fn send(&mut self, o: Output) {
-        if self.lossless {
-            let _ = self.out.send(o);
-            return;
-        }
-        match self.out.try_send(o) {
-            Ok(()) => {}
-            Err(TrySendError::Full(_)) => self.dropped += 1,
-            Err(TrySendError::Disconnected(_)) => {}
+    /// The state and /clock of now (the start, or after a reset).
+    fn publish_now(&mut self) {
+        let sink = &mut self.sink;
+        match self.runner.publish_now(&mut |o| sink.send(o)) {
+            Ok(sample) => self.record_last(sample),
+            Err(e) => self.fail(e),
         }
     }
 
-    fn publish_state(&mut self) {
-        let s = Sample::capture(&self.sim);
-        if !s.is_finite() {
-            self.state = RunState::Error(format!(
-                "the state became non-finite at t = {} s; publishing stopped until reset",
-                s.time
-            ));
-            return;
-        }
-        for o in state_outputs(&self.builder, &s) {
-            self.send(o);
-        }
+    fn record_last(&mut self, sample: Sample) {
         if let Ok(mut st) = self.status.lock() {
-            st.last = Some(s);
+            st.last = Some(sample);
         }
     }
 
-    fn publish_clock(&mut self) {
-        let t = self.sim.state().time;
-        self.send(Output::Clock(Clock { clock: stamp(t) }));
+    fn fail(&mut self, e: RunError) {
+        self.state = RunState::Error(match e {
+            RunError::NonFinite(t) => {
+                format!("the state became non-finite at t = {t} s; publishing stopped until reset")
+            }
+            RunError::Step(e) => e.to_string(),
+        });
     }
 
     fn reanchor(&mut self) {
-        self.anchor = (Instant::now(), self.sim.state().time);
-        self.window = (
-            Instant::now(),
-            self.sim.state().time,
-            self.sim.stats().steps,
-        );
+        let sim = self.runner.sim();
+        self.anchor = (Instant::now(), sim.state().time);
+        self.window = (Instant::now(), sim.state().time, sim.stats().steps);
     }
 
     /// How long to wait before the next step is due at the real-time
@@ -440,7 +367,7 @@ impl PhysicsLoop {
         if rtf <= 0.0 {
             return None;
         }
-        let sim_elapsed = (self.sim.state().time - self.anchor.1).max(0.0);
+        let sim_elapsed = (self.runner.sim().state().time - self.anchor.1).max(0.0);
         let now = Instant::now();
         // A tiny factor makes the due time overflow a Duration: then the
         // step is simply not due within any wait.
@@ -466,8 +393,9 @@ impl PhysicsLoop {
         if !force && elapsed < Duration::from_millis(500) {
             return;
         }
-        let st = self.sim.state();
-        let stats = self.sim.stats();
+        let sim = self.runner.sim();
+        let st = sim.state();
+        let stats = sim.stats();
         let wall = elapsed.as_secs_f64().max(1e-9);
         let steps = stats.steps.saturating_sub(self.window.2);
         let (rtf, step_us) = if steps > 0 && self.state == RunState::Running {
@@ -487,7 +415,7 @@ impl PhysicsLoop {
             s.newton_iterations_per_step = stats.iterations as f64 / stats.steps.max(1) as f64;
             s.unconverged_steps = stats.unconverged_steps;
             s.substepped_steps = stats.substepped_steps;
-            s.dropped_outputs = self.dropped;
+            s.dropped_outputs = self.sink.dropped;
         }
         self.window = (now, st.time, stats.steps);
     }

@@ -10,7 +10,8 @@ use common::scenario;
 use drillstring_sim::bag::recorder::{output_record, Topics};
 use drillstring_sim::bag::{read_messages, BagWriter};
 use drillstring_sim::msgs;
-use drillstring_sim::offline::{self, Publication, Schedule};
+use drillstring_sim::offline::{self, Schedule};
+use drillstring_sim::runner::Publication;
 use drillstring_sim::Simulator;
 
 fn tmp(name: &str) -> PathBuf {
@@ -22,11 +23,11 @@ fn tmp(name: &str) -> PathBuf {
 /// Runs the default scenario for 1.5 s with `schedule`, into a bag at `dir`.
 fn run_to_bag(dir: &Path, schedule: &Schedule) {
     let p = scenario("default", &[]);
-    let mut sim = Simulator::new(&p).unwrap();
+    let sim = Simulator::new(&p).unwrap();
     let mut bag = BagWriter::create(dir).unwrap();
     let topics = Topics::new("/drillstring", |n| n.to_string());
     offline::run(
-        &mut sim,
+        sim,
         1500,
         schedule,
         Publication {

@@ -12,7 +12,7 @@ use std::time::Duration;
 use super::writer::{to_cdr, BagWriter};
 use super::BagError;
 use crate::msgs;
-use crate::realtime::{AppliedInput, Output};
+use crate::runner::{AppliedInput, Output};
 pub use crate::topics::fully_qualified;
 use crate::topics::{self as table};
 

@@ -7,8 +7,9 @@ use anyhow::{bail, Context, Result};
 use clap::{Parser, Subcommand};
 use drillstring_sim::bag::recorder::{output_record, Topics};
 use drillstring_sim::bag::BagWriter;
-use drillstring_sim::offline::{self, Publication, Schedule};
+use drillstring_sim::offline::{self, Schedule};
 use drillstring_sim::output::{csv_header, Sample};
+use drillstring_sim::runner::{steps_per_period, Publication};
 use drillstring_sim::{Params, Simulator};
 
 #[derive(Parser)]
@@ -188,14 +189,13 @@ fn simulate(
         if !(r.is_finite() && r > 0.0) {
             bail!("--rate {r} must be a positive number of Hz");
         }
-        let k = (1.0 / (r * h)).round();
-        if k < 1.0 {
+        if (1.0 / (r * h)).round() < 1.0 {
             bail!(
                 "--rate {r} Hz is faster than the time step allows (at most {} Hz)",
                 1.0 / h
             );
         }
-        Ok(k as u64)
+        Ok(steps_per_period(r, h))
     };
     let schedule = match inputs {
         Some(bag) => {
@@ -206,19 +206,19 @@ fn simulate(
         }
         None => Schedule::default(),
     };
-    let mut sim = Simulator::new(&params).context("building the simulator")?;
+    let sim = Simulator::new(&params).context("building the simulator")?;
     let total = (duration / h).round() as u64;
     let bar = progress(total);
     let publication = Publication {
         publish_every: every(rate.unwrap_or(params.node.publish_rate))?,
         clock_every: every(params.node.clock_rate)?,
     };
-    if bag_out {
+    let sim = if bag_out {
         let dir = std::path::PathBuf::from(output.trim_end_matches(".mcap"));
         let mut bag = BagWriter::create(&dir)?;
         let topics = Topics::new(namespace, |n| n.to_string());
-        offline::run(
-            &mut sim,
+        let sim = offline::run(
+            sim,
             total,
             &schedule,
             publication,
@@ -237,6 +237,7 @@ fn simulate(
         let dir = bag.finish()?;
         bar.finish_and_clear();
         eprintln!("bag written: {}", dir.display());
+        sim
     } else {
         let every = match rate {
             Some(r) => every(r)?,
@@ -248,14 +249,11 @@ fn simulate(
         writeln!(out, "{}", csv_header(chain.bodies, chain.stabilizers.len()))?;
         writeln!(out, "{}", Sample::capture(&sim).csv_row())?;
         let mut io_error = None;
-        offline::run(
-            &mut sim,
+        let sim = offline::run(
+            sim,
             total,
             &schedule,
-            Publication {
-                publish_every: u64::MAX,
-                clock_every: u64::MAX,
-            },
+            Publication::NEVER,
             &params.node.frame_id,
             |_| Ok(()),
             |sim, k| {
@@ -275,7 +273,8 @@ fn simulate(
         }
         bar.finish_and_clear();
         out.flush()?;
-    }
+        sim
+    };
     let st = sim.stats();
     eprintln!(
         "simulated {duration} s in {total} steps of {h} s; {:.2} Newton iterations per step, {} sub-stepped, {} unconverged (largest final correction {:.1e})",

@@ -28,7 +28,8 @@ use crate::inputs::{InputError, InputLimits, VardCommand};
 use crate::msgs;
 use crate::params::qos::{self, QosOverride, Role};
 use crate::params::{check_real_time_factor, ParamError, ParamSet, Params, Value};
-use crate::realtime::{AppliedInput, Command, LoopConfig, LoopStatus, Output, PhysicsLoop};
+use crate::realtime::{Command, LoopConfig, LoopStatus, PhysicsLoop};
+use crate::runner::{AppliedInput, Output};
 use crate::topics::{self, fully_qualified};
 use crate::Simulator;
 

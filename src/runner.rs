@@ -1,0 +1,186 @@
+//! The one run loop of a simulation: latches inputs at step boundaries,
+//! steps, and emits the outputs due at each sim-time instant (the state
+//! messages and /clock) in the node's order. The node adds pacing and
+//! commands around it (`realtime`), offline runs a schedule of inputs
+//! (`offline`); both emit through this, so a bag written offline matches
+//! the node's message for message.
+
+use crate::dynamics::{Simulator, StepError};
+use crate::inputs::{Inputs, VardCommand};
+use crate::msgs::convert::{stamp, MessageBuilder};
+use crate::msgs::rosgraph_msgs::Clock;
+use crate::msgs::{
+    BitState, HookLoad as HookLoadMsg, SpanLateralDisplacement, StabilizerReactions, SurfaceState,
+    SurfaceTorque as SurfaceTorqueMsg, VardCommand as VardCommandMsg,
+};
+use crate::output::Sample;
+
+/// A published output, stamped with sim time, or an input as it was applied
+/// (for the recorder: replaying these at their times reproduces a run).
+#[derive(Debug, Clone, PartialEq)]
+pub enum Output {
+    BitState(BitState),
+    Spans(SpanLateralDisplacement),
+    Stabilizers(StabilizerReactions),
+    Surface(SurfaceState),
+    Clock(Clock),
+    /// An input taking effect from the step that starts at `time` (s).
+    Input {
+        time: f64,
+        input: AppliedInput,
+    },
+}
+
+/// A validated input message.
+#[derive(Debug, Clone, PartialEq)]
+pub enum AppliedInput {
+    SurfaceTorque(SurfaceTorqueMsg),
+    HookLoad(HookLoadMsg),
+    Vard(VardCommandMsg),
+}
+
+impl AppliedInput {
+    /// Latches the input into `inputs`.
+    pub fn apply(&self, inputs: &mut Inputs) {
+        match self {
+            AppliedInput::SurfaceTorque(m) => inputs.surface_torque = m.torque,
+            AppliedInput::HookLoad(m) => inputs.hook_load = m.load,
+            AppliedInput::Vard(m) => {
+                inputs.vard = VardCommand {
+                    enabled: m.enabled,
+                    amplitude: m.amplitude,
+                    frequency: m.frequency,
+                }
+            }
+        }
+    }
+}
+
+/// When outputs are due: the state every `publish_every` steps, /clock every
+/// `clock_every` steps, both also at the start and after a reset.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Publication {
+    pub publish_every: u64,
+    pub clock_every: u64,
+}
+
+impl Publication {
+    /// The schedule for rates in sim-time Hz at time step `h`.
+    pub fn from_rates(h: f64, publish_rate: f64, clock_rate: f64) -> Publication {
+        Publication {
+            publish_every: steps_per_period(publish_rate, h),
+            clock_every: steps_per_period(clock_rate, h),
+        }
+    }
+
+    /// Never (a run that samples by other means).
+    pub const NEVER: Publication = Publication {
+        publish_every: u64::MAX,
+        clock_every: u64::MAX,
+    };
+}
+
+/// Steps between two outputs at `rate` sim-time Hz (at least one).
+pub fn steps_per_period(rate: f64, h: f64) -> u64 {
+    ((1.0 / (rate * h)).round() as u64).max(1)
+}
+
+/// Why a run cannot go on.
+#[derive(Debug, thiserror::Error)]
+pub enum RunError {
+    #[error(transparent)]
+    Step(#[from] StepError),
+    #[error("the state became non-finite at t = {0} s")]
+    NonFinite(f64),
+}
+
+/// A simulator with its latched inputs and publication schedule.
+pub struct Runner {
+    sim: Simulator,
+    builder: MessageBuilder,
+    publication: Publication,
+    inputs: Inputs,
+}
+
+impl Runner {
+    pub fn new(sim: Simulator, frame_id: &str, publication: Publication) -> Runner {
+        let first = Sample::capture(&sim);
+        let builder = MessageBuilder::new(sim.chain(), frame_id, first.bit_height);
+        let inputs = *sim.inputs();
+        Runner {
+            sim,
+            builder,
+            publication,
+            inputs,
+        }
+    }
+
+    pub fn sim(&self) -> &Simulator {
+        &self.sim
+    }
+
+    pub fn into_sim(self) -> Simulator {
+        self.sim
+    }
+
+    /// Latches `input` for the next step and returns its record.
+    pub fn latch(&mut self, input: AppliedInput) -> Output {
+        input.apply(&mut self.inputs);
+        Output::Input {
+            time: self.sim.state().time,
+            input,
+        }
+    }
+
+    /// Emits the state and /clock of now (the start, or after a reset);
+    /// returns the sample the state was built from.
+    pub fn publish_now(&mut self, emit: &mut impl FnMut(Output)) -> Result<Sample, RunError> {
+        let s = self.publish_state(emit)?;
+        self.publish_clock(emit);
+        Ok(s)
+    }
+
+    /// One step with the latched inputs, then what is due at its end;
+    /// returns the sample of the state published, if it was due.
+    pub fn step(&mut self, emit: &mut impl FnMut(Output)) -> Result<Option<Sample>, RunError> {
+        if *self.sim.inputs() != self.inputs {
+            self.sim.set_inputs(self.inputs);
+        }
+        self.sim.step()?;
+        let k = self.sim.state().steps;
+        let published = if k % self.publication.publish_every == 0 {
+            Some(self.publish_state(emit)?)
+        } else {
+            None
+        };
+        if k % self.publication.clock_every == 0 {
+            self.publish_clock(emit);
+        }
+        Ok(published)
+    }
+
+    /// Back to the initial state and inputs.
+    pub fn reset(&mut self) -> Result<(), StepError> {
+        let r = self.sim.reset();
+        self.inputs = *self.sim.inputs();
+        r
+    }
+
+    fn publish_state(&self, emit: &mut impl FnMut(Output)) -> Result<Sample, RunError> {
+        let s = Sample::capture(&self.sim);
+        if !s.is_finite() {
+            return Err(RunError::NonFinite(s.time));
+        }
+        emit(Output::BitState(self.builder.bit_state(&s)));
+        emit(Output::Spans(self.builder.spans(&s)));
+        emit(Output::Stabilizers(self.builder.stabilizers(&s)));
+        emit(Output::Surface(self.builder.surface(&s)));
+        Ok(s)
+    }
+
+    fn publish_clock(&self, emit: &mut impl FnMut(Output)) {
+        emit(Output::Clock(Clock {
+            clock: stamp(self.sim.state().time),
+        }));
+    }
+}
