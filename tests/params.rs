@@ -187,3 +187,58 @@ fn docs_parameter_table_is_the_schema() {
         "docs/parameters.md is stale: run `drillstring_sim params-table` and paste it between the markers"
     );
 }
+
+/// Every choice the schema allows for every choice key (the fixed ones and
+/// a scripted load's) is mapped by the code: building parameters with it
+/// gives parameters or a cross-field error, never the panic of an unmapped
+/// choice (there are no catch-all arms that would turn a new choice into
+/// some other one silently).
+#[test]
+fn every_schema_choice_is_mapped_by_the_code() {
+    use drillstring_sim::params::spec::{Kind, LOAD_FIELDS, SPECS};
+    let mut tried = 0;
+    for s in SPECS {
+        if let Kind::Choice(choices) = s.kind {
+            for c in choices {
+                let r = std::panic::catch_unwind(|| {
+                    with(
+                        &format!("    {}: {c}\n", s.key)
+                            .replace(&format!("    {}:", s.key), &nested_yaml(s.key)),
+                    )
+                });
+                assert!(r.is_ok(), "{} = {c} is not mapped", s.key);
+                tried += 1;
+            }
+        }
+    }
+    for s in LOAD_FIELDS {
+        if let Kind::Choice(choices) = s.kind {
+            for c in choices {
+                let yaml = format!(
+                    "    loads:\n      names: [probe]\n      probe:\n        depth: 30.0\n        {}: {c}\n",
+                    s.key
+                );
+                let r = std::panic::catch_unwind(|| with(&yaml));
+                assert!(r.is_ok(), "loads.<name>.{} = {c} is not mapped", s.key);
+                tried += 1;
+            }
+        }
+    }
+    assert!(tried >= 20, "only {tried} choices tried");
+}
+
+/// `a.b.c` as nested YAML keys under `ros__parameters:` (to be followed by
+/// the value), indented as `with` expects.
+fn nested_yaml(key: &str) -> String {
+    let parts: Vec<&str> = key.split('.').collect();
+    let mut out = String::new();
+    for (i, p) in parts.iter().enumerate() {
+        let indent = "  ".repeat(i + 2);
+        if i + 1 < parts.len() {
+            out.push_str(&format!("{indent}{p}:\n"));
+        } else {
+            out.push_str(&format!("{indent}{p}:"));
+        }
+    }
+    out
+}

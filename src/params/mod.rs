@@ -315,21 +315,30 @@ impl Params {
             torsional_drag: set.f64("mud.torsional_drag"),
         };
         let top = Top {
-            axial: match set.str("top.axial").as_str() {
-                "held" => TopAxial::Held,
-                "free" => TopAxial::Free,
-                _ => TopAxial::HookLoad,
-            },
-            lateral: match set.str("top.lateral").as_str() {
-                "pinned" => TopLateral::Pinned,
-                "free" => TopLateral::Free,
-                _ => TopLateral::Clamped,
-            },
-            torsional: match set.str("top.torsional").as_str() {
-                "driven" => TopTorsional::Driven,
-                "held" => TopTorsional::Held,
-                _ => TopTorsional::Free,
-            },
+            axial: set.choice(
+                "top.axial",
+                &[
+                    ("held", TopAxial::Held),
+                    ("free", TopAxial::Free),
+                    ("hook_load", TopAxial::HookLoad),
+                ],
+            ),
+            lateral: set.choice(
+                "top.lateral",
+                &[
+                    ("pinned", TopLateral::Pinned),
+                    ("free", TopLateral::Free),
+                    ("clamped", TopLateral::Clamped),
+                ],
+            ),
+            torsional: set.choice(
+                "top.torsional",
+                &[
+                    ("driven", TopTorsional::Driven),
+                    ("held", TopTorsional::Held),
+                    ("free", TopTorsional::Free),
+                ],
+            ),
             surface_torque: set.f64("top.surface_torque"),
             hook_load: set.f64("top.hook_load"),
             max_surface_torque: set.f64("top.max_surface_torque"),
@@ -356,20 +365,23 @@ impl Params {
             ));
         }
         let bit = Bit {
-            axial: match set.str("bit.axial").as_str() {
-                "free" => BitAxial::Free,
-                "held" => BitAxial::Held,
-                "load" => BitAxial::Load,
-                _ => BitAxial::Rock,
-            },
-            lateral: match set.str("bit.lateral").as_str() {
-                "pinned" => BitLateral::Pinned,
-                _ => BitLateral::Free,
-            },
-            torsional: match set.str("bit.torsional").as_str() {
-                "held" => BitTorsional::Held,
-                _ => BitTorsional::Free,
-            },
+            axial: set.choice(
+                "bit.axial",
+                &[
+                    ("free", BitAxial::Free),
+                    ("held", BitAxial::Held),
+                    ("load", BitAxial::Load),
+                    ("rock", BitAxial::Rock),
+                ],
+            ),
+            lateral: set.choice(
+                "bit.lateral",
+                &[("pinned", BitLateral::Pinned), ("free", BitLateral::Free)],
+            ),
+            torsional: set.choice(
+                "bit.torsional",
+                &[("held", BitTorsional::Held), ("free", BitTorsional::Free)],
+            ),
             axial_load: set.f64("bit.axial_load"),
             cg_offset: set.f64("bit.cg_offset"),
             radius: set.f64("bit.radius"),
@@ -505,22 +517,20 @@ impl Params {
             let k = |f: &str| format!("loads.{name}.{f}");
             let load = ScriptedLoad {
                 name: name.clone(),
-                kind: if set.str(&k("kind")) == "torque" {
-                    LoadKind::Torque
-                } else {
-                    LoadKind::Force
-                },
-                profile: match set.str(&k("profile")).as_str() {
-                    "step" => LoadProfile::Step,
-                    "harmonic" => LoadProfile::Harmonic,
-                    _ => LoadProfile::Impulse,
-                },
+                kind: set.choice(
+                    &k("kind"),
+                    &[("force", LoadKind::Force), ("torque", LoadKind::Torque)],
+                ),
+                profile: set.choice(
+                    &k("profile"),
+                    &[
+                        ("impulse", LoadProfile::Impulse),
+                        ("step", LoadProfile::Step),
+                        ("harmonic", LoadProfile::Harmonic),
+                    ],
+                ),
                 depth: set.f64(&k("depth")),
-                axis: match set.str(&k("direction")).as_str() {
-                    "y" => 1,
-                    "z" => 2,
-                    _ => 0,
-                },
+                axis: set.choice(&k("direction"), &[("x", 0), ("y", 1), ("z", 2)]),
                 magnitude: set.f64(&k("magnitude")),
                 start_time: set.f64(&k("start_time")),
                 duration: set.f64(&k("duration")),

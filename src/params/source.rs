@@ -188,36 +188,70 @@ impl ParamSet {
         }
     }
 
+    /// The value of a key the code reads. The key must be in the schema and
+    /// the value of its kind (validated when merged): a key misspelt in the
+    /// code or read as another type is a programming error, and panics in
+    /// every test that builds parameters instead of reading as NaN, 0 or "".
+    fn typed(&self, key: &str, kind: &str) -> Value {
+        if lookup(key).is_err() {
+            panic!("programming error: parameter `{key}` (read as {kind}) is not in the schema");
+        }
+        self.value(key)
+    }
+
+    fn mismatch(key: &str, kind: &str, v: &Value) -> ! {
+        panic!("programming error: parameter `{key}` read as {kind} holds {v:?}")
+    }
+
     pub(crate) fn f64(&self, key: &str) -> f64 {
-        match self.value(key) {
+        match self.typed(key, "a double") {
             Value::Float(x) => x,
             Value::Int(i) => i as f64,
-            _ => f64::NAN,
+            v => Self::mismatch(key, "a double", &v),
         }
     }
 
     pub(crate) fn i64(&self, key: &str) -> i64 {
-        match self.value(key) {
+        match self.typed(key, "an integer") {
             Value::Int(i) => i,
-            _ => 0,
+            v => Self::mismatch(key, "an integer", &v),
         }
     }
 
     pub(crate) fn bool(&self, key: &str) -> bool {
-        matches!(self.value(key), Value::Bool(true))
+        match self.typed(key, "a bool") {
+            Value::Bool(b) => b,
+            v => Self::mismatch(key, "a bool", &v),
+        }
     }
 
     pub(crate) fn str(&self, key: &str) -> String {
-        match self.value(key) {
+        match self.typed(key, "a string") {
             Value::Str(s) => s,
-            _ => String::new(),
+            v => Self::mismatch(key, "a string", &v),
         }
     }
 
     pub(crate) fn f64_list(&self, key: &str) -> Vec<f64> {
-        match self.value(key) {
+        match self.typed(key, "a list of doubles") {
             Value::FloatList(v) => v,
-            _ => Vec::new(),
+            // An empty YAML list has no element type.
+            Value::IntList(v) => v.into_iter().map(|i| i as f64).collect(),
+            Value::StrList(v) if v.is_empty() => Vec::new(),
+            v => Self::mismatch(key, "a list of doubles", &v),
+        }
+    }
+
+    /// The value of a choice key, mapped by `map`, which must cover every
+    /// choice the schema allows (a choice added to the schema without code
+    /// panics here; a test sets every choice of every key).
+    pub(crate) fn choice<T: Copy>(&self, key: &str, map: &[(&str, T)]) -> T {
+        let v = self.str(key);
+        match map.iter().find(|(name, _)| *name == v) {
+            Some((_, t)) => *t,
+            None => {
+                panic!("programming error: `{key}` = {v:?} is allowed by the schema but not mapped")
+            }
         }
     }
 }
