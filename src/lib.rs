@@ -3,7 +3,9 @@
 //! physics core with an offline command line and a ROS 2 node around it.
 //!
 //! Layers, bottom up: [`params`] -> [`model`] -> [`dynamics`] (stepping) and
-//! [`output`] -> messages, node, recorder and plots -> binaries.
+//! [`output`] -> [`runner`] (the one run loop) -> [`realtime`] (pacing) and
+//! [`offline`] -> node, recorder and plots -> binaries. See
+//! `docs/architecture.md`.
 
 pub mod analysis;
 pub mod bag;
