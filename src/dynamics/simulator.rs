@@ -134,12 +134,7 @@ impl Simulator {
         let chain = Chain::new(params);
         let setup = LoadSetup::new(params, &chain);
         let h = params.simulation.time_step;
-        let matrix = IterationMatrix::new(
-            &chain,
-            Scales::midpoint(h),
-            params.stabilizers.stiffness,
-            params.stabilizers.damping,
-        )?;
+        let matrix = iteration_matrix(&chain, params, h)?;
         let n = chain.bodies;
         let mut state = State::initial(&chain, 0.0);
         if params.initial.static_equilibrium {
@@ -239,11 +234,10 @@ impl Simulator {
     }
 
     fn rebuild_matrices(&mut self) -> Result<(), StepError> {
-        self.matrices = vec![IterationMatrix::new(
+        self.matrices = vec![iteration_matrix(
             &self.chain,
-            Scales::midpoint(self.params.simulation.time_step),
-            self.params.stabilizers.stiffness,
-            self.params.stabilizers.damping,
+            &self.params,
+            self.params.simulation.time_step,
         )?];
         self.anderson.reset();
         Ok(())
@@ -405,12 +399,8 @@ impl Simulator {
         let max_iter = self.params.simulation.max_iterations;
         while self.matrices.len() <= depth {
             let hk = self.params.simulation.time_step / (1u64 << self.matrices.len()) as f64;
-            self.matrices.push(IterationMatrix::new(
-                &self.chain,
-                Scales::midpoint(hk),
-                self.params.stabilizers.stiffness,
-                self.params.stabilizers.damping,
-            )?);
+            self.matrices
+                .push(iteration_matrix(&self.chain, &self.params, hk)?);
         }
         self.level = depth;
         let vard_f = if self.inputs.vard.enabled {
@@ -597,6 +587,16 @@ fn anderson_weights(chain: &Chain) -> Vec<f64> {
 }
 
 /// Sets every body spinning about the string axis at `spin` rad/s.
+/// The iteration matrix of a midpoint step of length `h`.
+fn iteration_matrix(chain: &Chain, params: &Params, h: f64) -> Result<IterationMatrix, Singular> {
+    IterationMatrix::new(
+        chain,
+        Scales::midpoint(h),
+        params.stabilizers.stiffness,
+        params.stabilizers.damping,
+    )
+}
+
 pub fn set_spin(chain: &Chain, state: &mut State, spin: f64) {
     if spin == 0.0 {
         return;
