@@ -6,19 +6,21 @@ mod common;
 
 use common::*;
 use drillstring_sim::analysis::spectrum::amplitude_spectrum;
-use drillstring_sim::modal::{campbell, critical_speeds, natural_modes, ModalError, Mode};
+use drillstring_sim::modal::{
+    campbell, critical_speeds, natural_modes, Direction, ModalError, Mode,
+};
 use drillstring_sim::Params;
 use std::f64::consts::PI;
 
 fn lateral(modes: &[Mode]) -> Vec<f64> {
     modes
         .iter()
-        .filter(|m| m.direction == "lateral" && !m.rigid)
+        .filter(|m| m.direction == Direction::Lateral && !m.rigid)
         .map(|m| m.frequency_hz)
         .collect()
 }
 
-fn of(modes: &[Mode], dir: &str) -> Vec<f64> {
+fn of(modes: &[Mode], dir: Direction) -> Vec<f64> {
     modes
         .iter()
         .filter(|m| m.direction == dir && !m.rigid)
@@ -117,7 +119,10 @@ fn fixed_free_axial_and_torsional_overtones_within_2_percent_and_error_falls_as_
     let c_a = (210.0e9f64 / 7860.0).sqrt();
     let c_t = (210.0e9 / 2.6 / 7860.0f64).sqrt();
     let modes = natural_modes(&fixed_free(30)).unwrap();
-    let (ax, to) = (of(&modes, "axial"), of(&modes, "torsional"));
+    let (ax, to) = (
+        of(&modes, Direction::Axial),
+        of(&modes, Direction::Torsional),
+    );
     for k in 1..=3usize {
         let fa = (2 * k - 1) as f64 * c_a / 240.0;
         let ft = (2 * k - 1) as f64 * c_t / 240.0;
@@ -133,8 +138,9 @@ fn fixed_free_axial_and_torsional_overtones_within_2_percent_and_error_falls_as_
         assert!(to[k - 1] < ft && to[k - 1] > 0.98 * ft, "torsional k={k}");
     }
     // First-mode error against N: -1/(2N+1) to leading order, i.e. 1/N.
-    let e =
-        |n: usize| of(&natural_modes(&fixed_free(n)).unwrap(), "axial")[0] / (c_a / 240.0) - 1.0;
+    let e = |n: usize| {
+        of(&natural_modes(&fixed_free(n)).unwrap(), Direction::Axial)[0] / (c_a / 240.0) - 1.0
+    };
     let (e30, e60, e120) = (e(30), e(60), e(120));
     eprintln!(
         "axial first-mode error: N=30 {:+.3} %, 60 {:+.3} %, 120 {:+.3} %",
@@ -185,7 +191,10 @@ fn modal_frequencies_agree_with_the_time_domain_simulator() {
     // Axial and torsional: the fixed-free collar kicked at the bit.
     let base = fixed_free(30);
     let modes = natural_modes(&base).unwrap();
-    let (fa, ft) = (of(&modes, "axial")[0], of(&modes, "torsional")[0]);
+    let (fa, ft) = (
+        of(&modes, Direction::Axial)[0],
+        of(&modes, Direction::Torsional)[0],
+    );
     let kicked = fixed_free_kicked(30, 0.02);
     let samples = run(&kicked, 8.0, 4);
     let dt = samples[1].time - samples[0].time;
@@ -237,7 +246,7 @@ fn modal_frequencies_agree_with_the_time_domain_simulator() {
 #[test]
 fn hinge_damping_ratio_is_the_stated_ratio_at_the_first_axial_and_torsional_modes() {
     let modes = natural_modes(&fixed_free(30)).unwrap();
-    for dir in ["axial", "torsional"] {
+    for dir in [Direction::Axial, Direction::Torsional] {
         let m = modes
             .iter()
             .find(|m| m.direction == dir && !m.rigid)
@@ -245,7 +254,7 @@ fn hinge_damping_ratio_is_the_stated_ratio_at_the_first_axial_and_torsional_mode
         let zeta = m.damping_ratio.unwrap();
         // Stiffness-proportional damping: zeta = 0.1 at the continuum's
         // first frequency, so zeta_chain = 0.1 f_chain / f_continuum.
-        let c = if dir == "axial" {
+        let c = if dir == Direction::Axial {
             (210.0e9f64 / 7860.0).sqrt()
         } else {
             (210.0e9 / 2.6 / 7860.0f64).sqrt()

@@ -45,14 +45,6 @@ impl Group {
             Group::LateralPlane => &[0, 4],
         }
     }
-
-    pub fn name(self) -> &'static str {
-        match self {
-            Group::Axial => "axial",
-            Group::Torsional => "torsional",
-            Group::Lateral | Group::LateralPlane => "lateral",
-        }
-    }
 }
 
 /// Linear second-order model of one group: M q'' + C q' + K q = 0 with q the

@@ -10,4 +10,4 @@ pub use campbell::{
     campbell, critical_speeds, lateral_growth_rate, CampbellPoint, CriticalSpeed, Whirl,
 };
 pub use linear::{Group, LinearModel, OperatingPoint};
-pub use modes::{natural_modes, ModalError, Mode};
+pub use modes::{natural_modes, Direction, ModalError, Mode};

@@ -12,6 +12,35 @@ use crate::dynamics::StepError;
 use crate::params::Params;
 
 /// One natural mode.
+/// Which way a mode moves the string.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Direction {
+    Axial,
+    Torsional,
+    Lateral,
+}
+
+impl From<Group> for Direction {
+    fn from(g: Group) -> Direction {
+        match g {
+            Group::Axial => Direction::Axial,
+            Group::Torsional => Direction::Torsional,
+            Group::Lateral | Group::LateralPlane => Direction::Lateral,
+        }
+    }
+}
+
+impl std::fmt::Display for Direction {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.pad(match self {
+            Direction::Axial => "axial",
+            Direction::Torsional => "torsional",
+            Direction::Lateral => "lateral",
+        })
+    }
+}
+
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Mode {
     /// Undamped natural frequency (Hz) and angular frequency (rad/s).
@@ -21,8 +50,7 @@ pub struct Mode {
     pub damping_ratio: Option<f64>,
     /// Damped frequency (Hz), when damping is present and under-critical.
     pub damped_frequency_hz: Option<f64>,
-    /// axial, torsional or lateral.
-    pub direction: &'static str,
+    pub direction: Direction,
     /// A zero-frequency mode: rigid-body motion (or neutral stability,
     /// exactly at a buckling load).
     pub rigid: bool,
@@ -102,7 +130,7 @@ pub fn group_modes(model: &LinearModel) -> Result<Vec<Mode>, ModalError> {
             omega,
             damping_ratio,
             damped_frequency_hz,
-            direction: model.group.name(),
+            direction: model.group.into(),
             rigid: is_rigid,
             shape,
         });
