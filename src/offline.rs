@@ -8,7 +8,7 @@ use std::cell::RefCell;
 use std::path::Path;
 
 use crate::bag::{read_messages, BagError};
-use crate::dynamics::{Simulator, StepError};
+use crate::dynamics::Simulator;
 use crate::msgs;
 use crate::msgs::convert::stamp;
 use crate::runner::{AppliedInput, Output, Publication, RunError, Runner};
@@ -93,19 +93,9 @@ pub fn run(
 /// Why an offline run stopped.
 #[derive(Debug, thiserror::Error)]
 pub enum OfflineError {
+    /// A step failed or the state became non-finite.
     #[error(transparent)]
-    Step(#[from] StepError),
+    Run(#[from] RunError),
     #[error(transparent)]
     Bag(#[from] BagError),
-    #[error("the state became non-finite at t = {0} s")]
-    NonFinite(f64),
-}
-
-impl From<RunError> for OfflineError {
-    fn from(e: RunError) -> OfflineError {
-        match e {
-            RunError::Step(e) => OfflineError::Step(e),
-            RunError::NonFinite(t) => OfflineError::NonFinite(t),
-        }
-    }
 }

@@ -346,10 +346,8 @@ impl PhysicsLoop {
 
     fn fail(&mut self, e: RunError) {
         self.state = RunState::Error(match e {
-            RunError::NonFinite(t) => {
-                format!("the state became non-finite at t = {t} s; publishing stopped until reset")
-            }
-            RunError::Step(e) => e.to_string(),
+            RunError::NonFinite(_) => format!("{e}; publishing stopped until reset"),
+            RunError::Step(_) => e.to_string(),
         });
     }
 

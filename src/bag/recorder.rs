@@ -13,7 +13,7 @@ use super::writer::{to_cdr, BagWriter};
 use super::BagError;
 use crate::msgs;
 use crate::runner::{AppliedInput, Output};
-pub use crate::topics::fully_qualified;
+use crate::topics::fully_qualified;
 use crate::topics::{self as table};
 
 /// Full topic names of the node (the [`crate::topics`] table resolved).
