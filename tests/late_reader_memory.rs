@@ -10,12 +10,12 @@
 //! node's peak memory by 28 MB and took 0.13 s, linear in the run's length.
 #![cfg(feature = "ros")]
 
-use std::time::{Duration, Instant};
+mod common;
 
-use rustdds::{
-    policy, CDRDeserializerAdapter, CDRSerializerAdapter, DomainParticipantBuilder,
-    QosPolicyBuilder, TopicKind,
-};
+use std::time::Duration;
+
+use common::dds::{participant, poll, reliable_qos, test_domain};
+use rustdds::{CDRDeserializerAdapter, CDRSerializerAdapter, DomainParticipant, Topic, TopicKind};
 
 /// Samples written before the reader exists. The old per-sample set (a
 /// B-tree of 8-byte keys) grew the peak by ~18 MB here.
@@ -31,55 +31,29 @@ fn peak_kb() -> u64 {
         .expect("VmHWM in /proc/self/status")
 }
 
-fn domain() -> u16 {
-    std::env::var("DRILLSTRING_TEST_DOMAIN")
-        .ok()
-        .and_then(|d| d.parse::<u16>().ok())
-        .map_or(1 + ((std::process::id() + 7) % 200) as u16, |d| {
-            (d + 29) % 200 + 1
-        })
-}
-
 #[test]
 fn a_late_reader_costs_no_memory_per_sample_written_before_it() {
-    let participant = || {
-        DomainParticipantBuilder::new(domain())
-            .with_only_networks([std::net::Ipv4Addr::LOCALHOST])
-            .build()
-            .expect("a DDS participant on loopback")
-    };
-    let dp = participant();
-    let qos = QosPolicyBuilder::new()
-        .reliability(policy::Reliability::Reliable {
-            max_blocking_time: rustdds::Duration::from_millis(100),
-        })
-        .durability(policy::Durability::Volatile)
-        .history(policy::History::KeepLast { depth: 100 })
-        .build();
-    let topic = dp
-        .create_topic(
+    let domain = test_domain(29);
+    let qos = reliable_qos(100);
+    let topic_on = |dp: &DomainParticipant| -> Topic {
+        dp.create_topic(
             "late_reader_probe".into(),
             "std_msgs::msg::dds_::UInt32_".into(),
             &qos,
             TopicKind::NoKey,
         )
-        .expect("topic");
+        .expect("topic")
+    };
+    let dp = participant(domain);
     let writer = dp
         .create_publisher(&qos)
         .expect("publisher")
-        .create_datawriter_no_key::<u32, CDRSerializerAdapter<u32>>(&topic, None)
+        .create_datawriter_no_key::<u32, CDRSerializerAdapter<u32>>(&topic_on(&dp), None)
         .expect("writer");
     // The reader's participant exists (and is discovered) from the start:
     // only the reader itself comes late.
-    let other = participant();
-    let other_topic = other
-        .create_topic(
-            "late_reader_probe".into(),
-            "std_msgs::msg::dds_::UInt32_".into(),
-            &qos,
-            TopicKind::NoKey,
-        )
-        .expect("topic");
+    let other = participant(domain);
+    let other_topic = topic_on(&other);
     let subscriber = other.create_subscriber(&qos).expect("subscriber");
     for i in 0..WRITTEN_BEFORE {
         writer.write(i, None).expect("write with no reader matched");
@@ -94,15 +68,14 @@ fn a_late_reader_costs_no_memory_per_sample_written_before_it() {
         .expect("reader");
     // Bounded wait for the first sample written after the match: the reader
     // is matched and the pre-match range has been GAPed by then.
-    let deadline = Instant::now() + Duration::from_secs(20);
-    let mut got = None;
-    while got.is_none() && Instant::now() < deadline {
+    let got = poll(Duration::from_secs(20), || {
         writer.write(WRITTEN_BEFORE, None).expect("write");
-        std::thread::sleep(Duration::from_millis(20));
+        let mut got = None;
         while let Ok(Some(s)) = reader.take_next_sample() {
             got = Some(s.into_value());
         }
-    }
+        got
+    });
     assert_eq!(
         got,
         Some(WRITTEN_BEFORE),

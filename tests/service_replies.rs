@@ -9,14 +9,16 @@
 //! `list_parameters` request and only then creates its reply reader.
 #![cfg(feature = "ros")]
 
-use std::time::{Duration, Instant};
+mod common;
 
+use std::time::Duration;
+
+use common::dds::{participant, poll, reliable_qos, test_domain};
 use ros2_client::{Context, NodeName, NodeOptions, ParameterValue};
 use rustdds::DataWriterStatus;
 use rustdds::{
-    policy, rpc::SampleIdentity, with_key::WriteOptionsBuilder, CDRDeserializerAdapter,
-    CDRSerializerAdapter, DomainParticipantBuilder, QosPolicyBuilder, SequenceNumber,
-    StatusEvented, TopicKind,
+    rpc::SampleIdentity, with_key::WriteOptionsBuilder, CDRDeserializerAdapter,
+    CDRSerializerAdapter, SequenceNumber, StatusEvented, TopicKind,
 };
 use serde::{Deserialize, Serialize};
 
@@ -37,26 +39,9 @@ struct ListResponse {
     result: ListResult,
 }
 
-/// A domain of this test run's own (loopback only), away from the rclpy run's.
-fn domain() -> u16 {
-    std::env::var("DRILLSTRING_TEST_DOMAIN")
-        .ok()
-        .and_then(|d| d.parse::<u16>().ok())
-        .map_or(1 + (std::process::id() % 200) as u16, |d| {
-            (d + 17) % 200 + 1
-        })
-}
-
-fn participant(domain: u16) -> rustdds::DomainParticipant {
-    DomainParticipantBuilder::new(domain)
-        .with_only_networks([std::net::Ipv4Addr::LOCALHOST])
-        .build()
-        .expect("a DDS participant on loopback")
-}
-
 #[test]
 fn a_reply_reaches_a_reply_reader_discovered_after_the_request() {
-    let domain = domain();
+    let domain = test_domain(17);
     let runtime = tokio::runtime::Builder::new_multi_thread()
         .worker_threads(1)
         .enable_all()
@@ -77,13 +62,7 @@ fn a_reply_reaches_a_reply_reader_discovered_after_the_request() {
 
     // The client, by hand: request writer now, reply reader later.
     let client = participant(domain);
-    let qos = QosPolicyBuilder::new()
-        .reliability(policy::Reliability::Reliable {
-            max_blocking_time: rustdds::Duration::from_millis(100),
-        })
-        .durability(policy::Durability::Volatile)
-        .history(policy::History::KeepLast { depth: 10 })
-        .build();
+    let qos = reliable_qos(10);
     let request_topic = client
         .create_topic(
             "rq/reply_probe/list_parametersRequest".into(),
@@ -110,18 +89,17 @@ fn a_reply_reaches_a_reply_reader_discovered_after_the_request() {
         .expect("request writer");
 
     // Wait (bounded) until the server's request reader is matched.
-    let deadline = Instant::now() + Duration::from_secs(20);
-    let mut matched = false;
-    while !matched && Instant::now() < deadline {
+    let matched = poll(Duration::from_secs(20), || {
+        let mut matched = false;
         while let Some(status) = writer.try_recv_status() {
             if let DataWriterStatus::PublicationMatched { current, .. } = status {
                 matched |= current.count() > 0;
             }
         }
-        std::thread::sleep(Duration::from_millis(10));
-    }
+        matched.then_some(())
+    });
     assert!(
-        matched,
+        matched.is_some(),
         "the server's request reader was not matched within 20 s"
     );
 
@@ -154,17 +132,17 @@ fn a_reply_reaches_a_reply_reader_discovered_after_the_request() {
         )
         .expect("reply reader");
 
-    let deadline = Instant::now() + Duration::from_secs(10);
-    let mut reply = None;
-    while reply.is_none() && Instant::now() < deadline {
-        if let Ok(Some(sample)) = reader.take_next_sample() {
-            if sample.sample_info().related_sample_identity() == Some(identity) {
-                reply = Some(sample.into_value());
+    let reply = poll(Duration::from_secs(10), || {
+        match reader.take_next_sample() {
+            Ok(Some(sample))
+                if sample.sample_info().related_sample_identity() == Some(identity) =>
+            {
+                Some(sample.into_value())
             }
+            _ => None,
         }
-        std::thread::sleep(Duration::from_millis(10));
-    }
-    let reply = reply.expect("no reply within 10 s of creating the reply reader");
+    })
+    .expect("no reply within 10 s of creating the reply reader");
     assert!(
         reply.result.names.iter().any(|n| n == "probe.value"),
         "{reply:?}"

@@ -100,3 +100,59 @@ pub fn crossing_frequency(t: &[f64], x: &[f64]) -> f64 {
     let (period, _) = drillstring_sim::analysis::fit::linear_fit(&idx, &c);
     1.0 / period
 }
+
+/// DDS test helpers for the tests that drive RustDDS directly: a domain of
+/// the test's own, participants on loopback, the reliable volatile QoS of
+/// ROS endpoints, and a bounded poll.
+#[cfg(feature = "ros")]
+pub mod dds {
+    use std::time::{Duration, Instant};
+
+    use rustdds::{
+        policy, DomainParticipant, DomainParticipantBuilder, QosPolicies, QosPolicyBuilder,
+    };
+
+    /// A domain in 1..=200 `offset` away from the rclpy run's
+    /// (`DRILLSTRING_TEST_DOMAIN`, else this process's id), so that test
+    /// binaries given different offsets never share one.
+    pub fn test_domain(offset: u32) -> u16 {
+        let base = std::env::var("DRILLSTRING_TEST_DOMAIN")
+            .ok()
+            .and_then(|d| d.parse::<u32>().ok())
+            .unwrap_or_else(std::process::id);
+        (base.wrapping_add(offset) % 200 + 1) as u16
+    }
+
+    /// A participant in `domain`, on loopback only.
+    pub fn participant(domain: u16) -> DomainParticipant {
+        DomainParticipantBuilder::new(domain)
+            .with_only_networks([std::net::Ipv4Addr::LOCALHOST])
+            .build()
+            .expect("a DDS participant on loopback")
+    }
+
+    /// Reliable (blocking up to 100 ms), volatile, keep last `depth`.
+    pub fn reliable_qos(depth: i32) -> QosPolicies {
+        QosPolicyBuilder::new()
+            .reliability(policy::Reliability::Reliable {
+                max_blocking_time: rustdds::Duration::from_millis(100),
+            })
+            .durability(policy::Durability::Volatile)
+            .history(policy::History::KeepLast { depth })
+            .build()
+    }
+
+    /// Calls `f` every 10 ms until it gives a value or `timeout` has passed.
+    pub fn poll<T>(timeout: Duration, mut f: impl FnMut() -> Option<T>) -> Option<T> {
+        let deadline = Instant::now() + timeout;
+        loop {
+            if let Some(v) = f() {
+                return Some(v);
+            }
+            if Instant::now() >= deadline {
+                return None;
+            }
+            std::thread::sleep(Duration::from_millis(10));
+        }
+    }
+}
