@@ -186,57 +186,37 @@ fn check<T: Serialize + Default>(type_name: &str, definition: &str) {
     );
 }
 
+/// `check` of a type that carries its own name and definition text.
+macro_rules! check_own {
+    ($t:ty) => {
+        check::<$t>(<$t>::TYPE_NAME, <$t>::DEFINITION)
+    };
+}
+
 #[test]
 fn every_message_type_matches_rosidl() {
     use msgs::*;
-    check::<BitState>(BitState::TYPE_NAME, BitState::DEFINITION);
-    check::<SpanLateral>(SpanLateral::TYPE_NAME, SpanLateral::DEFINITION);
-    check::<SpanLateralDisplacement>(
-        SpanLateralDisplacement::TYPE_NAME,
-        SpanLateralDisplacement::DEFINITION,
-    );
-    check::<StabilizerReaction>(
-        StabilizerReaction::TYPE_NAME,
-        StabilizerReaction::DEFINITION,
-    );
-    check::<StabilizerReactions>(
-        StabilizerReactions::TYPE_NAME,
-        StabilizerReactions::DEFINITION,
-    );
-    check::<SurfaceState>(SurfaceState::TYPE_NAME, SurfaceState::DEFINITION);
-    check::<SurfaceTorque>(SurfaceTorque::TYPE_NAME, SurfaceTorque::DEFINITION);
-    check::<HookLoad>(HookLoad::TYPE_NAME, HookLoad::DEFINITION);
-    check::<VardCommand>(VardCommand::TYPE_NAME, VardCommand::DEFINITION);
-    check::<StepSimulationRequest>(
-        StepSimulationRequest::TYPE_NAME,
-        StepSimulationRequest::DEFINITION,
-    );
-    check::<StepSimulationResponse>(
-        StepSimulationResponse::TYPE_NAME,
-        StepSimulationResponse::DEFINITION,
-    );
+    check_own!(BitState);
+    check_own!(SpanLateral);
+    check_own!(SpanLateralDisplacement);
+    check_own!(StabilizerReaction);
+    check_own!(StabilizerReactions);
+    check_own!(SurfaceState);
+    check_own!(SurfaceTorque);
+    check_own!(HookLoad);
+    check_own!(VardCommand);
+    check_own!(StepSimulationRequest);
+    check_own!(StepSimulationResponse);
 }
 
 #[test]
 fn the_standard_types_written_out_here_match_their_ros_packages() {
-    check::<std_msgs::Time>(std_msgs::Time::TYPE_NAME, std_msgs::Time::DEFINITION);
-    check::<std_msgs::Header>(std_msgs::Header::TYPE_NAME, std_msgs::Header::DEFINITION);
-    check::<rosgraph_msgs::Clock>(
-        rosgraph_msgs::Clock::TYPE_NAME,
-        rosgraph_msgs::Clock::DEFINITION,
-    );
-    check::<diagnostic_msgs::KeyValue>(
-        diagnostic_msgs::KeyValue::TYPE_NAME,
-        diagnostic_msgs::KeyValue::DEFINITION,
-    );
-    check::<diagnostic_msgs::DiagnosticStatus>(
-        diagnostic_msgs::DiagnosticStatus::TYPE_NAME,
-        diagnostic_msgs::DiagnosticStatus::DEFINITION,
-    );
-    check::<diagnostic_msgs::DiagnosticArray>(
-        diagnostic_msgs::DiagnosticArray::TYPE_NAME,
-        diagnostic_msgs::DiagnosticArray::DEFINITION,
-    );
+    check_own!(std_msgs::Time);
+    check_own!(std_msgs::Header);
+    check_own!(rosgraph_msgs::Clock);
+    check_own!(diagnostic_msgs::KeyValue);
+    check_own!(diagnostic_msgs::DiagnosticStatus);
+    check_own!(diagnostic_msgs::DiagnosticArray);
     check::<std_srvs::TriggerRequest>(
         "std_srvs/srv/Trigger_Request",
         "uint8 structure_needs_at_least_one_member\n",
