@@ -234,10 +234,8 @@ impl ParamSet {
 
     pub(crate) fn f64_list(&self, key: &str) -> Vec<f64> {
         match self.typed(key, "a list of doubles") {
+            // Validation stores every list of doubles as one (`check`).
             Value::FloatList(v) => v,
-            // An empty YAML list has no element type.
-            Value::IntList(v) => v.into_iter().map(|i| i as f64).collect(),
-            Value::StrList(v) if v.is_empty() => Vec::new(),
             v => Self::mismatch(key, "a list of doubles", &v),
         }
     }
