@@ -288,19 +288,29 @@ async fn serve(
             )),
         )
     };
-    macro_rules! publisher {
-        ($t:ty, $topic:expr) => {{
-            let spec: topics::Topic = $topic;
+    // The DDS topic of a table entry, with the QoS of its direction and any
+    // override of the user for that endpoint.
+    macro_rules! ros_topic {
+        ($spec:expr) => {{
+            let spec: topics::Topic = $spec;
             let (package, ty) = spec.package_and_type();
-            let topic = node
-                .create_topic(
-                    &name(&args, spec.name)?,
-                    MessageTypeName::new(package, ty),
-                    &qos_for(spec.name, Role::Publisher, qos_reliable(spec.depth)),
-                )
-                .map_err(dds(spec.name))?;
+            let (role, base) = match spec.direction {
+                topics::Direction::Publish => (Role::Publisher, qos_reliable(spec.depth)),
+                topics::Direction::Subscribe => (Role::Subscription, qos_subscription(spec.depth)),
+            };
+            node.create_topic(
+                &name(&args, spec.name)?,
+                MessageTypeName::new(package, ty),
+                &qos_for(spec.name, role, base),
+            )
+            .map_err(dds(spec.name))?
+        }};
+    }
+    macro_rules! publisher {
+        ($t:ty, $spec:expr) => {{
+            let topic = ros_topic!($spec);
             node.create_publisher::<$t>(&topic, None)
-                .map_err(dds(spec.name))?
+                .map_err(dds($spec.name))?
         }};
     }
     let pub_bit = publisher!(msgs::BitState, topics::BIT_STATE);
@@ -312,18 +322,10 @@ async fn serve(
 
     // Subscriptions.
     macro_rules! subscription {
-        ($t:ty, $topic:expr) => {{
-            let spec: topics::Topic = $topic;
-            let (package, ty) = spec.package_and_type();
-            let topic = node
-                .create_topic(
-                    &name(&args, spec.name)?,
-                    MessageTypeName::new(package, ty),
-                    &qos_for(spec.name, Role::Subscription, qos_subscription(spec.depth)),
-                )
-                .map_err(dds(spec.name))?;
+        ($t:ty, $spec:expr) => {{
+            let topic = ros_topic!($spec);
             node.create_subscription::<$t>(&topic, None)
-                .map_err(dds(spec.name))?
+                .map_err(dds($spec.name))?
         }};
     }
     let sub_torque = subscription!(msgs::SurfaceTorque, topics::SURFACE_TORQUE);
