@@ -41,6 +41,22 @@ impl Inputs {
     }
 }
 
+impl Inputs {
+    /// No surface torque, the VARD tool off, the given hook load: what a
+    /// static solve or a linearisation holds the string with.
+    pub fn quiet(hook_load: f64) -> Inputs {
+        Inputs {
+            surface_torque: 0.0,
+            hook_load,
+            vard: VardCommand {
+                enabled: false,
+                amplitude: 0.0,
+                frequency: 0.0,
+            },
+        }
+    }
+}
+
 /// A command refused by validation.
 #[derive(Debug, Error, Clone, PartialEq)]
 #[error("rejected {field} = {value}: allowed is {allowed}")]

@@ -69,7 +69,7 @@ impl Sample {
         let state = sim.state();
         let initial = sim.initial_state();
         let eval = sim.last_forces();
-        let n = chain.bodies;
+        let n = chain.body_count();
         let bodies = (0..n)
             .map(|i| {
                 let c = state.centre(chain, i);

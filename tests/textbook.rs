@@ -55,7 +55,7 @@ fn hung_string_tension_is_the_weight_below_each_hinge() {
         &["initial.static_equilibrium=true", "top.surface_torque=0.0"],
     );
     let sim = Simulator::new(&p).unwrap();
-    let seg = sim.chain().segment;
+    let seg = sim.chain().bodies[0].segment;
     let f = &sim.last_forces().hinge_compression;
     for (j, c) in f.iter().enumerate() {
         let exact = -((29 - j) as f64) * seg.mass * p.gravity;
@@ -75,7 +75,7 @@ fn hung_string_tension_is_the_weight_below_each_hinge() {
 fn string_on_hook_and_bit_shares_its_weight_between_hook_load_and_wob() {
     let p = scenario("drilling", &["top.surface_torque=0.0"]);
     let sim = Simulator::new(&p).unwrap();
-    let seg = sim.chain().segment;
+    let seg = sim.chain().bodies[0].segment;
     let weight = 30.0 * seg.mass * p.gravity;
     let s = Sample::capture(&sim);
     // Static balance: WOB = weight - hook load, exactly.

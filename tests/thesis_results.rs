@@ -71,9 +71,9 @@ fn hydraulic_forces_put_the_collar_in_compression_growing_with_depth() {
     // The exact static profile: the compression at depth s is the bottom
     // force less the weight below s, N(s) = F_bottom - w (L - s).
     let f = &sim.last_forces().hinge_compression;
-    let w = chain.section.mass_per_length() * p.gravity;
+    let w = chain.bodies[0].section.mass_per_length() * p.gravity;
     for (j, nj) in f.iter().enumerate() {
-        let s = (j + 1) as f64 * chain.segment.length;
+        let s = chain.hinge_depth(j);
         let exact = chain.hydraulic_bottom - w * (chain.length() - s);
         // The static solver converges to 1e-13 of the length; forces then
         // agree to round-off of k_a * 1e-13 L, far inside 1e-6.
@@ -96,13 +96,13 @@ fn hydraulic_compression_is_reached_dynamically_from_the_unloaded_string() {
     let samples = run(&p, 3.0, 20);
     let late = window(&samples, 2.0, 3.0);
     let chain = Chain::new(&p);
-    let w = chain.section.mass_per_length() * p.gravity;
+    let w = chain.bodies[0].section.mass_per_length() * p.gravity;
     for j in [0usize, 9, 19, 28] {
         let mean = series(&late, |s| s.hinge_axial_force[j])
             .iter()
             .sum::<f64>()
             / late.len() as f64;
-        let s = (j + 1) as f64 * chain.segment.length;
+        let s = chain.hinge_depth(j);
         let exact = chain.hydraulic_bottom - w * (chain.length() - s);
         // After 2 s the first axial mode (21 Hz, 10 %) has decayed by
         // e^-26: what remains is far below 0.1 %.
@@ -225,7 +225,7 @@ fn simply_supported_lateral_frequencies_from_the_impulse_response_match_the_clos
             let q: Vec<f64> = samples
                 .iter()
                 .map(|s| {
-                    (0..chain.bodies)
+                    (0..chain.body_count())
                         .map(|i| {
                             s.bodies[i].x
                                 * (n as f64 * PI * chain.body_depth(i) / chain.length()).sin()

@@ -246,7 +246,11 @@ fn simulate(
         let file = std::fs::File::create(output).with_context(|| format!("creating {output}"))?;
         let mut out = BufWriter::new(file);
         let chain = sim.chain();
-        writeln!(out, "{}", csv_header(chain.bodies, chain.stabilizers.len()))?;
+        writeln!(
+            out,
+            "{}",
+            csv_header(chain.body_count(), chain.stabilizers.len())
+        )?;
         writeln!(out, "{}", Sample::capture(&sim).csv_row())?;
         let mut io_error = None;
         let sim = offline::run(
@@ -316,7 +320,7 @@ fn modes(path: &str, set: &[String], count: usize, output: Option<&str>) -> Resu
             bail!("--output {path}: mode shapes are written as .csv or .json");
         }
         let chain = drillstring_sim::model::Chain::new(&params);
-        let depths: Vec<f64> = (0..chain.bodies).map(|i| chain.body_depth(i)).collect();
+        let depths: Vec<f64> = chain.bodies.iter().map(|b| b.centre_depth).collect();
         drillstring_sim::modal::modes::write_shapes(path, &shown, &depths)
             .with_context(|| format!("writing {path}"))?;
     }

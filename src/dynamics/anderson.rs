@@ -6,7 +6,7 @@
 
 use std::collections::VecDeque;
 
-use nalgebra::{DMatrix, DVector};
+use nalgebra::{DMatrix, DVector, Vector3};
 
 /// Anderson mixer over vectors of a fixed dimension, with weights defining
 /// the inner product (mass-weighted, so velocities and angular velocities
@@ -93,6 +93,27 @@ impl Anderson {
             }
             x[k] += f[k] - corr;
         }
+    }
+}
+
+/// Writes per body the two 3-vectors `f(i)` as 6 consecutive numbers of
+/// `out` (the flat unknown vector the mixer works on).
+pub fn pack(out: &mut [f64], f: impl Fn(usize) -> (Vector3<f64>, Vector3<f64>)) {
+    for (i, chunk) in out.chunks_exact_mut(6).enumerate() {
+        let (a, b) = f(i);
+        chunk[..3].copy_from_slice(a.as_slice());
+        chunk[3..].copy_from_slice(b.as_slice());
+    }
+}
+
+/// Hands per body the two 3-vectors held in `x` to `f`.
+pub fn unpack(x: &[f64], mut f: impl FnMut(usize, Vector3<f64>, Vector3<f64>)) {
+    for (i, v) in x.chunks_exact(6).enumerate() {
+        f(
+            i,
+            Vector3::new(v[0], v[1], v[2]),
+            Vector3::new(v[3], v[4], v[5]),
+        );
     }
 }
 

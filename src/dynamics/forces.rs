@@ -7,57 +7,9 @@
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 
 use crate::inputs::Inputs;
-use crate::loads::rock::{thesis_torque, BitRock, BitRockState};
-use crate::loads::scripted::AppliedLoad;
-use crate::model::{Chain, Joint};
-use crate::params::{BitAxial, Params, ThesisTorque, TopAxial, TopTorsional};
-
-/// The fixed load configuration, resolved once from the parameters.
-#[derive(Debug, Clone, PartialEq)]
-pub struct LoadSetup {
-    pub gravity: f64,
-    pub top_driven: bool,
-    pub top_on_hook: bool,
-    pub bit_axial: BitAxial,
-    pub bit_load: f64,
-    pub bit_rock: Option<BitRock>,
-    pub thesis_torque: Option<ThesisTorque>,
-    pub regularization_speed: f64,
-    pub loads: Vec<AppliedLoad>,
-    pub stabilizer_stiffness: f64,
-    pub stabilizer_damping: f64,
-    pub stabilizer_clearance: f64,
-}
-
-impl LoadSetup {
-    pub fn new(p: &Params, chain: &Chain) -> LoadSetup {
-        LoadSetup {
-            gravity: p.gravity,
-            top_driven: p.top.torsional == TopTorsional::Driven,
-            top_on_hook: p.top.axial == TopAxial::HookLoad,
-            bit_axial: p.bit.axial,
-            bit_load: p.bit.axial_load,
-            bit_rock: (p.bit.axial == BitAxial::Rock).then(|| BitRock::new(&p.rock, p.bit.radius)),
-            thesis_torque: p.rock.thesis_torque.clone(),
-            regularization_speed: p.rock.regularization_speed,
-            loads: p
-                .loads
-                .iter()
-                .map(|l| {
-                    let body = chain.body_at(l.depth);
-                    AppliedLoad {
-                        load: l.clone(),
-                        body,
-                        axial_offset: chain.body_depth(body) - l.depth,
-                    }
-                })
-                .collect(),
-            stabilizer_stiffness: p.stabilizers.stiffness,
-            stabilizer_damping: p.stabilizers.damping,
-            stabilizer_clearance: p.stabilizers.clearance,
-        }
-    }
-}
+use crate::loads::rock::{thesis_torque, BitRockState};
+use crate::model::{Chain, Joint, LoadSetup};
+use crate::params::BitAxial;
 
 /// A configuration with velocities: where the forces are evaluated.
 #[derive(Debug, Clone, Copy)]
@@ -125,7 +77,7 @@ pub struct ForceEval {
 
 impl ForceEval {
     pub fn new(chain: &Chain) -> ForceEval {
-        let n = chain.bodies;
+        let n = chain.body_count();
         ForceEval {
             force: vec![Vector3::zeros(); n],
             torque: vec![Vector3::zeros(); n],
@@ -260,7 +212,7 @@ pub struct Forces {
 
 impl Forces {
     pub fn new(chain: &Chain) -> Forces {
-        let n = chain.bodies;
+        let n = chain.body_count();
         Forces {
             eval: ForceEval::new(chain),
             omega_world: vec![Vector3::zeros(); n],
@@ -273,9 +225,9 @@ impl Forces {
     /// Rotation, axis, inertial angular velocity and hinge arms of every
     /// body for a configuration.
     fn kinematics(&mut self, chain: &Chain, cfg: &Config) {
-        for i in 0..chain.bodies {
+        for (i, body) in chain.bodies.iter().enumerate() {
             let r = cfg.orientation[i].to_rotation_matrix().into_inner();
-            let (at, ab) = chain.hinge_arms(i);
+            let (at, ab) = body.hinge_arms();
             self.eval.rotation[i] = r;
             self.omega_world[i] = r * cfg.omega[i];
             self.axis[i] = r.column(2).into_owned();
@@ -302,6 +254,8 @@ impl Forces {
     }
 
     /// Evaluates every force and torque for `cfg` at the context `ctx`.
+    /// The contributions are added in a fixed order (the sums, and so the
+    /// results, are bit for bit the same from run to run).
     pub fn evaluate(
         &mut self,
         chain: &Chain,
@@ -310,30 +264,47 @@ impl Forces {
         ctx: &StepContext,
         cfg: &Config,
     ) {
-        let n = chain.bodies;
-        let seg = &chain.segment;
         self.kinematics(chain, cfg);
-        // Gravity and drag.
-        for i in 0..n {
+        self.gravity_and_drag(chain, setup, cfg);
+        self.hinges(chain, cfg);
+        self.anchors(chain, cfg);
+        self.mud_pressure(chain);
+        self.rig_inputs(setup, inputs);
+        self.bit_loads(setup, ctx, cfg);
+        self.vard(chain, inputs, ctx);
+        self.scripted_loads(chain, setup, ctx);
+        self.stabilizers(chain, cfg);
+    }
+
+    /// Starts every body's force and torque with its weight and mud drag.
+    fn gravity_and_drag(&mut self, chain: &Chain, setup: &LoadSetup, cfg: &Config) {
+        for (i, body) in chain.bodies.iter().enumerate() {
             let w = self.omega_world[i];
             let v = cfg.velocity[i];
             self.eval.force[i] = Vector3::new(
-                -chain.drag_lateral * v.x,
-                -chain.drag_lateral * v.y,
-                -chain.drag_axial * v.z - seg.mass * setup.gravity,
+                -body.drag_lateral * v.x,
+                -body.drag_lateral * v.y,
+                -body.drag_axial * v.z - body.segment.mass * setup.gravity,
             );
-            self.eval.torque[i] = Vector3::new(0.0, 0.0, -chain.drag_torsional * w.z);
+            self.eval.torque[i] = Vector3::new(0.0, 0.0, -body.drag_torsional * w.z);
         }
-        // Parasitic elements between consecutive bodies.
-        for j in 0..n - 1 {
+    }
+
+    /// The parasitic elements between consecutive bodies.
+    fn hinges(&mut self, chain: &Chain, cfg: &Config) {
+        for (j, hinge) in chain.hinges.iter().enumerate() {
             let a = self.side(cfg, j, false);
             let b = self.side(cfg, j + 1, true);
-            let out = joint(&chain.hinge, &a, &b);
+            let out = joint(hinge, &a, &b);
             self.apply_joint(j, Some(j + 1), &out);
             self.eval.hinge_compression[j] = out.compression;
             self.eval.hinge_torque[j] = out.torque;
         }
-        // Anchors to the ground.
+    }
+
+    /// The anchors from the ends of the string to the ground.
+    fn anchors(&mut self, chain: &Chain, cfg: &Config) {
+        let n = chain.body_count();
         self.eval.top_axial_force = 0.0;
         self.eval.bottom_axial_force = 0.0;
         self.eval.top_anchor_torque = 0.0;
@@ -358,24 +329,31 @@ impl Forces {
             self.eval.bottom_axial_force = -out.f_b.z;
             self.eval.bottom_anchor_compression = out.compression;
         }
-        // Mud pressure: on the exposed end faces (normal to them) and on
-        // each body's lateral surface (see `Chain::lateral_pressure`).
+    }
+
+    /// Mud pressure: on the exposed end faces (normal to them) and on each
+    /// body's lateral surface (see `Body::lateral_pressure`).
+    fn mud_pressure(&mut self, chain: &Chain) {
+        let n = chain.body_count();
         if chain.hydraulic_top != 0.0 || chain.hydraulic_bottom != 0.0 {
             let n0 = self.eval.rotation[0].column(2).into_owned();
             self.point_force(0, true, n0 * -chain.hydraulic_top);
             let nb = self.eval.rotation[n - 1].column(2).into_owned();
             self.point_force(n - 1, false, nb * chain.hydraulic_bottom);
         }
-        if chain.lateral_pressure != 0.0 {
-            for i in 0..n {
+        for (i, body) in chain.bodies.iter().enumerate() {
+            if body.lateral_pressure != 0.0 {
                 let axis = self.eval.rotation[i].column(2).into_owned();
-                let f = (Vector3::z() - axis * axis.z) * chain.lateral_pressure;
-                let arm = -(self.eval.rotation[i] * chain.cg_offset[i]);
+                let f = (Vector3::z() - axis * axis.z) * body.lateral_pressure;
+                let arm = -(self.eval.rotation[i] * body.cg_offset);
                 self.eval.force[i] += f;
                 self.eval.torque[i] += arm.cross(&f);
             }
         }
-        // Rig inputs at the top.
+    }
+
+    /// Rig inputs at the top: hook load and surface torque.
+    fn rig_inputs(&mut self, setup: &LoadSetup, inputs: &Inputs) {
         if setup.top_on_hook {
             self.point_force(0, true, Vector3::new(0.0, 0.0, inputs.hook_load));
             self.eval.top_axial_force += inputs.hook_load;
@@ -386,7 +364,12 @@ impl Forces {
             0.0
         };
         self.eval.torque[0].z += self.eval.surface_torque;
-        // Boundary loads at the bit.
+    }
+
+    /// Boundary loads at the bit: a dead load, the bit-rock law, the
+    /// thesis's resistant torque.
+    fn bit_loads(&mut self, setup: &LoadSetup, ctx: &StepContext, cfg: &Config) {
+        let n = cfg.position.len();
         let mut bit_force = 0.0;
         if setup.bit_axial == BitAxial::Load {
             bit_force += setup.bit_load;
@@ -416,41 +399,48 @@ impl Forces {
         self.eval.thesis_tob = tt;
         self.eval.thesis_tob_slope = tt_slope;
         self.eval.torque[n - 1].z -= self.eval.bit.tob + tt;
-        // VARD tool: axial force along the tool body's axis.
+    }
+
+    /// The VARD tool: an axial force along its body's axis.
+    fn vard(&mut self, chain: &Chain, inputs: &Inputs, ctx: &StepContext) {
         if inputs.vard.enabled && inputs.vard.amplitude != 0.0 {
             let k = chain.vard_body;
             let axis = self.eval.rotation[k].column(2).into_owned();
             self.eval.force[k] += axis * (inputs.vard.amplitude * ctx.vard_phase.sin());
         }
-        // Scripted loads.
+    }
+
+    /// Scripted point loads and torques.
+    fn scripted_loads(&mut self, chain: &Chain, setup: &LoadSetup, ctx: &StepContext) {
         for l in &setup.loads {
             let value = l.value_over_step(ctx.t0, ctx.h);
             if value != 0.0 {
                 let i = l.body;
+                let axis = l.load.axis.index();
                 if l.is_torque() {
-                    self.eval.torque[i][l.load.axis] += value;
+                    self.eval.torque[i][axis] += value;
                 } else {
                     let mut f = Vector3::zeros();
-                    f[l.load.axis] = value;
-                    let local = Vector3::new(0.0, 0.0, l.axial_offset) - chain.cg_offset[i];
+                    f[axis] = value;
+                    let local = Vector3::new(0.0, 0.0, l.axial_offset) - chain.bodies[i].cg_offset;
                     let arm = self.eval.rotation[i] * local;
                     self.eval.force[i] += f;
                     self.eval.torque[i] += arm.cross(&f);
                 }
             }
         }
-        // Stabilizers: lateral spring-dampers to the hole axis.
-        for (s, att) in chain.stabilizers.iter().enumerate() {
-            let i = att.body;
-            let local = Vector3::new(0.0, 0.0, att.axial_offset) - chain.cg_offset[i];
+    }
+
+    /// Supports: lateral spring-dampers to the hole axis beyond their
+    /// clearance.
+    fn stabilizers(&mut self, chain: &Chain, cfg: &Config) {
+        for (s, sup) in chain.stabilizers.iter().enumerate() {
+            let i = sup.body;
+            let local = Vector3::new(0.0, 0.0, sup.axial_offset) - chain.bodies[i].cg_offset;
             let arm = self.eval.rotation[i] * local;
             let p = cfg.position[i] + arm;
             let u = cfg.velocity[i] + self.omega_world[i].cross(&arm);
-            let (k, c, gap) = (
-                setup.stabilizer_stiffness,
-                setup.stabilizer_damping,
-                setup.stabilizer_clearance,
-            );
+            let (k, c, gap) = (sup.stiffness, sup.damping, sup.clearance);
             let (fx, fy, in_contact) = if gap == 0.0 {
                 (-(k * p.x + c * u.x), -(k * p.y + c * u.y), true)
             } else {
@@ -514,12 +504,12 @@ fn joint_energy(j: &Joint, a: &Side, b: &Side) -> f64 {
 /// gravitational and that of a constant bit load (J). Work done by inputs,
 /// dampers and mud pressure is not included.
 pub fn energy(chain: &Chain, setup: &LoadSetup, cfg: &Config, hole_bottom: f64) -> f64 {
-    let n = chain.bodies;
-    let seg = &chain.segment;
+    let n = chain.body_count();
     let mut f = Forces::new(chain);
     f.kinematics(chain, cfg);
     let mut e = 0.0;
-    for i in 0..n {
+    for (i, body) in chain.bodies.iter().enumerate() {
+        let seg = &body.segment;
         let w = cfg.omega[i];
         e += 0.5 * seg.mass * cfg.velocity[i].norm_squared()
             + 0.5
@@ -527,12 +517,8 @@ pub fn energy(chain: &Chain, setup: &LoadSetup, cfg: &Config, hole_bottom: f64) 
                     + seg.polar_inertia * w.z * w.z)
             + seg.mass * setup.gravity * cfg.position[i].z;
     }
-    for j in 0..n - 1 {
-        e += joint_energy(
-            &chain.hinge,
-            &f.side(cfg, j, false),
-            &f.side(cfg, j + 1, true),
-        );
+    for (j, hinge) in chain.hinges.iter().enumerate() {
+        e += joint_energy(hinge, &f.side(cfg, j, false), &f.side(cfg, j + 1, true));
     }
     if !chain.top_anchor.is_empty() {
         e += joint_energy(
@@ -545,13 +531,13 @@ pub fn energy(chain: &Chain, setup: &LoadSetup, cfg: &Config, hole_bottom: f64) 
         let g = Side::ground(Vector3::new(0.0, 0.0, -chain.length()));
         e += joint_energy(&chain.bottom_anchor, &f.side(cfg, n - 1, false), &g);
     }
-    for att in &chain.stabilizers {
-        let i = att.body;
-        let local = Vector3::new(0.0, 0.0, att.axial_offset) - chain.cg_offset[i];
+    for sup in &chain.stabilizers {
+        let i = sup.body;
+        let local = Vector3::new(0.0, 0.0, sup.axial_offset) - chain.bodies[i].cg_offset;
         let p = cfg.position[i] + f.eval.rotation[i] * local;
         let r = p.x.hypot(p.y);
-        let over = (r - setup.stabilizer_clearance).max(0.0);
-        e += 0.5 * setup.stabilizer_stiffness * over * over;
+        let over = (r - sup.clearance).max(0.0);
+        e += 0.5 * sup.stiffness * over * over;
     }
     if let Some(law) = &setup.bit_rock {
         let z_bit = cfg.position[n - 1].z + f.arm_bot[n - 1].z;

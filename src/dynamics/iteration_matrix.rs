@@ -78,6 +78,19 @@ pub struct BitState {
     pub torque_slope: f64,
 }
 
+impl BitState {
+    /// True when S built for `self` still serves `s`.
+    fn is_near(&self, s: &BitState) -> bool {
+        let near = |a: f64, b: f64| (a - b).abs() <= 0.05 * a.abs().max(b.abs());
+        (s.rotation - self.rotation).amax() < 1e-2
+            && (s.rotation_above - self.rotation_above).amax() < 1e-2
+            && (s.omega - self.omega).amax() < 0.05 * (1.0 + self.omega.amax())
+            && near(s.contact_stiffness, self.contact_stiffness)
+            && near(s.contact_damping, self.contact_damping)
+            && near(s.torque_slope, self.torque_slope)
+    }
+}
+
 /// The decoupled systems of bodies 0..N-2.
 #[derive(Debug, Clone)]
 struct Rest {
@@ -169,11 +182,27 @@ impl Rest {
     }
 }
 
-/// A stabilizer as the matrix sees it.
+/// A stabilizer as the matrix sees it: its body, its contact point's axial
+/// offset, and its stiffness and damping in S (c k + b c_s).
 #[derive(Debug, Clone, Copy)]
 struct StabilizerLink {
     body: usize,
     axial_offset: f64,
+    scale: f64,
+}
+
+/// What the bit's block is built from: the bit body, the hinge above it and
+/// the anchor below.
+#[derive(Debug, Clone, Copy)]
+struct BitBody {
+    hinge: Joint,
+    bottom_anchor: Joint,
+    half_length: f64,
+    half_length_above: f64,
+    cg_offset: Vector3<f64>,
+    mass: f64,
+    inertia: Matrix3<f64>,
+    drag: (f64, f64, f64),
 }
 
 /// S, factorized.
@@ -182,18 +211,10 @@ pub struct IterationMatrix {
     scales: Scales,
     rest: Rest,
     stabilizers: Vec<StabilizerLink>,
-    stabilizer_scale: f64,
     engaged: Vec<bool>,
     /// The last rest body's diagonal block of S_rr^-1.
     g: Matrix6<f64>,
-    // What the bit block is built from.
-    hinge: Joint,
-    bottom_anchor: Joint,
-    half_length: f64,
-    cg_offset: Vector3<f64>,
-    mass: f64,
-    inertia: Matrix3<f64>,
-    drag: (f64, f64, f64),
+    body: BitBody,
     bit: Option<BitState>,
     /// The coupling block (rows: body N-2, columns: bit) and the factors of
     /// the bit's Schur complement.
@@ -219,21 +240,116 @@ fn axis_split(transverse: f64, axial: f64, n: &Vector3<f64>) -> Matrix3<f64> {
     Matrix3::identity() * transverse + n * n.transpose() * (axial - transverse)
 }
 
+/// The four decoupled systems of bodies 0..N-2 about the straight string:
+/// mass, drag, hinges and the top anchor (stabilizers are added at each
+/// factorization, the bit's hinge side here).
+fn rest_systems(chain: &Chain, scales: Scales) -> (BlockTridiagonal, Tridiagonal, Tridiagonal) {
+    let n = chain.body_count();
+    let nr = n - 1;
+    let (a, b, c) = (scales.mass, scales.damping, scales.stiffness);
+    let mut lat = BlockTridiagonal::zeros(nr);
+    let mut ax = Tridiagonal::zeros(nr);
+    let mut tor = Tridiagonal::zeros(nr);
+    for (i, body) in chain.bodies[..nr].iter().enumerate() {
+        let seg = &body.segment;
+        lat.diag[i][(0, 0)] += a * seg.mass + b * body.drag_lateral;
+        lat.diag[i][(1, 1)] += a * seg.transverse_inertia;
+        ax.diag[i] += a * seg.mass + b * body.drag_axial;
+        tor.diag[i] += a * seg.polar_inertia + b * body.drag_torsional;
+    }
+    for (j, hinge) in chain.hinges.iter().enumerate() {
+        let s_t = c * hinge.k_transverse + b * hinge.c_transverse;
+        let s_b = c * hinge.k_bending + b * hinge.c_bending;
+        let s_a = c * hinge.k_axial + b * hinge.c_axial;
+        let s_tor = c * hinge.k_torsional + b * hinge.c_torsional;
+        // Gap of the hinge between j and j+1 in one plane:
+        // (u_{j+1} + h_{j+1} psi_{j+1}) - (u_j - h_j psi_j).
+        let h_above = chain.bodies[j].half_length();
+        if j + 1 < nr {
+            let h_below = chain.bodies[j + 1].half_length();
+            lat.add_link(
+                j,
+                Vector2::new(-1.0, h_above),
+                Vector2::new(1.0, h_below),
+                s_t,
+            );
+            lat.add_link(j, Vector2::new(0.0, -1.0), Vector2::new(0.0, 1.0), s_b);
+            ax.add_link(j, s_a);
+            tor.add_link(j, s_tor);
+        } else {
+            // Body N-2's side of the hinge to the bit.
+            lat.add_local(j, Vector2::new(-1.0, h_above), s_t);
+            lat.add_local(j, Vector2::new(0.0, 1.0), s_b);
+            ax.diag[j] += s_a;
+            tor.diag[j] += s_tor;
+        }
+    }
+    let top = &chain.top_anchor;
+    let h0 = chain.bodies[0].half_length();
+    lat.add_local(
+        0,
+        Vector2::new(1.0, h0),
+        c * top.k_transverse + b * top.c_transverse,
+    );
+    lat.add_local(
+        0,
+        Vector2::new(0.0, 1.0),
+        c * top.k_bending + b * top.c_bending,
+    );
+    ax.diag[0] += c * top.k_axial + b * top.c_axial;
+    tor.diag[0] += c * top.k_torsional + b * top.c_torsional;
+    (lat, ax, tor)
+}
+
+/// Adds the geometric stiffness of an axial preload to the lateral
+/// systems; returns the bit's share (its hinge and anchor, and the dead
+/// force at the bit) as the tilt stiffness of the bit block.
+fn add_preload(chain: &Chain, c: f64, pre: &Preload, lat: &mut BlockTridiagonal) -> (f64, f64) {
+    let n = chain.body_count();
+    let nr = n - 1;
+    let mut bit_preload = (0.0, 0.0);
+    let geo = |p: f64, k_t: f64, k_a: f64| {
+        let ratio = if k_a > 0.0 { 1.0 - k_t / k_a } else { 0.0 };
+        (c * p, c * p * ratio)
+    };
+    let gm = [Vector2::new(0.0, 0.5), Vector2::new(0.0, 0.5)];
+    for (j, hinge) in chain.hinges.iter().enumerate() {
+        let (p, pc) = geo(pre.hinge[j], hinge.k_transverse, hinge.k_axial);
+        let (h_above, h_below) = (
+            chain.bodies[j].half_length(),
+            chain.bodies[j + 1].half_length(),
+        );
+        let gd = [Vector2::new(-1.0, h_above), Vector2::new(1.0, h_below)];
+        // -P h/2 psi^2 on each side; P' d_x psi_mean, symmetric.
+        lat.diag[j][(1, 1)] -= p * h_above;
+        lat.diag[j] += (gd[0] * gm[0].transpose() + gm[0] * gd[0].transpose()) * pc;
+        if j + 1 < nr {
+            lat.diag[j + 1][(1, 1)] -= p * h_below;
+            lat.diag[j + 1] += (gd[1] * gm[1].transpose() + gm[1] * gd[1].transpose()) * pc;
+            lat.off[j] += (gd[0] * gm[1].transpose() + gm[0] * gd[1].transpose()) * pc;
+        } else {
+            bit_preload.0 -= p * h_below;
+        }
+    }
+    let top = &chain.top_anchor;
+    let (pt, ptc) = geo(pre.top_anchor, top.k_transverse, top.k_axial);
+    let h0 = chain.bodies[0].half_length();
+    let (gd, gmv) = (Vector2::new(1.0, h0), Vector2::new(0.0, 0.5));
+    lat.diag[0][(1, 1)] -= pt * h0;
+    lat.diag[0] += (gd * gmv.transpose() + gmv * gd.transpose()) * ptc;
+    lat.diag[0][(1, 1)] += c * pre.top_force * h0;
+    let bottom = &chain.bottom_anchor;
+    let (pb, _) = geo(pre.bottom_anchor, bottom.k_transverse, bottom.k_axial);
+    let h_bit = chain.bodies[nr].half_length();
+    bit_preload.0 -= pb * h_bit;
+    bit_preload.1 = -c * pre.bottom_force * h_bit;
+    bit_preload
+}
+
 impl IterationMatrix {
     /// Builds and factorizes S with all stabilizers engaged.
-    pub fn new(
-        chain: &Chain,
-        scales: Scales,
-        stabilizer_stiffness: f64,
-        stabilizer_damping: f64,
-    ) -> Result<IterationMatrix, Singular> {
-        Self::with_preload(
-            chain,
-            scales,
-            stabilizer_stiffness,
-            stabilizer_damping,
-            None,
-        )
+    pub fn new(chain: &Chain, scales: Scales) -> Result<IterationMatrix, Singular> {
+        Self::with_preload(chain, scales, None)
     }
 
     /// As [`new`](Self::new), with the geometric stiffness of an axial
@@ -245,105 +361,27 @@ impl IterationMatrix {
     pub fn with_preload(
         chain: &Chain,
         scales: Scales,
-        stabilizer_stiffness: f64,
-        stabilizer_damping: f64,
         preload: Option<&Preload>,
     ) -> Result<IterationMatrix, Singular> {
-        let n = chain.bodies;
+        let n = chain.body_count();
         let nr = n - 1;
-        let seg = &chain.segment;
-        let h2 = seg.length / 2.0;
-        let (a, b, c) = (scales.mass, scales.damping, scales.stiffness);
-        let hinge = &chain.hinge;
-
-        let mut lat = BlockTridiagonal::zeros(nr);
-        let mut ax = Tridiagonal::zeros(nr);
-        let mut tor = Tridiagonal::zeros(nr);
-        for i in 0..nr {
-            lat.diag[i][(0, 0)] += a * seg.mass + b * chain.drag_lateral;
-            lat.diag[i][(1, 1)] += a * seg.transverse_inertia;
-            ax.diag[i] += a * seg.mass + b * chain.drag_axial;
-            tor.diag[i] += a * seg.polar_inertia + b * chain.drag_torsional;
-        }
-        let s_t = c * hinge.k_transverse + b * hinge.c_transverse;
-        let s_b = c * hinge.k_bending + b * hinge.c_bending;
-        let s_a = c * hinge.k_axial + b * hinge.c_axial;
-        let s_tor = c * hinge.k_torsional + b * hinge.c_torsional;
-        for j in 0..nr.saturating_sub(1) {
-            // Gap of the hinge between j and j+1 in one plane:
-            // (u_{j+1} + h2 psi_{j+1}) - (u_j - h2 psi_j).
-            lat.add_link(j, Vector2::new(-1.0, h2), Vector2::new(1.0, h2), s_t);
-            lat.add_link(j, Vector2::new(0.0, -1.0), Vector2::new(0.0, 1.0), s_b);
-            ax.add_link(j, s_a);
-            tor.add_link(j, s_tor);
-        }
-        // Body N-2's side of the hinge to the bit.
-        lat.add_local(nr - 1, Vector2::new(-1.0, h2), s_t);
-        lat.add_local(nr - 1, Vector2::new(0.0, 1.0), s_b);
-        ax.diag[nr - 1] += s_a;
-        tor.diag[nr - 1] += s_tor;
-        let top = &chain.top_anchor;
-        lat.add_local(
-            0,
-            Vector2::new(1.0, h2),
-            c * top.k_transverse + b * top.c_transverse,
-        );
-        lat.add_local(
-            0,
-            Vector2::new(0.0, 1.0),
-            c * top.k_bending + b * top.c_bending,
-        );
-        ax.diag[0] += c * top.k_axial + b * top.c_axial;
-        tor.diag[0] += c * top.k_torsional + b * top.c_torsional;
-        let mut bit_preload = (0.0, 0.0);
-        if let Some(pre) = preload {
-            let geo = |p: f64, k_t: f64, k_a: f64| {
-                let ratio = if k_a > 0.0 { 1.0 - k_t / k_a } else { 0.0 };
-                (c * p, c * p * ratio)
-            };
-            let gm = [Vector2::new(0.0, 0.5), Vector2::new(0.0, 0.5)];
-            for j in 0..n - 1 {
-                let (p, pc) = geo(pre.hinge[j], hinge.k_transverse, hinge.k_axial);
-                let gd = [Vector2::new(-1.0, h2), Vector2::new(1.0, h2)];
-                // -P h/2 psi^2 on each side; P' d_x psi_mean, symmetric.
-                lat.diag[j][(1, 1)] -= p * h2;
-                lat.diag[j] += (gd[0] * gm[0].transpose() + gm[0] * gd[0].transpose()) * pc;
-                if j + 1 < nr {
-                    lat.diag[j + 1][(1, 1)] -= p * h2;
-                    lat.diag[j + 1] += (gd[1] * gm[1].transpose() + gm[1] * gd[1].transpose()) * pc;
-                    lat.off[j] += (gd[0] * gm[1].transpose() + gm[0] * gd[1].transpose()) * pc;
-                } else {
-                    bit_preload.0 -= p * h2;
-                }
-            }
-            let (pt, ptc) = geo(
-                pre.top_anchor,
-                chain.top_anchor.k_transverse,
-                chain.top_anchor.k_axial,
-            );
-            let (gd, gmv) = (Vector2::new(1.0, h2), Vector2::new(0.0, 0.5));
-            lat.diag[0][(1, 1)] -= pt * h2;
-            lat.diag[0] += (gd * gmv.transpose() + gmv * gd.transpose()) * ptc;
-            lat.diag[0][(1, 1)] += c * pre.top_force * h2;
-            let (pb, _) = geo(
-                pre.bottom_anchor,
-                chain.bottom_anchor.k_transverse,
-                chain.bottom_anchor.k_axial,
-            );
-            bit_preload.0 -= pb * h2;
-            bit_preload.1 = -c * pre.bottom_force * h2;
-        }
+        let (b, c) = (scales.damping, scales.stiffness);
+        let (mut lat, ax, tor) = rest_systems(chain, scales);
+        let bit_preload = match preload {
+            Some(pre) => add_preload(chain, c, pre, &mut lat),
+            None => (0.0, 0.0),
+        };
         let stabilizers: Vec<StabilizerLink> = chain
             .stabilizers
             .iter()
             .map(|s| StabilizerLink {
                 body: s.body,
                 axial_offset: s.axial_offset,
+                scale: c * s.stiffness + b * s.damping,
             })
             .collect();
-        let stabilizer_scale = c * stabilizer_stiffness + b * stabilizer_damping;
         let engaged = vec![true; stabilizers.len()];
-        let lateral = Self::factor_lateral(&lat, &stabilizers, stabilizer_scale, &engaged)?;
+        let lateral = Self::factor_lateral(&lat, &stabilizers, &engaged)?;
         let rest = Rest {
             lateral_base: lat,
             lateral,
@@ -354,24 +392,28 @@ impl IterationMatrix {
             line_z: vec![0.0; nr],
             line_t: vec![0.0; nr],
         };
+        let bit = &chain.bodies[nr];
+        let seg = &bit.segment;
         let mut m = IterationMatrix {
             scales,
             rest,
             stabilizers,
-            stabilizer_scale,
             engaged,
             g: Matrix6::zeros(),
-            hinge: *hinge,
-            bottom_anchor: chain.bottom_anchor,
-            half_length: h2,
-            cg_offset: chain.cg_offset[n - 1],
-            mass: seg.mass,
-            inertia: Matrix3::from_diagonal(&Vector3::new(
-                seg.transverse_inertia,
-                seg.transverse_inertia,
-                seg.polar_inertia,
-            )),
-            drag: (chain.drag_lateral, chain.drag_axial, chain.drag_torsional),
+            body: BitBody {
+                hinge: chain.hinges[nr - 1],
+                bottom_anchor: chain.bottom_anchor,
+                half_length: bit.half_length(),
+                half_length_above: chain.bodies[nr - 1].half_length(),
+                cg_offset: bit.cg_offset,
+                mass: seg.mass,
+                inertia: Matrix3::from_diagonal(&Vector3::new(
+                    seg.transverse_inertia,
+                    seg.transverse_inertia,
+                    seg.polar_inertia,
+                )),
+                drag: (bit.drag_lateral, bit.drag_axial, bit.drag_torsional),
+            },
             bit: None,
             coupling: Matrix6::zeros(),
             schur: None,
@@ -393,14 +435,13 @@ impl IterationMatrix {
     fn factor_lateral(
         base: &BlockTridiagonal,
         links: &[StabilizerLink],
-        scale: f64,
         engaged: &[bool],
     ) -> Result<BlockTridiagonalLu, Singular> {
         let mut m = base.clone();
         let nr = m.diag.len();
         for (s, on) in links.iter().zip(engaged) {
             if *on && s.body < nr {
-                m.add_local(s.body, Vector2::new(1.0, s.axial_offset), scale);
+                m.add_local(s.body, Vector2::new(1.0, s.axial_offset), s.scale);
             }
         }
         m.factor().ok_or(Singular)
@@ -424,12 +465,8 @@ impl IterationMatrix {
             }
         }
         if changed {
-            self.rest.lateral = Self::factor_lateral(
-                &self.rest.lateral_base,
-                &self.stabilizers,
-                self.stabilizer_scale,
-                &self.engaged,
-            )?;
+            self.rest.lateral =
+                Self::factor_lateral(&self.rest.lateral_base, &self.stabilizers, &self.engaged)?;
             self.refresh_interface();
             if let Some(state) = self.bit {
                 self.bit = None;
@@ -445,41 +482,46 @@ impl IterationMatrix {
     /// Jacobian: a rotation of a hundredth of a radian, or a 5 % change of a
     /// slope or contact term, does not need a new block).
     pub fn set_bit_state(&mut self, s: BitState) -> Result<(), Singular> {
-        if let Some(old) = &self.bit {
-            let turned = (s.rotation - old.rotation).amax() < 1e-2
-                && (s.rotation_above - old.rotation_above).amax() < 1e-2;
-            let near = |a: f64, b: f64| (a - b).abs() <= 0.05 * a.abs().max(b.abs());
-            if turned
-                && (s.omega - old.omega).amax() < 0.05 * (1.0 + old.omega.amax())
-                && near(s.contact_stiffness, old.contact_stiffness)
-                && near(s.contact_damping, old.contact_damping)
-                && near(s.torque_slope, old.torque_slope)
-            {
-                return Ok(());
-            }
+        if self.bit.is_some_and(|old| old.is_near(&s)) {
+            return Ok(());
         }
+        let (sbb, coupling) = self.bit_blocks(&s);
+        let schur = sbb - coupling.transpose() * self.g * coupling;
+        let lu = schur.lu();
+        if !lu.is_invertible() {
+            return Err(Singular);
+        }
+        self.coupling = coupling;
+        self.schur = Some(lu);
+        self.bit = Some(s);
+        Ok(())
+    }
+
+    /// The bit's diagonal block of S and its coupling block to body N-2.
+    fn bit_blocks(&self, s: &BitState) -> (Matrix6<f64>, Matrix6<f64>) {
         let (b, c) = (self.scales.damping, self.scales.stiffness);
         let a_mass = self.scales.mass;
         let r = s.rotation;
-        let h2 = self.half_length;
-        let e = self.cg_offset;
+        let body = self.body;
+        let h2 = body.half_length;
+        let e = body.cg_offset;
         let nb = r.column(2).into_owned();
         let na = s.rotation_above.column(2).into_owned();
         let mut sbb = Matrix6::zeros();
         // Mass, world inertia, drag, gyroscopic terms of the residual.
-        let iw = r * self.inertia * r.transpose();
+        let iw = r * body.inertia * r.transpose();
         sbb.fixed_view_mut::<3, 3>(0, 0)
             .copy_from(&Matrix3::from_diagonal(&Vector3::new(
-                a_mass * self.mass + b * self.drag.0,
-                a_mass * self.mass + b * self.drag.0,
-                a_mass * self.mass + b * self.drag.1,
+                a_mass * body.mass + b * body.drag.0,
+                a_mass * body.mass + b * body.drag.0,
+                a_mass * body.mass + b * body.drag.1,
             )));
         let w = s.omega;
         let gyro = (w.cross_matrix() * iw - (iw * w).cross_matrix()) * b;
         let mut rot = iw * a_mass + gyro;
-        rot[(2, 2)] += b * self.drag.2 + b * s.torque_slope;
+        rot[(2, 2)] += b * body.drag.2 + b * s.torque_slope;
         // Hinge to the body above: gap d = T_b dq_b - T_a dq_a.
-        let j = &self.hinge;
+        let j = &body.hinge;
         let n = (na + nb) * 0.5;
         let k3 = axis_split(
             c * j.k_transverse + b * j.c_transverse,
@@ -492,7 +534,7 @@ impl IterationMatrix {
             &n,
         );
         let tb = point_map(&(r * (Vector3::new(0.0, 0.0, h2) - e)));
-        let ta = point_map(&(s.rotation_above * Vector3::new(0.0, 0.0, -h2)));
+        let ta = point_map(&(s.rotation_above * Vector3::new(0.0, 0.0, -body.half_length_above)));
         sbb += tb.transpose() * k3 * tb;
         let mut coupling = -(ta.transpose() * k3 * tb);
         rot += kr;
@@ -502,7 +544,7 @@ impl IterationMatrix {
         // Bottom anchor, bit-rock contact, stabilizers on the bit body.
         let bottom = r * (Vector3::new(0.0, 0.0, -h2) - e);
         let tbot = point_map(&bottom);
-        let an = &self.bottom_anchor;
+        let an = &body.bottom_anchor;
         let n_an = (nb + Vector3::z()) * 0.5;
         let k_an = axis_split(
             c * an.k_transverse + b * an.c_transverse,
@@ -522,7 +564,7 @@ impl IterationMatrix {
         for (st, on) in self.stabilizers.iter().zip(&self.engaged) {
             if *on && st.body == nbody {
                 let t = point_map(&(r * (Vector3::new(0.0, 0.0, st.axial_offset) - e)));
-                sbb += t.transpose() * (lateral_only * self.stabilizer_scale) * t;
+                sbb += t.transpose() * (lateral_only * st.scale) * t;
             }
         }
         // Geometric stiffness of a static solve's preload on the bit's tilt.
@@ -531,15 +573,7 @@ impl IterationMatrix {
         let mut srot = sbb.fixed_view::<3, 3>(3, 3).into_owned();
         srot += rot;
         sbb.fixed_view_mut::<3, 3>(3, 3).copy_from(&srot);
-        let schur = sbb - coupling.transpose() * self.g * coupling;
-        let lu = schur.lu();
-        if !lu.is_invertible() {
-            return Err(Singular);
-        }
-        self.coupling = coupling;
-        self.schur = Some(lu);
-        self.bit = Some(s);
-        Ok(())
+        (sbb, coupling)
     }
 
     /// Solves S [dv; dw] = -[rv; rw] in place (inertial components: rv the

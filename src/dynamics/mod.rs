@@ -1,14 +1,18 @@
 //! Dynamics: state, forces, the iteration matrix and its O(N) solvers, the
-//! implicit integrator and the static equilibrium solver.
+//! step solver (implicit midpoint rule), the simulator that ties model,
+//! state and solver together, and the static equilibrium solver.
 
 pub mod anderson;
 pub mod banded;
 pub mod forces;
 pub mod iteration_matrix;
 pub mod predictor;
+pub mod rotation;
 pub mod simulator;
+pub mod solver;
 pub mod state;
 pub mod statics;
 
-pub use simulator::{Simulator, SolverStats, StepError};
+pub use simulator::Simulator;
+pub use solver::{SolverSettings, SolverStats, StepError, StepSolver};
 pub use state::{BodyState, State};

@@ -51,12 +51,12 @@ pub struct State {
 impl State {
     /// The straight, unloaded string at rest, spinning at `spin` rad/s.
     pub fn initial(chain: &Chain, spin: f64) -> State {
-        let n = chain.bodies;
+        let n = chain.body_count();
         let bodies = (0..n)
             .map(|i| {
                 let centre = Vector3::new(0.0, 0.0, -chain.body_depth(i));
                 let omega = Vector3::new(0.0, 0.0, spin);
-                let e = chain.cg_offset[i];
+                let e = chain.bodies[i].cg_offset;
                 BodyState {
                     position: centre + e,
                     velocity: omega.cross(&e),
@@ -101,7 +101,7 @@ impl State {
     /// Geometric centre of body i (m, inertial).
     pub fn centre(&self, chain: &Chain, i: usize) -> Vector3<f64> {
         let b = &self.bodies[i];
-        b.position - b.orientation * chain.cg_offset[i]
+        b.position - b.orientation * chain.bodies[i].cg_offset
     }
 }
 

@@ -6,29 +6,33 @@
 
 use nalgebra::Vector3;
 
-use super::anderson::Anderson;
-use super::forces::{Config, Forces, LoadSetup, StepContext};
+use super::anderson::{self, Anderson};
+use super::forces::{Config, Forces, StepContext};
 use super::iteration_matrix::{BitState, IterationMatrix, Preload, Scales};
-use super::simulator::{cayley, StepError};
+use super::rotation::cayley;
+use super::solver::StepError;
 use super::state::State;
-use crate::inputs::{Inputs, VardCommand};
-use crate::model::Chain;
-use crate::params::Params;
+use crate::inputs::Inputs;
+use crate::model::Model;
+use crate::params::BitAxial;
 
 /// Largest number of iterations before giving up.
 const MAX_ITERATIONS: usize = 400;
 /// Corrections Anderson mixing remembers.
 const ANDERSON_DEPTH: usize = 5;
 
-/// Solves for the equilibrium closest to `start`; fails if there is none
-/// (a string free to fall, or a buckled one).
+/// Solves for the equilibrium closest to `start` under the model's fixed
+/// loads and the given hook load (`h` is the step the bit-rock law's
+/// contact damping is evaluated with); fails if there is none (a string
+/// free to fall, or a buckled one).
 pub fn equilibrium(
-    params: &Params,
-    chain: &Chain,
-    setup: &LoadSetup,
+    model: &Model,
+    hook_load: f64,
+    h: f64,
     start: &State,
 ) -> Result<State, StepError> {
-    let n = chain.bodies;
+    let chain = &model.chain;
+    let n = chain.body_count();
     // The mass term is a regularisation: (2 pi * 0.01 Hz)^2 m is far below
     // every hinge stiffness, so it changes only how fast free directions
     // converge, not where the iteration ends.
@@ -38,27 +42,8 @@ pub fn equilibrium(
         damping: 0.0,
         stiffness: 1.0,
     };
-    let build = |pre: Option<&Preload>| {
-        IterationMatrix::with_preload(
-            chain,
-            scales,
-            params.stabilizers.stiffness,
-            params.stabilizers.damping,
-            pre,
-        )
-    };
-    let mut static_setup = setup.clone();
-    static_setup.thesis_torque = None;
-    static_setup.loads.clear();
-    let inputs = Inputs {
-        surface_torque: 0.0,
-        hook_load: params.top.hook_load,
-        vard: VardCommand {
-            enabled: false,
-            amplitude: 0.0,
-            frequency: 0.0,
-        },
-    };
+    let static_setup = model.setup.quiet();
+    let inputs = Inputs::quiet(hook_load);
     let mut state = start.clone();
     let mut forces = Forces::new(chain);
     let zeros = vec![Vector3::zeros(); n];
@@ -67,7 +52,7 @@ pub fn equilibrium(
     let mut ori = start_ori.clone();
     let mut rv = vec![Vector3::zeros(); n];
     let mut rw = vec![Vector3::zeros(); n];
-    let length_scale = chain.segment.length;
+    let length_scale = chain.bodies[0].segment.length;
     // The unknowns as one flat vector for Anderson mixing: per body the
     // position and the rotation vector from the start orientation (body
     // frame; static tilts are small, so corrections add to it to first
@@ -87,13 +72,11 @@ pub fn equilibrium(
         })
         .collect();
     let mut mixer = Anderson::new(weights, ANDERSON_DEPTH);
-    for (i, p) in pos.iter().enumerate() {
-        x[6 * i..6 * i + 3].copy_from_slice(p.as_slice());
-    }
+    anderson::pack(&mut x, |i| (pos[i], Vector3::zeros()));
     for _ in 0..MAX_ITERATIONS {
         let ctx = StepContext {
             t0: 0.0,
-            h: params.simulation.time_step,
+            h,
             vard_phase: 0.0,
             hole_bottom: state.hole_bottom,
             bit_angle: 0.0,
@@ -112,13 +95,12 @@ pub fn equilibrium(
         // With mud, lateral stability follows the effective force (true
         // compression less pressure times area): the mud's lateral-surface
         // forces cancel the rest, so the matrix uses the effective force.
-        let l = chain.segment.length;
         let preload = Preload {
             hinge: e
                 .hinge_compression
                 .iter()
                 .enumerate()
-                .map(|(j, c)| c - chain.pressure_area((j + 1) as f64 * l))
+                .map(|(j, c)| c - chain.pressure_area(chain.hinge_depth(j)))
                 .collect(),
             top_anchor: e.top_anchor_compression - chain.pressure_area(0.0),
             bottom_anchor: e.bottom_anchor_compression - chain.pressure_area(chain.length()),
@@ -128,13 +110,13 @@ pub fn equilibrium(
                 0.0
             },
             bottom_force: e.bit.wob
-                + if static_setup.bit_axial == crate::params::BitAxial::Load {
+                + if static_setup.bit_axial == BitAxial::Load {
                     static_setup.bit_load
                 } else {
                     0.0
                 },
         };
-        let mut matrix = build(Some(&preload))?;
+        let mut matrix = IterationMatrix::with_preload(chain, scales, Some(&preload))?;
         matrix.set_stabilizer_contacts(forces.eval.stabilizers.iter().map(|s| s.in_contact))?;
         matrix.set_bit_state(BitState {
             rotation: forces.eval.rotation[n - 1],
@@ -158,16 +140,15 @@ pub fn equilibrium(
             let r = forces.eval.rotation[i];
             let mut dth = r.transpose() * rw[i];
             dth.z = 0.0;
-            f[6 * i..6 * i + 3].copy_from_slice(rv[i].as_slice());
-            f[6 * i + 3..6 * i + 6].copy_from_slice(dth.as_slice());
+            rw[i] = dth;
             largest = largest.max(rv[i].amax()).max(dth.amax() * length_scale);
         }
+        anderson::pack(&mut f, |i| (rv[i], rw[i]));
         mixer.update(&mut x, &f);
-        for i in 0..n {
-            let v = &x[6 * i..6 * i + 6];
-            pos[i] = Vector3::new(v[0], v[1], v[2]);
-            ori[i] = start_ori[i] * cayley(Vector3::new(v[3], v[4], v[5]));
-        }
+        anderson::unpack(&x, |i, p, th| {
+            pos[i] = p;
+            ori[i] = start_ori[i] * cayley(th);
+        });
         if !largest.is_finite() || largest > 1.0e3 * chain.length() {
             break;
         }

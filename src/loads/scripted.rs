@@ -63,6 +63,7 @@ pub fn vard_phase(phase: f64, f: f64, h: f64) -> (f64, f64) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::params::Axis;
 
     fn impulse(start: f64, duration: f64) -> AppliedLoad {
         AppliedLoad {
@@ -71,7 +72,7 @@ mod tests {
                 kind: LoadKind::Force,
                 profile: LoadProfile::Impulse,
                 depth: 0.0,
-                axis: 0,
+                axis: Axis::X,
                 magnitude: 2000.0,
                 start_time: start,
                 duration,

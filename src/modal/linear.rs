@@ -14,11 +14,11 @@
 
 use nalgebra::{DMatrix, Matrix3, UnitQuaternion, Vector3};
 
-use crate::dynamics::forces::{Config, Forces, LoadSetup, StepContext};
-use crate::dynamics::simulator::cayley;
+use crate::dynamics::forces::{Config, Forces, StepContext};
+use crate::dynamics::rotation::cayley;
 use crate::dynamics::{State, StepError};
-use crate::inputs::{Inputs, VardCommand};
-use crate::model::Chain;
+use crate::inputs::Inputs;
+use crate::model::{Chain, LoadSetup, Model};
 use crate::params::Params;
 
 /// Which unknowns a subsystem holds.
@@ -76,26 +76,20 @@ impl OperatingPoint {
     pub fn new(params: &Params, spin: f64) -> Result<OperatingPoint, StepError> {
         let mut p = params.clone();
         p.bit.cg_offset = 0.0;
-        let chain = Chain::new(&p);
-        let mut setup = LoadSetup::new(&p, &chain);
-        setup.loads.clear();
-        setup.thesis_torque = None;
+        let full = Model::new(&p);
         // Friction-type bit torques are regularised about zero speed; the
         // linearisation is about a steady state, so they only add damping.
-        let start = State::initial(&chain, 0.0);
-        let reference = crate::dynamics::statics::equilibrium(&p, &chain, &setup, &start)?;
-        let inputs = Inputs {
-            surface_torque: 0.0,
-            hook_load: p.top.hook_load,
-            vard: VardCommand {
-                enabled: false,
-                amplitude: 0.0,
-                frequency: 0.0,
-            },
+        let model = Model {
+            setup: full.setup.quiet(),
+            chain: full.chain,
         };
+        let start = State::initial(&model.chain, 0.0);
+        let h = p.simulation.time_step;
+        let reference = crate::dynamics::statics::equilibrium(&model, p.top.hook_load, h, &start)?;
+        let inputs = Inputs::quiet(p.top.hook_load);
         Ok(OperatingPoint {
-            chain,
-            setup,
+            chain: model.chain,
+            setup: model.setup,
             inputs,
             reference,
             spin,
@@ -110,7 +104,7 @@ impl OperatingPoint {
     /// Axial force in each hinge at the operating point (N, compression +).
     pub fn hinge_compression(&self) -> Vec<f64> {
         let mut f = Forces::new(&self.chain);
-        let n = self.chain.bodies;
+        let n = self.chain.body_count();
         let pos: Vec<_> = self.reference.bodies.iter().map(|b| b.position).collect();
         let ori: Vec<_> = self
             .reference
@@ -150,8 +144,7 @@ impl OperatingPoint {
     /// Accelerations (translational, angular, inertial) for a perturbation.
     /// `dq` and `dqd` hold 6 numbers per body: dx, dth and dv, dw.
     fn accelerations(&self, f: &mut Forces, dq: &[f64], dqd: &[f64]) -> Vec<f64> {
-        let n = self.chain.bodies;
-        let seg = &self.chain.segment;
+        let n = self.chain.body_count();
         let spin = Vector3::new(0.0, 0.0, self.spin);
         let mut pos = Vec::with_capacity(n);
         let mut vel = Vec::with_capacity(n);
@@ -172,13 +165,14 @@ impl OperatingPoint {
             ori.push(q);
         }
         self.evaluate(f, &pos, &vel, &ori, &omb);
-        let j = Matrix3::from_diagonal(&Vector3::new(
-            seg.transverse_inertia,
-            seg.transverse_inertia,
-            seg.polar_inertia,
-        ));
         let mut out = vec![0.0; 6 * n];
-        for i in 0..n {
+        for (i, body) in self.chain.bodies.iter().enumerate() {
+            let seg = &body.segment;
+            let j = Matrix3::from_diagonal(&Vector3::new(
+                seg.transverse_inertia,
+                seg.transverse_inertia,
+                seg.polar_inertia,
+            ));
             let a = f.eval.force[i] / seg.mass;
             let r = f.eval.rotation[i];
             let iw = r * j * r.transpose();
@@ -195,11 +189,10 @@ impl OperatingPoint {
     /// velocity coordinates are dth' (so that M q'' + C q' + K q = 0 holds
     /// with q' the time derivative of q).
     pub fn linearize(&self, group: Group) -> LinearModel {
-        let n = self.chain.bodies;
+        let n = self.chain.body_count();
         let comps = group.components();
         let dim = comps.len() * n;
         let index = |k: usize| 6 * (k / comps.len()) + comps[k % comps.len()];
-        let seg = &self.chain.segment;
         let mut f = Forces::new(&self.chain);
         let zero = vec![0.0; 6 * n];
         let accel = |f: &mut Forces, dq: &[f64], dqd: &[f64]| self.accelerations(f, dq, dqd);
@@ -259,6 +252,7 @@ impl OperatingPoint {
         }
         let mut mass = DMatrix::zeros(dim, dim);
         for k in 0..dim {
+            let seg = &self.chain.bodies[k / comps.len()].segment;
             mass[(k, k)] = match comps[k % comps.len()] {
                 0..=2 => seg.mass,
                 5 => seg.polar_inertia,
@@ -279,7 +273,7 @@ impl OperatingPoint {
     /// Largest coupling (relative) between `group` and the other unknowns,
     /// as a check that the split is exact.
     pub fn coupling_out_of(&self, group: Group) -> f64 {
-        let n = self.chain.bodies;
+        let n = self.chain.body_count();
         let comps = group.components();
         let mut f = Forces::new(&self.chain);
         let zero = vec![0.0; 6 * n];

@@ -33,7 +33,7 @@ impl MessageBuilder {
         if supports.last().copied() != Some(chain.length()) {
             supports.push(chain.length());
         }
-        let body_depths: Vec<f64> = (0..chain.bodies).map(|i| chain.body_depth(i)).collect();
+        let body_depths: Vec<f64> = chain.bodies.iter().map(|b| b.centre_depth).collect();
         let spans = supports
             .windows(2)
             .map(|w| {

@@ -165,6 +165,25 @@ pub struct Vard {
     pub max_frequency: f64,
 }
 
+/// An inertial axis of the hole frame.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Axis {
+    X,
+    Y,
+    Z,
+}
+
+impl Axis {
+    /// The component index of the axis in an inertial vector (0, 1, 2).
+    pub fn index(self) -> usize {
+        match self {
+            Axis::X => 0,
+            Axis::Y => 1,
+            Axis::Z => 2,
+        }
+    }
+}
+
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum LoadKind {
     Force,
@@ -185,8 +204,8 @@ pub struct ScriptedLoad {
     pub kind: LoadKind,
     pub profile: LoadProfile,
     pub depth: f64,
-    /// 0, 1, 2 for x, y, z.
-    pub axis: usize,
+    /// Inertial direction of the force or of the torque's axis.
+    pub axis: Axis,
     pub magnitude: f64,
     pub start_time: f64,
     pub duration: f64,
@@ -530,7 +549,10 @@ impl Params {
                     ],
                 ),
                 depth: set.f64(&k("depth")),
-                axis: set.choice(&k("direction"), &[("x", 0), ("y", 1), ("z", 2)]),
+                axis: set.choice(
+                    &k("direction"),
+                    &[("x", Axis::X), ("y", Axis::Y), ("z", Axis::Z)],
+                ),
                 magnitude: set.f64(&k("magnitude")),
                 start_time: set.f64(&k("start_time")),
                 duration: set.f64(&k("duration")),

@@ -1,0 +1,629 @@
+//! The step solver: advances a [`State`] of a [`Model`] by one fixed step
+//! with the implicit midpoint rule on the rotation group, solved by a
+//! modified Newton iteration with the constant O(N) iteration matrix. It
+//! owns only working memory (the matrices for the step and its halvings,
+//! Anderson mixing, scratch space, counters); the model is read, the state
+//! is written only when a (sub)step is committed.
+//!
+//! One step from t to t + h, with unknown end velocities v1 (inertial) and
+//! w1 (body frame):
+//!
+//! vm = (v + v1)/2,  wm = (w + w1)/2,
+//! xm = x + h/2 vm,  qm = q exp(h wm / 2)                 (midpoint configuration)
+//! m (v1 - v) = h F(xm, qm, vm, wm)
+//! J (w1 - w) + h wm x J wm = h Rm^T T(xm, qm, vm, wm)    (Euler's equations)
+//! x1 = x + h vm,    q1 = qm exp(h wm / 2)
+//!
+//! with exp the exponential map (see [`expmap`]). The scheme is second
+//! order, symmetric (time-reversible), unconditionally stable for the stiff
+//! linear part and has no numerical damping, so energy oscillates without
+//! drift when the dampers are off.
+
+use nalgebra::{UnitQuaternion, Vector3};
+use thiserror::Error;
+
+use super::anderson::{self, Anderson};
+use super::forces::{Config, ForceEval, Forces, StepContext};
+use super::iteration_matrix::{BitState, IterationMatrix, Scales, Singular};
+use super::rotation::expmap;
+use super::state::{count_wraps, State};
+use crate::inputs::Inputs;
+use crate::loads::scripted::vard_phase;
+use crate::model::{Chain, Model};
+use crate::params::Params;
+
+/// Deepest halving of a step that does not converge (1/8 of the step).
+const MAX_SUBSTEP_DEPTH: usize = 3;
+/// Corrections Anderson mixing remembers within a step.
+const ANDERSON_DEPTH: usize = 3;
+
+/// Why a step failed. The state is left as it was before the step.
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum StepError {
+    #[error("the state became non-finite at t = {time} s (step {step})")]
+    NonFinite { time: f64, step: u64 },
+    #[error(transparent)]
+    Singular(#[from] Singular),
+    #[error("no static equilibrium: {0}")]
+    NoEquilibrium(String),
+}
+
+/// Counters of the Newton solver.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct SolverStats {
+    pub steps: u64,
+    pub iterations: u64,
+    /// Steps that used all iterations without meeting the tolerance.
+    pub unconverged_steps: u64,
+    /// Largest final correction seen in an unconverged step.
+    pub worst_correction: f64,
+    /// Steps that were redone in sub-steps.
+    pub substepped_steps: u64,
+}
+
+/// The numerical settings of the step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SolverSettings {
+    /// Fixed step h (s).
+    pub time_step: f64,
+    /// Newton tolerance on the velocity correction (m/s, rad/s).
+    pub tolerance: f64,
+    pub max_iterations: usize,
+}
+
+impl SolverSettings {
+    pub fn new(p: &Params) -> SolverSettings {
+        SolverSettings {
+            time_step: p.simulation.time_step,
+            tolerance: p.simulation.tolerance,
+            max_iterations: p.simulation.max_iterations,
+        }
+    }
+}
+
+/// How one Newton iteration ended.
+struct Iteration {
+    converged: bool,
+    /// The last correction (largest component).
+    correction: f64,
+    /// Largest contraction rate measured (0: only one correction).
+    rate: f64,
+}
+
+/// Per-body unknowns, midpoint configuration and residual of a step.
+#[derive(Debug, Clone)]
+struct Scratch {
+    v1: Vec<Vector3<f64>>,
+    w1: Vec<Vector3<f64>>,
+    xm: Vec<Vector3<f64>>,
+    vm: Vec<Vector3<f64>>,
+    qm: Vec<UnitQuaternion<f64>>,
+    wm: Vec<Vector3<f64>>,
+    rv: Vec<Vector3<f64>>,
+    rw: Vec<Vector3<f64>>,
+    x_flat: Vec<f64>,
+    f_flat: Vec<f64>,
+}
+
+impl Scratch {
+    fn new(n: usize) -> Scratch {
+        Scratch {
+            v1: vec![Vector3::zeros(); n],
+            w1: vec![Vector3::zeros(); n],
+            xm: vec![Vector3::zeros(); n],
+            vm: vec![Vector3::zeros(); n],
+            qm: vec![UnitQuaternion::identity(); n],
+            wm: vec![Vector3::zeros(); n],
+            rv: vec![Vector3::zeros(); n],
+            rw: vec![Vector3::zeros(); n],
+            x_flat: vec![0.0; 6 * n],
+            f_flat: vec![0.0; 6 * n],
+        }
+    }
+
+    fn config(&self) -> Config<'_> {
+        Config {
+            position: &self.xm,
+            velocity: &self.vm,
+            orientation: &self.qm,
+            omega: &self.wm,
+        }
+    }
+}
+
+/// The step solver's working memory.
+#[derive(Debug, Clone)]
+pub struct StepSolver {
+    settings: SolverSettings,
+    forces: Forces,
+    /// Iteration matrices for the step and its halvings (built on demand).
+    matrices: Vec<IterationMatrix>,
+    substeps_taken: u64,
+    stats: SolverStats,
+    scratch: Scratch,
+    anderson: Anderson,
+}
+
+/// The iteration matrix of a midpoint step of length `h`.
+fn iteration_matrix(chain: &Chain, h: f64) -> Result<IterationMatrix, Singular> {
+    IterationMatrix::new(chain, Scales::midpoint(h))
+}
+
+/// Mass weights of the Newton unknowns (m for velocities, the principal
+/// inertias for body-frame angular velocities).
+fn anderson_weights(chain: &Chain) -> Vec<f64> {
+    chain
+        .bodies
+        .iter()
+        .flat_map(|b| {
+            let s = b.segment;
+            [
+                s.mass,
+                s.mass,
+                s.mass,
+                s.transverse_inertia,
+                s.transverse_inertia,
+                s.polar_inertia,
+            ]
+        })
+        .collect()
+}
+
+impl StepSolver {
+    pub fn new(model: &Model, settings: SolverSettings) -> Result<StepSolver, StepError> {
+        let chain = &model.chain;
+        Ok(StepSolver {
+            settings,
+            forces: Forces::new(chain),
+            matrices: vec![iteration_matrix(chain, settings.time_step)?],
+            substeps_taken: 0,
+            stats: SolverStats::default(),
+            scratch: Scratch::new(chain.body_count()),
+            anderson: Anderson::new(anderson_weights(chain), ANDERSON_DEPTH),
+        })
+    }
+
+    pub fn settings(&self) -> SolverSettings {
+        self.settings
+    }
+
+    pub fn stats(&self) -> SolverStats {
+        self.stats
+    }
+
+    /// The forces of the last evaluation (a step's: at its midpoint).
+    pub fn last_forces(&self) -> &ForceEval {
+        &self.forces.eval
+    }
+
+    /// Counters back to zero.
+    pub fn reset_stats(&mut self) {
+        self.stats = SolverStats::default();
+    }
+
+    /// Forgets what earlier steps left in the caches (the matrices are
+    /// rebuilt), so that a run from a restored state replays the first run
+    /// bit for bit.
+    pub fn restart(&mut self, model: &Model) -> Result<(), StepError> {
+        self.matrices = vec![iteration_matrix(&model.chain, self.settings.time_step)?];
+        self.anderson.reset();
+        Ok(())
+    }
+
+    /// Evaluates the forces at `state` without stepping (so that outputs
+    /// describe a state that has not been stepped from, too).
+    pub fn evaluate_at(&mut self, model: &Model, inputs: &Inputs, state: &State) {
+        let n = model.chain.body_count();
+        let sc = &mut self.scratch;
+        for (i, b) in state.bodies.iter().enumerate() {
+            sc.xm[i] = b.position;
+            sc.vm[i] = b.velocity;
+            sc.qm[i] = b.orientation;
+            sc.wm[i] = b.omega;
+        }
+        let ctx = StepContext {
+            t0: state.time,
+            h: self.settings.time_step,
+            vard_phase: state.vard_phase,
+            hole_bottom: state.hole_bottom,
+            bit_angle: state.spin_angle(n - 1),
+        };
+        self.forces
+            .evaluate(&model.chain, &model.setup, inputs, &ctx, &sc.config());
+    }
+
+    /// Advances `state` one fixed step. A step whose Newton iteration does
+    /// not meet the tolerance is redone as two half steps (recursively,
+    /// down to 1/8 of the step), so hard moments (contact onsets, strongly
+    /// coupled whirl) are resolved instead of accepted unconverged. On an
+    /// error the state is as it was before the failing (sub)step.
+    pub fn step(
+        &mut self,
+        model: &Model,
+        inputs: &Inputs,
+        state: &mut State,
+    ) -> Result<(), StepError> {
+        let h = self.settings.time_step;
+        let t0 = state.time;
+        let before = self.stats.unconverged_steps;
+        let substeps_before = self.substeps_taken;
+        self.advance(model, inputs, state, t0, h, 0)?;
+        if self.substeps_taken > substeps_before {
+            self.stats.substepped_steps += 1;
+        }
+        // Count a step unconverged once, however many of its sub-steps were.
+        self.stats.unconverged_steps = before + u64::from(self.stats.unconverged_steps > before);
+        state.steps += 1;
+        state.time = state.steps as f64 * h;
+        self.stats.steps += 1;
+        Ok(())
+    }
+
+    fn advance(
+        &mut self,
+        model: &Model,
+        inputs: &Inputs,
+        state: &mut State,
+        t0: f64,
+        h: f64,
+        depth: usize,
+    ) -> Result<(), StepError> {
+        let last = depth == MAX_SUBSTEP_DEPTH;
+        if self.attempt(model, inputs, state, t0, h, depth, last)? {
+            return Ok(());
+        }
+        self.substeps_taken += 1;
+        self.advance(model, inputs, state, t0, h / 2.0, depth + 1)?;
+        self.advance(model, inputs, state, t0 + h / 2.0, h / 2.0, depth + 1)
+    }
+
+    /// One (sub)step of length `h` from `t0`: predict, iterate, commit.
+    /// Commits and returns true if the iteration converged (or
+    /// `commit_anyway`); otherwise leaves the state's bodies untouched and
+    /// returns false.
+    #[allow(clippy::too_many_arguments)]
+    fn attempt(
+        &mut self,
+        model: &Model,
+        inputs: &Inputs,
+        state: &mut State,
+        t0: f64,
+        h: f64,
+        depth: usize,
+        commit_anyway: bool,
+    ) -> Result<bool, StepError> {
+        while self.matrices.len() <= depth {
+            let hk = self.settings.time_step / (1u64 << self.matrices.len()) as f64;
+            self.matrices.push(iteration_matrix(&model.chain, hk)?);
+        }
+        let n = model.chain.body_count();
+        let vard_f = if inputs.vard.enabled {
+            inputs.vard.frequency
+        } else {
+            0.0
+        };
+        let (phase_mid, phase_end) = vard_phase(state.vard_phase, vard_f, h);
+        let ctx = StepContext {
+            t0,
+            h,
+            vard_phase: phase_mid,
+            hole_bottom: state.hole_bottom,
+            bit_angle: state.spin_angle(n - 1) + 0.5 * h * state.bodies[n - 1].omega.z,
+        };
+        self.predict(state, h);
+        let it = self.iterate(model, inputs, state, &ctx, depth)?;
+        if it.rate > 0.0 {
+            state.newton_rate = it.rate.min(1.0);
+        } else {
+            // Only one correction was needed: the rate was not measured.
+            // Let the estimate relax towards 1 so that a second correction
+            // re-measures it every 20 steps or so.
+            state.newton_rate = (state.newton_rate * 1.2).min(1.0);
+        }
+        let sc = &self.scratch;
+        let finite = it.correction.is_finite()
+            && sc
+                .v1
+                .iter()
+                .chain(&sc.w1)
+                .all(|v| v.iter().all(|x| x.is_finite()));
+        if !it.converged && !commit_anyway {
+            return Ok(false);
+        }
+        if !finite {
+            return Err(StepError::NonFinite {
+                time: state.time,
+                step: state.steps,
+            });
+        }
+        self.commit(state, h, phase_end);
+        if !it.converged {
+            self.stats.unconverged_steps += 1;
+            self.stats.worst_correction = self.stats.worst_correction.max(it.correction);
+        }
+        Ok(true)
+    }
+
+    /// The start value of the end velocities: the state's predictor (see
+    /// `predictor`), scaled to this step's length.
+    fn predict(&mut self, state: &State, h: f64) {
+        let scale = h / state.last_step;
+        let sc = &mut self.scratch;
+        let it = state
+            .bodies
+            .iter()
+            .zip(state.history_v.iter().zip(&state.history_w))
+            .zip(sc.v1.iter_mut().zip(sc.w1.iter_mut()));
+        for ((b, (hv, hw)), (v1, w1)) in it {
+            *v1 = b.velocity + hv.predict() * scale;
+            *w1 = b.omega + hw.predict() * scale;
+        }
+    }
+
+    /// The modified Newton iteration on the end velocities: plain while it
+    /// contracts fast (the usual case), Anderson mixing from the first
+    /// iteration that gains less than 5x.
+    fn iterate(
+        &mut self,
+        model: &Model,
+        inputs: &Inputs,
+        state: &State,
+        ctx: &StepContext,
+        depth: usize,
+    ) -> Result<Iteration, StepError> {
+        let tol = self.settings.tolerance;
+        let mut it = Iteration {
+            converged: false,
+            correction: 0.0,
+            rate: 0.0,
+        };
+        let mut previous = f64::INFINITY;
+        let mut mixing = false;
+        self.anderson.reset();
+        for k in 0..self.settings.max_iterations {
+            self.residual(model, inputs, state, ctx, depth)?;
+            self.stats.iterations += 1;
+            let sc = &mut self.scratch;
+            self.matrices[depth].solve(&mut sc.rv, &mut sc.rw);
+            let correction = sc
+                .rv
+                .iter()
+                .chain(&sc.rw)
+                .fold(0.0_f64, |m, v| m.max(v.amax()));
+            it.correction = correction;
+            if !correction.is_finite() {
+                break;
+            }
+            // Remaining error after this correction, estimated from the
+            // contraction rate theta (Hairer & Wanner, Solving ODEs II,
+            // IV.8): theta / (1 - theta) * |correction|.
+            let theta = if k == 0 {
+                state.newton_rate
+            } else {
+                let t = correction / previous;
+                it.rate = it.rate.max(t);
+                t
+            };
+            if k >= 1 && theta > 0.2 {
+                mixing = true;
+            }
+            previous = correction;
+            let remaining = if theta < 0.5 {
+                theta / (1.0 - theta) * correction
+            } else {
+                f64::INFINITY
+            };
+            if mixing {
+                self.mix();
+            } else {
+                self.correct();
+            }
+            if correction < tol || remaining < tol {
+                it.converged = true;
+                break;
+            }
+        }
+        Ok(it)
+    }
+
+    /// Adds the Newton correction (rv, rw) to the unknowns.
+    fn correct(&mut self) {
+        let sc = &mut self.scratch;
+        let it = sc
+            .v1
+            .iter_mut()
+            .zip(sc.w1.iter_mut())
+            .zip(sc.rv.iter().zip(&sc.rw))
+            .zip(&self.forces.eval.rotation);
+        for (((v1, w1), (dv, dw)), r) in it {
+            *v1 += dv;
+            *w1 += r.tr_mul(dw);
+        }
+    }
+
+    /// Replaces the unknowns by Anderson's mix of the recent corrections.
+    fn mix(&mut self) {
+        let sc = &mut self.scratch;
+        let rot = &self.forces.eval.rotation;
+        let (v1, w1, rv, rw) = (&sc.v1, &sc.w1, &sc.rv, &sc.rw);
+        anderson::pack(&mut sc.x_flat, |i| (v1[i], w1[i]));
+        anderson::pack(&mut sc.f_flat, |i| (rv[i], rot[i].transpose() * rw[i]));
+        self.anderson.update(&mut sc.x_flat, &sc.f_flat);
+        let (v1, w1) = (&mut sc.v1, &mut sc.w1);
+        anderson::unpack(&sc.x_flat, |i, v, w| {
+            v1[i] = v;
+            w1[i] = w;
+        });
+    }
+
+    /// Midpoint configuration for the current end-velocity guesses.
+    fn midpoint(&mut self, state: &State, h: f64) {
+        let sc = &mut self.scratch;
+        let it = state
+            .bodies
+            .iter()
+            .zip(sc.v1.iter().zip(&sc.w1))
+            .zip(sc.vm.iter_mut().zip(sc.wm.iter_mut()))
+            .zip(sc.xm.iter_mut().zip(sc.qm.iter_mut()));
+        for (((b, (v1, w1)), (vm, wm)), (xm, qm)) in it {
+            *vm = (b.velocity + v1) * 0.5;
+            *wm = (b.omega + w1) * 0.5;
+            *xm = b.position + *vm * (0.5 * h);
+            *qm = b.orientation * expmap(*wm * (0.5 * h));
+        }
+    }
+
+    /// Evaluates the forces at the midpoint of the current end-velocity
+    /// guesses, updates the matrix's contact terms, and fills `rv`, `rw`
+    /// with the step residual (inertial components).
+    fn residual(
+        &mut self,
+        model: &Model,
+        inputs: &Inputs,
+        state: &State,
+        ctx: &StepContext,
+        depth: usize,
+    ) -> Result<(), StepError> {
+        let h = ctx.h;
+        let n = model.chain.body_count();
+        self.midpoint(state, h);
+        let sc = &mut self.scratch;
+        self.forces
+            .evaluate(&model.chain, &model.setup, inputs, ctx, &sc.config());
+        let eval = &self.forces.eval;
+        let matrix = &mut self.matrices[depth];
+        matrix.set_stabilizer_contacts(eval.stabilizers.iter().map(|s| s.in_contact))?;
+        matrix.set_bit_state(BitState {
+            rotation: eval.rotation[n - 1],
+            rotation_above: eval.rotation[n - 2],
+            omega: eval.rotation[n - 1] * sc.wm[n - 1],
+            contact_stiffness: eval.bit.contact_stiffness,
+            contact_damping: eval.bit.contact_damping,
+            torque_slope: eval.bit.tob_slope + eval.thesis_tob_slope,
+        })?;
+        // Residuals in inertial components: R (J dw + h wm x J wm) - h T.
+        let it = state
+            .bodies
+            .iter()
+            .zip(&model.chain.bodies)
+            .zip(sc.v1.iter().zip(&sc.w1))
+            .zip(sc.wm.iter().zip(eval.rotation.iter()))
+            .zip(eval.force.iter().zip(&eval.torque))
+            .zip(sc.rv.iter_mut().zip(sc.rw.iter_mut()));
+        for (((((b, body), (v1, w1)), (wm, r)), (f, t)), (rv, rw)) in it {
+            let seg = &body.segment;
+            let (m, jt, jp) = (seg.mass, seg.transverse_inertia, seg.polar_inertia);
+            *rv = (v1 - b.velocity) * m - f * h;
+            let jwm = Vector3::new(jt * wm.x, jt * wm.y, jp * wm.z);
+            let dw = w1 - b.omega;
+            let body = Vector3::new(jt * dw.x, jt * dw.y, jp * dw.z) + wm.cross(&jwm) * h;
+            *rw = r * body - t * h;
+        }
+        Ok(())
+    }
+
+    /// Writes the converged end velocities into the state:
+    /// x1 = x + h vm, q1 = q exp(h wm) (= qm exp(h wm / 2)), the predictor
+    /// history, the hole bottom and the VARD phase.
+    fn commit(&mut self, state: &mut State, h: f64, phase_end: f64) {
+        let sc = &self.scratch;
+        let st = &mut *state;
+        let it = st
+            .bodies
+            .iter_mut()
+            .zip(sc.v1.iter().zip(&sc.w1))
+            .zip(st.half_turn_wraps.iter_mut())
+            .zip(st.history_v.iter_mut().zip(st.history_w.iter_mut()));
+        for (((b, (v1, w1)), wraps), (hv, hw)) in it {
+            let vm = (b.velocity + v1) * 0.5;
+            let wm = (b.omega + w1) * 0.5;
+            let q1 = (b.orientation * expmap(wm * h)).into_inner();
+            // Back to unit length: the product of two unit quaternions is
+            // off by e ~ 1e-16, and q (3 - |q|^2) / 2 has norm 1 - O(e^2),
+            // without the square root and division of a full normalisation.
+            let q1 = UnitQuaternion::new_unchecked(q1 * (0.5 * (3.0 - q1.norm_squared())));
+            count_wraps(b.orientation.quaternion(), q1.quaternion(), wraps);
+            hv.push(v1 - b.velocity);
+            hw.push(w1 - b.omega);
+            b.position += vm * h;
+            b.velocity = *v1;
+            b.orientation = q1;
+            b.omega = *w1;
+        }
+        state.last_step = h;
+        state.hole_bottom -= h * self.forces.eval.bit.rop;
+        state.vard_phase = phase_end;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dynamics::Simulator;
+
+    /// The modified Newton iteration converges as fast as the iteration
+    /// matrix S approximates the true Jacobian J of the step residual. For
+    /// each unknown of the bit body (the body with the most couplings: CG
+    /// offset, stabilizer, follower mud force), S^-1 J e_k must be close to
+    /// e_k: within 0.05 at 30 bodies (each iteration gains at least 20x) and
+    /// 0.1 at 300 (at least 10x; seen 0.055, from the tilt coupling of the
+    /// short bit body's neighbour, which S treats in its reference form).
+    #[test]
+    fn iteration_matrix_inverts_the_step_jacobian_at_the_bit() {
+        // 30 bodies, and 300, where the bit body is short (0.2 m) and its
+        // CG-offset couplings are strongest relative to its inertia.
+        for (segments, bound) in [(30usize, 0.05), (300, 0.1)] {
+            jacobian_check(segments, bound);
+        }
+    }
+
+    fn jacobian_check(segments: usize, bound: f64) {
+        let set = [format!("string.segments={segments}")];
+        let (p, _) = Params::load("params/default.yaml", &set).unwrap();
+        let mut sim = Simulator::new(&p).unwrap();
+        sim.run_until(2.0).unwrap();
+        let (model, state, inputs) = (sim.model().clone(), sim.state().clone(), *sim.inputs());
+        let mut solver = StepSolver::new(&model, SolverSettings::new(&p)).unwrap();
+        let n = model.chain.body_count();
+        let h = p.simulation.time_step;
+        let ctx = StepContext {
+            t0: state.time,
+            h,
+            vard_phase: 0.0,
+            hole_bottom: state.hole_bottom,
+            bit_angle: state.spin_angle(n - 1),
+        };
+        for i in 0..n {
+            solver.scratch.v1[i] = state.bodies[i].velocity + state.history_v[i].last();
+            solver.scratch.w1[i] = state.bodies[i].omega + state.history_w[i].last();
+        }
+        solver.residual(&model, &inputs, &state, &ctx, 0).unwrap();
+        let (r0v, r0w) = (solver.scratch.rv.clone(), solver.scratch.rw.clone());
+        let r = solver.forces.eval.rotation[n - 1];
+        for dof in 0..6 {
+            // Perturb one unknown by eps (rotations in the inertial frame).
+            let eps = 1e-6;
+            let mut unit = [Vector3::zeros(), Vector3::zeros()];
+            unit[dof / 3][dof % 3] = 1.0;
+            solver.scratch.v1[n - 1] += unit[0] * eps;
+            solver.scratch.w1[n - 1] += r.transpose() * unit[1] * eps;
+            solver.residual(&model, &inputs, &state, &ctx, 0).unwrap();
+            let sc = &solver.scratch;
+            let mut dv: Vec<_> = (0..n).map(|i| (sc.rv[i] - r0v[i]) / eps).collect();
+            let mut dw: Vec<_> = (0..n).map(|i| (sc.rw[i] - r0w[i]) / eps).collect();
+            solver.matrices[0].solve(&mut dv, &mut dw);
+            // solve() returns -S^-1 J e_k.
+            for i in 0..n {
+                for (got, want) in [(dv[i], unit[0]), (dw[i], unit[1])] {
+                    let want = if i == n - 1 { -want } else { Vector3::zeros() };
+                    assert!(
+                        (got - want).amax() < bound,
+                        "N = {segments}, unknown {dof}, body {i}: {got:?} vs {want:?}"
+                    );
+                }
+            }
+            solver.scratch.v1[n - 1] -= unit[0] * eps;
+            solver.scratch.w1[n - 1] -= r.transpose() * unit[1] * eps;
+        }
+    }
+}

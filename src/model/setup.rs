@@ -1,0 +1,59 @@
+//! The fixed loads of a run, resolved once from the parameters: gravity,
+//! the top's and the bit's load conditions, the bit-rock law, the thesis's
+//! resistant torque and the scripted loads with the bodies they act on.
+
+use super::Chain;
+use crate::loads::rock::BitRock;
+use crate::loads::scripted::AppliedLoad;
+use crate::params::{BitAxial, Params, ThesisTorque, TopAxial, TopTorsional};
+
+/// The fixed load configuration, resolved once from the parameters.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LoadSetup {
+    pub gravity: f64,
+    pub top_driven: bool,
+    pub top_on_hook: bool,
+    pub bit_axial: BitAxial,
+    pub bit_load: f64,
+    pub bit_rock: Option<BitRock>,
+    pub thesis_torque: Option<ThesisTorque>,
+    pub regularization_speed: f64,
+    pub loads: Vec<AppliedLoad>,
+}
+
+impl LoadSetup {
+    pub fn new(p: &Params, chain: &Chain) -> LoadSetup {
+        LoadSetup {
+            gravity: p.gravity,
+            top_driven: p.top.torsional == TopTorsional::Driven,
+            top_on_hook: p.top.axial == TopAxial::HookLoad,
+            bit_axial: p.bit.axial,
+            bit_load: p.bit.axial_load,
+            bit_rock: (p.bit.axial == BitAxial::Rock).then(|| BitRock::new(&p.rock, p.bit.radius)),
+            thesis_torque: p.rock.thesis_torque.clone(),
+            regularization_speed: p.rock.regularization_speed,
+            loads: p
+                .loads
+                .iter()
+                .map(|l| {
+                    let body = chain.body_at(l.depth);
+                    AppliedLoad {
+                        load: l.clone(),
+                        body,
+                        axial_offset: chain.body_depth(body) - l.depth,
+                    }
+                })
+                .collect(),
+        }
+    }
+
+    /// The same setup without the time-dependent loads (thesis torque,
+    /// scripted loads): what a static solve or a linearisation sees.
+    pub fn quiet(&self) -> LoadSetup {
+        LoadSetup {
+            thesis_torque: None,
+            loads: Vec::new(),
+            ..self.clone()
+        }
+    }
+}
