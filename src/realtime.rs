@@ -12,6 +12,53 @@ use crate::dynamics::Simulator;
 use crate::output::Sample;
 use crate::runner::{AppliedInput, Output, Publication, RunError, Runner};
 
+/// The wall clock the loop paces sim time against: the system's monotonic
+/// clock in the node, a clock a test moves by hand. (The loop's work
+/// slices, [`SLICE`], are a responsiveness budget and always use the
+/// system clock.)
+pub trait Clock: Send {
+    fn now(&self) -> Instant;
+}
+
+/// The system's monotonic clock.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct SystemClock;
+
+impl Clock for SystemClock {
+    fn now(&self) -> Instant {
+        Instant::now()
+    }
+}
+
+/// A clock that stands still until it is advanced (tests of pacing that do
+/// not depend on how fast the machine is).
+#[derive(Debug, Clone)]
+pub struct ManualClock(Arc<Mutex<Instant>>);
+
+impl Default for ManualClock {
+    fn default() -> Self {
+        ManualClock(Arc::new(Mutex::new(Instant::now())))
+    }
+}
+
+impl ManualClock {
+    /// Moves this clock and every clone of it forward by `d`.
+    pub fn advance(&self, d: Duration) {
+        if let Ok(mut t) = self.0.lock() {
+            *t += d;
+        }
+    }
+}
+
+impl Clock for ManualClock {
+    fn now(&self) -> Instant {
+        match self.0.lock() {
+            Ok(t) => *t,
+            Err(poisoned) => *poisoned.into_inner(),
+        }
+    }
+}
+
 /// A request to the physics loop. Replies go back on the given channel.
 #[derive(Debug)]
 pub enum Command {
@@ -102,6 +149,7 @@ pub struct PhysicsLoop {
     sink: Sink,
     status: Arc<Mutex<LoopStatus>>,
     state: RunState,
+    clock: Box<dyn Clock>,
     anchor: (Instant, f64),
     window: (Instant, f64, u64),
     /// The step request being worked off, slice by slice.
@@ -124,6 +172,7 @@ struct StepJob {
 }
 
 impl PhysicsLoop {
+    /// The loop, paced against the system clock.
     pub fn new(
         sim: Simulator,
         frame_id: &str,
@@ -131,12 +180,24 @@ impl PhysicsLoop {
         out: SyncSender<Output>,
         status: Arc<Mutex<LoopStatus>>,
     ) -> PhysicsLoop {
+        Self::with_clock(sim, frame_id, config, out, status, Box::new(SystemClock))
+    }
+
+    /// The loop, paced against `clock`.
+    pub fn with_clock(
+        sim: Simulator,
+        frame_id: &str,
+        config: LoopConfig,
+        out: SyncSender<Output>,
+        status: Arc<Mutex<LoopStatus>>,
+        clock: Box<dyn Clock>,
+    ) -> PhysicsLoop {
         let state = if config.start_paused {
             RunState::Paused
         } else {
             RunState::Running
         };
-        let now = Instant::now();
+        let now = clock.now();
         PhysicsLoop {
             runner: Runner::new(sim, frame_id, config.publication),
             config,
@@ -147,6 +208,7 @@ impl PhysicsLoop {
             },
             status,
             state,
+            clock,
             anchor: (now, 0.0),
             window: (now, 0.0, 0),
             stepping: None,
@@ -353,8 +415,9 @@ impl PhysicsLoop {
 
     fn reanchor(&mut self) {
         let sim = self.runner.sim();
-        self.anchor = (Instant::now(), sim.state().time);
-        self.window = (Instant::now(), sim.state().time, sim.stats().steps);
+        let now = self.clock.now();
+        self.anchor = (now, sim.state().time);
+        self.window = (now, sim.state().time, sim.stats().steps);
     }
 
     /// How long to wait before the next step is due at the real-time
@@ -366,7 +429,7 @@ impl PhysicsLoop {
             return None;
         }
         let sim_elapsed = (self.runner.sim().state().time - self.anchor.1).max(0.0);
-        let now = Instant::now();
+        let now = self.clock.now();
         // A tiny factor makes the due time overflow a Duration: then the
         // step is simply not due within any wait.
         let Ok(offset) = Duration::try_from_secs_f64(sim_elapsed / rtf) else {
@@ -386,7 +449,7 @@ impl PhysicsLoop {
     }
 
     fn update_status(&mut self, force: bool) {
-        let now = Instant::now();
+        let now = self.clock.now();
         let elapsed = now - self.window.0;
         if !force && elapsed < Duration::from_millis(500) {
             return;
@@ -486,6 +549,74 @@ mod tests {
             }
         }
         assert_eq!(status.lock().unwrap().state, RunState::Running);
+        cmd_tx.send(Command::Shutdown).unwrap();
+        thread.join().unwrap();
+    }
+
+    /// Sim time follows the injected clock at the real-time factor: after
+    /// the clock moves by d, the loop steps until sim time is rtf * d
+    /// further on and stops there, however fast the machine (a step is
+    /// due as soon as its start is; d is chosen off the step grid so
+    /// rounding cannot move the count); a jump
+    /// of more than a quarter second re-anchors instead of bursting; a new
+    /// factor applies from the next step. Steps are counted on /clock,
+    /// published every step.
+    #[test]
+    fn sim_time_follows_the_injected_clock_at_the_real_time_factor() {
+        let p = Params::default();
+        let h = p.simulation.time_step;
+        let sim = Simulator::new(&p).unwrap();
+        let status = Arc::new(Mutex::new(LoopStatus::new(2.0)));
+        let (out_tx, out_rx) = mpsc::sync_channel(1_000_000);
+        let (cmd_tx, cmd_rx) = mpsc::channel();
+        let config = LoopConfig::new(h, 10.0, 1.0 / h, 2.0, false);
+        let clock = ManualClock::default();
+        let lp = PhysicsLoop::with_clock(
+            sim,
+            "hole",
+            config,
+            out_tx,
+            status.clone(),
+            Box::new(clock.clone()),
+        );
+        let thread = std::thread::spawn(move || lp.run(cmd_rx));
+        let mut steps = 0u64;
+        // Bounded wait until `want` steps are seen on /clock, then three of
+        // the loop's slices more to see that it stops there.
+        let mut settle_at = |want: u64| {
+            let deadline = Instant::now() + Duration::from_secs(20);
+            while steps < want {
+                let left = deadline.saturating_duration_since(Instant::now());
+                assert!(!left.is_zero(), "stuck at {steps} of {want} steps");
+                if let Ok(Output::Clock(c)) = out_rx.recv_timeout(left) {
+                    let t = c.clock.sec as f64 + c.clock.nanosec as f64 * 1e-9;
+                    steps = (t / h).round() as u64;
+                }
+            }
+            std::thread::sleep(3 * SLICE);
+            for o in out_rx.try_iter() {
+                assert!(!matches!(o, Output::Clock(_)), "stepped beyond {want}");
+            }
+            steps
+        };
+        let mut reached = settle_at(1);
+        for _ in 0..3 {
+            clock.advance(Duration::from_nanos(100_002_500));
+            // 0.1000025 s more of clock at factor 2: 200 steps more (the
+            // clock stays 5 us of sim time past a step's start, never on it).
+            reached = settle_at(reached + 200);
+        }
+        assert_eq!(reached, 601);
+        // A jump of 10 s re-anchors: one step, not 20 000.
+        clock.advance(Duration::from_secs(10));
+        reached = settle_at(reached + 1);
+        // A new factor re-anchors (one step due at once) and applies: 0.1 s
+        // at factor 0.5 is 50 steps.
+        cmd_tx.send(Command::RealTimeFactor(0.5)).unwrap();
+        reached = settle_at(reached + 1);
+        clock.advance(Duration::from_nanos(100_002_500));
+        reached = settle_at(reached + 50);
+        assert_eq!(reached, 653);
         cmd_tx.send(Command::Shutdown).unwrap();
         thread.join().unwrap();
     }
