@@ -8,6 +8,11 @@ pub mod args;
 mod dds;
 mod describe;
 mod diagnostics;
+mod endpoints;
+mod inputs;
+mod parameters;
+mod qos;
+mod services;
 mod throttle;
 
 pub use dds::{run, NodeError};

@@ -1,0 +1,170 @@
+//! The node's endpoints, made from the topic table: the output publishers
+//! (and what each output goes to), the input subscriptions and the service
+//! servers, each named in the node's namespace with its remapping and the
+//! QoS of its direction and of the user's overrides.
+
+use std::collections::BTreeMap;
+
+use ros2_client::{MessageTypeName, Name, Node, ServiceMapping, ServiceTypeName};
+use serde::{de::DeserializeOwned, Serialize};
+
+use super::args::NodeArgs;
+use super::dds::{dds, NodeError};
+use super::qos;
+use crate::msgs;
+use crate::params::qos::{QosOverride, Role};
+use crate::runner::Output;
+use crate::topics::{self, fully_qualified, Direction, Topic};
+
+/// A topic or service name of the node, resolved against its namespace
+/// and remappings.
+pub fn name(args: &NodeArgs, relative: &str) -> Result<Name, NodeError> {
+    let n = args.remap(relative);
+    let parsed = if n.starts_with('/') {
+        Name::parse(&n)
+    } else if args.namespace == "/" {
+        Name::new("/", &n)
+    } else {
+        Name::new("", &n)
+    };
+    parsed.map_err(|e| NodeError::Environment(format!("name `{n}`: {e:?}")))
+}
+
+/// Makes endpoints on a node.
+pub struct Factory<'a> {
+    pub node: &'a mut Node,
+    pub args: &'a NodeArgs,
+    pub overrides: &'a BTreeMap<(String, Role), QosOverride>,
+}
+
+impl Factory<'_> {
+    /// The DDS topic of a table entry, with the QoS of its direction and
+    /// any override of the user for that endpoint.
+    fn topic(&mut self, spec: Topic) -> Result<rustdds::Topic, NodeError> {
+        let (package, ty) = spec.package_and_type();
+        let (role, base) = match spec.direction {
+            Direction::Publish => (Role::Publisher, qos::reliable(spec.depth)),
+            Direction::Subscribe => (Role::Subscription, qos::subscription(spec.depth)),
+        };
+        let key = (
+            fully_qualified(&self.args.namespace, &self.args.remap(spec.name)),
+            role,
+        );
+        self.node
+            .create_topic(
+                &name(self.args, spec.name)?,
+                MessageTypeName::new(package, ty),
+                &qos::overridden(base, self.overrides.get(&key)),
+            )
+            .map_err(dds(spec.name))
+    }
+
+    pub fn publisher<M: Serialize>(
+        &mut self,
+        spec: Topic,
+    ) -> Result<ros2_client::Publisher<M>, NodeError> {
+        let topic = self.topic(spec)?;
+        self.node
+            .create_publisher::<M>(&topic, None)
+            .map_err(dds(spec.name))
+    }
+
+    pub fn subscription<M: DeserializeOwned + 'static>(
+        &mut self,
+        spec: Topic,
+    ) -> Result<ros2_client::Subscription<M>, NodeError> {
+        let topic = self.topic(spec)?;
+        self.node
+            .create_subscription::<M>(&topic, None)
+            .map_err(dds(spec.name))
+    }
+
+    pub fn server<Req, Resp>(
+        &mut self,
+        relative: &str,
+        (package, ty): (&str, &str),
+    ) -> Result<ros2_client::Server<Req, Resp>, NodeError>
+    where
+        Req: ros2_client::Message + Clone + 'static,
+        Resp: ros2_client::Message + 'static,
+    {
+        self.node
+            .create_server::<Req, Resp>(
+                ServiceMapping::Enhanced,
+                &name(self.args, relative)?,
+                &ServiceTypeName::new(package, ty),
+                qos::service(),
+                qos::service(),
+            )
+            .map_err(dds(relative))
+    }
+}
+
+/// The publishers of the physics loop's outputs.
+pub struct Publishers {
+    bit: ros2_client::Publisher<msgs::BitState>,
+    spans: ros2_client::Publisher<msgs::SpanLateralDisplacement>,
+    stabilizers: ros2_client::Publisher<msgs::StabilizerReactions>,
+    surface: ros2_client::Publisher<msgs::SurfaceState>,
+    clock: ros2_client::Publisher<msgs::rosgraph_msgs::Clock>,
+}
+
+impl Publishers {
+    pub fn new(f: &mut Factory) -> Result<Publishers, NodeError> {
+        Ok(Publishers {
+            bit: f.publisher(topics::BIT_STATE)?,
+            spans: f.publisher(topics::SPANS)?,
+            stabilizers: f.publisher(topics::STABILIZERS)?,
+            surface: f.publisher(topics::SURFACE)?,
+            clock: f.publisher(topics::CLOCK)?,
+        })
+    }
+
+    /// Writes an output to its topic. A sample a full writer could not take
+    /// within its wait is dropped (the reader is too slow to keep up; the
+    /// next sample supersedes it).
+    pub fn publish(&self, o: Output) {
+        let _ = match o {
+            Output::BitState(m) => self.bit.publish(m).map_err(drop),
+            Output::Spans(m) => self.spans.publish(m).map_err(drop),
+            Output::Stabilizers(m) => self.stabilizers.publish(m).map_err(drop),
+            Output::Surface(m) => self.surface.publish(m).map_err(drop),
+            Output::Clock(m) => self.clock.publish(m).map_err(drop),
+            Output::Input { .. } => Ok(()),
+        };
+    }
+}
+
+/// The subscriptions of the rig inputs.
+pub struct Subscriptions {
+    pub surface_torque: ros2_client::Subscription<msgs::SurfaceTorque>,
+    pub hook_load: ros2_client::Subscription<msgs::HookLoad>,
+    pub vard: ros2_client::Subscription<msgs::VardCommand>,
+}
+
+impl Subscriptions {
+    pub fn new(f: &mut Factory) -> Result<Subscriptions, NodeError> {
+        Ok(Subscriptions {
+            surface_torque: f.subscription(topics::SURFACE_TORQUE)?,
+            hook_load: f.subscription(topics::HOOK_LOAD)?,
+            vard: f.subscription(topics::VARD_COMMAND)?,
+        })
+    }
+}
+
+/// The reset, pause and step servers.
+pub struct Servers {
+    pub reset: ros2_client::Server<msgs::std_srvs::TriggerRequest, msgs::std_srvs::TriggerResponse>,
+    pub pause: ros2_client::Server<msgs::std_srvs::SetBoolRequest, msgs::std_srvs::SetBoolResponse>,
+    pub step: ros2_client::Server<msgs::StepSimulationRequest, msgs::StepSimulationResponse>,
+}
+
+impl Servers {
+    pub fn new(f: &mut Factory) -> Result<Servers, NodeError> {
+        Ok(Servers {
+            reset: f.server("reset", ("std_srvs", "Trigger"))?,
+            pause: f.server("pause", ("std_srvs", "SetBool"))?,
+            step: f.server("step", ("drillstring_sim", "StepSimulation"))?,
+        })
+    }
+}

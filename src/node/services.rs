@@ -1,0 +1,103 @@
+//! The reset, pause and step services: each request goes to the physics
+//! loop, and is answered when the loop has acted on it.
+
+use std::sync::mpsc;
+use std::time::Duration;
+
+use futures::StreamExt;
+
+use super::endpoints::Servers;
+use crate::msgs;
+use crate::realtime::Command;
+
+/// The longest a service waits for the physics loop's answer.
+const ANSWER_WAIT: Duration = Duration::from_secs(600);
+
+/// Starts the task of every server.
+pub fn spawn(servers: Servers, tx: &mpsc::Sender<Command>) {
+    let t = tx.clone();
+    serve(servers.reset, move |_| {
+        let tx = t.clone();
+        async move {
+            let res = ask(&tx, Command::Reset).await;
+            msgs::std_srvs::TriggerResponse {
+                success: res.is_ok(),
+                message: match res {
+                    Ok(t) => format!("reset to the initial state (t = {t} s)"),
+                    Err(e) => e,
+                },
+            }
+        }
+    });
+    let t = tx.clone();
+    serve(servers.pause, move |req: msgs::std_srvs::SetBoolRequest| {
+        let tx = t.clone();
+        async move {
+            let res = ask(&tx, |rtx| Command::Pause(req.data, rtx)).await;
+            msgs::std_srvs::SetBoolResponse {
+                success: res.is_ok(),
+                message: match res {
+                    Ok(t) => format!(
+                        "{} at t = {t} s",
+                        if req.data { "paused" } else { "running" }
+                    ),
+                    Err(e) => e,
+                },
+            }
+        }
+    });
+    let t = tx.clone();
+    serve(servers.step, move |req: msgs::StepSimulationRequest| {
+        let tx = t.clone();
+        async move {
+            match ask(&tx, |rtx| Command::Step(req.steps, rtx)).await {
+                Ok(t) => msgs::StepSimulationResponse {
+                    success: true,
+                    message: format!("stepped {} steps", req.steps),
+                    sim_time: t,
+                },
+                Err(e) => msgs::StepSimulationResponse {
+                    success: false,
+                    message: e,
+                    sim_time: f64::NAN,
+                },
+            }
+        }
+    });
+}
+
+/// Sends the physics loop a command and waits (off the async workers) for
+/// its answer.
+async fn ask(
+    tx: &mpsc::Sender<Command>,
+    make: impl FnOnce(mpsc::Sender<Result<f64, String>>) -> Command,
+) -> Result<f64, String> {
+    let (rtx, rrx) = mpsc::channel();
+    tx.send(make(rtx))
+        .map_err(|_| "the physics loop has stopped".to_string())?;
+    tokio::task::spawn_blocking(move || rrx.recv_timeout(ANSWER_WAIT))
+        .await
+        .map_err(|e| e.to_string())?
+        .map_err(|_| "no answer from the physics loop".to_string())?
+}
+
+/// Answers each request of a service server with `handle`, one at a time,
+/// until the node ends.
+fn serve<Req, Resp, F, Fut>(server: ros2_client::Server<Req, Resp>, handle: F)
+where
+    Req: ros2_client::Message + Send + Sync + 'static,
+    Resp: ros2_client::Message + Send + Sync + 'static,
+    F: Fn(Req) -> Fut + Send + 'static,
+    Fut: std::future::Future<Output = Resp> + Send,
+{
+    tokio::spawn(async move {
+        let requests = server.receive_request_stream();
+        futures::pin_mut!(requests);
+        while let Some(r) = requests.next().await {
+            if let Ok((id, req)) = r {
+                let resp = handle(req).await;
+                let _ = server.async_send_response(id, resp).await;
+            }
+        }
+    });
+}
