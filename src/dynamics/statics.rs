@@ -7,13 +7,13 @@
 use nalgebra::Vector3;
 
 use super::anderson::{self, Anderson};
-use super::forces::{Config, Forces, StepContext};
+use super::forces::{Config, ForceEval, Forces, StepContext};
 use super::iteration_matrix::{BitState, IterationMatrix, Preload, Scales};
 use super::rotation::cayley;
 use super::solver::StepError;
 use super::state::State;
 use crate::inputs::Inputs;
-use crate::model::Model;
+use crate::model::{LoadSetup, Model};
 use crate::params::BitAxial;
 
 /// Largest number of iterations before giving up.
@@ -91,31 +91,7 @@ pub fn equilibrium(
         // The geometric stiffness of the current axial forces: without it a
         // string held by gravity tension alone (a pendulum) has no stiffness
         // in the matrix and the iteration diverges.
-        let e = &forces.eval;
-        // With mud, lateral stability follows the effective force (true
-        // compression less pressure times area): the mud's lateral-surface
-        // forces cancel the rest, so the matrix uses the effective force.
-        let preload = Preload {
-            hinge: e
-                .hinge_compression
-                .iter()
-                .enumerate()
-                .map(|(j, c)| c - chain.pressure_area(chain.hinge_depth(j)))
-                .collect(),
-            top_anchor: e.top_anchor_compression - chain.pressure_area(0.0),
-            bottom_anchor: e.bottom_anchor_compression - chain.pressure_area(chain.length()),
-            top_force: if static_setup.top_on_hook {
-                inputs.hook_load
-            } else {
-                0.0
-            },
-            bottom_force: e.bit.wob
-                + if static_setup.bit_axial == BitAxial::Load {
-                    static_setup.bit_load
-                } else {
-                    0.0
-                },
-        };
+        let preload = preload(model, &static_setup, &inputs, &forces.eval);
         let mut matrix = IterationMatrix::with_preload(chain, scales, Some(&preload))?;
         matrix.set_stabilizer_contacts(forces.eval.stabilizers.iter().map(|s| s.in_contact))?;
         matrix.set_bit_state(BitState {
@@ -166,4 +142,33 @@ pub fn equilibrium(
         "the static iteration did not converge in {MAX_ITERATIONS} iterations \
          (a string free to move axially with unbalanced loads, or one loaded beyond buckling)"
     )))
+}
+
+/// The axial preload of the joints and the dead end forces of the current
+/// iterate. With mud, lateral stability follows the effective force (true
+/// compression less pressure times area): the mud's lateral-surface forces
+/// cancel the rest, so the matrix uses the effective force.
+fn preload(model: &Model, setup: &LoadSetup, inputs: &Inputs, e: &ForceEval) -> Preload {
+    let chain = &model.chain;
+    Preload {
+        hinge: e
+            .hinge_compression
+            .iter()
+            .enumerate()
+            .map(|(j, c)| c - chain.pressure_area(chain.hinge_depth(j)))
+            .collect(),
+        top_anchor: e.top_anchor_compression - chain.pressure_area(0.0),
+        bottom_anchor: e.bottom_anchor_compression - chain.pressure_area(chain.length()),
+        top_force: if setup.top_on_hook {
+            inputs.hook_load
+        } else {
+            0.0
+        },
+        bottom_force: e.bit.wob
+            + if setup.bit_axial == BitAxial::Load {
+                setup.bit_load
+            } else {
+                0.0
+            },
+    }
 }

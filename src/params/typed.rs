@@ -1,0 +1,407 @@
+//! Typed parameters from a checked [`ParamSet`], one group at a time, with
+//! the checks that involve more than one key (each error names the key,
+//! its value and what is allowed).
+
+use super::*;
+
+impl Params {
+    /// The typed, cross-checked parameters of a set whose every key was
+    /// checked against the schema.
+    pub fn from_set(set: &ParamSet) -> Result<Params, ParamError> {
+        let string = string(set)?;
+        let hinge_damping = hinge_damping(set)?;
+        let gravity = if set.bool("gravity.enabled") {
+            set.f64("gravity.acceleration")
+        } else {
+            0.0
+        };
+        let mud = mud(set)?;
+        let top = top(set)?;
+        let bit = bit(set, &string)?;
+        let rock = rock(set)?;
+        let stabilizers = stabilizers(set, &string)?;
+        let simulation = numerics(set)?;
+        let vard = vard(set, &string, &simulation)?;
+        let loads = loads(set, &string)?;
+        let initial = initial(set)?;
+        let node = node(set)?;
+        Ok(Params {
+            string,
+            hinge_damping,
+            gravity,
+            mud,
+            top,
+            bit,
+            rock,
+            stabilizers,
+            vard,
+            loads,
+            initial,
+            simulation,
+            node,
+        })
+    }
+}
+
+/// The tube: geometry and material.
+fn string(set: &ParamSet) -> Result<StringParams, ParamError> {
+    let string = StringParams {
+        length: set.f64("string.length"),
+        segments: set.i64("string.segments") as usize,
+        outer_diameter: set.f64("string.outer_diameter"),
+        inner_diameter: set.f64("string.inner_diameter"),
+        density: set.f64("string.density"),
+        youngs_modulus: set.f64("string.youngs_modulus"),
+        poisson_ratio: set.f64("string.poisson_ratio"),
+        shear_modulus: Some(set.f64("string.shear_modulus")).filter(|g| *g > 0.0),
+    };
+    if string.inner_diameter >= string.outer_diameter {
+        return Err(invalid(
+            "string.inner_diameter",
+            string.inner_diameter,
+            format!(
+                "must be smaller than string.outer_diameter = {:?}",
+                string.outer_diameter
+            ),
+        ));
+    }
+    Ok(string)
+}
+
+/// How the hinge dampers are set.
+fn hinge_damping(set: &ParamSet) -> Result<HingeDamping, ParamError> {
+    let ratio = set.choice(
+        "hinge_damping.mode",
+        &[("ratio", true), ("coefficients", false)],
+    );
+    let hinge_damping = if ratio {
+        HingeDamping::Ratio {
+            axial: set.f64("hinge_damping.axial_ratio"),
+            torsional: set.f64("hinge_damping.torsional_ratio"),
+            lateral: set.f64("hinge_damping.lateral_ratio"),
+            lateral_reference: set.f64("hinge_damping.lateral_reference_frequency"),
+        }
+    } else {
+        HingeDamping::Coefficients {
+            axial: set.f64("hinge_damping.axial_coefficient"),
+            transverse: set.f64("hinge_damping.transverse_coefficient"),
+            bending: set.f64("hinge_damping.bending_coefficient"),
+            torsional: set.f64("hinge_damping.torsional_coefficient"),
+        }
+    };
+    Ok(hinge_damping)
+}
+
+/// Mud: hydraulic forces and drag.
+fn mud(set: &ParamSet) -> Result<Mud, ParamError> {
+    let mud = Mud {
+        hydraulic_forces: set.bool("mud.hydraulic_forces"),
+        density: set.f64("mud.density"),
+        pipe_length: set.f64("mud.pipe_length"),
+        pipe_area: set.f64("mud.pipe_area"),
+        lateral_drag: set.f64("mud.lateral_drag"),
+        axial_drag: set.f64("mud.axial_drag"),
+        torsional_drag: set.f64("mud.torsional_drag"),
+    };
+    Ok(mud)
+}
+
+/// The top's conditions, inputs and rated limits.
+fn top(set: &ParamSet) -> Result<Top, ParamError> {
+    let top = Top {
+        axial: set.choice(
+            "top.axial",
+            &[
+                ("held", TopAxial::Held),
+                ("free", TopAxial::Free),
+                ("hook_load", TopAxial::HookLoad),
+            ],
+        ),
+        lateral: set.choice(
+            "top.lateral",
+            &[
+                ("pinned", TopLateral::Pinned),
+                ("free", TopLateral::Free),
+                ("clamped", TopLateral::Clamped),
+            ],
+        ),
+        torsional: set.choice(
+            "top.torsional",
+            &[
+                ("driven", TopTorsional::Driven),
+                ("held", TopTorsional::Held),
+                ("free", TopTorsional::Free),
+            ],
+        ),
+        surface_torque: set.f64("top.surface_torque"),
+        hook_load: set.f64("top.hook_load"),
+        max_surface_torque: set.f64("top.max_surface_torque"),
+        max_hook_load: set.f64("top.max_hook_load"),
+    };
+    if top.surface_torque.abs() > top.max_surface_torque {
+        return Err(invalid(
+            "top.surface_torque",
+            top.surface_torque,
+            format!(
+                "exceeds the rated top.max_surface_torque = {:?} N m",
+                top.max_surface_torque
+            ),
+        ));
+    }
+    if top.hook_load > top.max_hook_load {
+        return Err(invalid(
+            "top.hook_load",
+            top.hook_load,
+            format!(
+                "exceeds the rated top.max_hook_load = {:?} N",
+                top.max_hook_load
+            ),
+        ));
+    }
+    Ok(top)
+}
+
+/// The bit's conditions and load.
+fn bit(set: &ParamSet, string: &StringParams) -> Result<Bit, ParamError> {
+    let bit = Bit {
+        axial: set.choice(
+            "bit.axial",
+            &[
+                ("free", BitAxial::Free),
+                ("held", BitAxial::Held),
+                ("load", BitAxial::Load),
+                ("rock", BitAxial::Rock),
+            ],
+        ),
+        lateral: set.choice(
+            "bit.lateral",
+            &[("pinned", BitLateral::Pinned), ("free", BitLateral::Free)],
+        ),
+        torsional: set.choice(
+            "bit.torsional",
+            &[("held", BitTorsional::Held), ("free", BitTorsional::Free)],
+        ),
+        axial_load: set.f64("bit.axial_load"),
+        cg_offset: set.f64("bit.cg_offset"),
+        radius: set.f64("bit.radius"),
+    };
+    if bit.cg_offset.abs() >= string.outer_diameter / 2.0 {
+        return Err(invalid(
+            "bit.cg_offset",
+            bit.cg_offset,
+            format!(
+                "must lie inside the collar, |offset| < outer radius {:?} m",
+                string.outer_diameter / 2.0
+            ),
+        ));
+    }
+    Ok(bit)
+}
+
+/// The bit-rock law and the thesis's resistant torque.
+fn rock(set: &ParamSet) -> Result<Rock, ParamError> {
+    let rock = Rock {
+        thesis_torque: set
+            .bool("rock.thesis_torque.enabled")
+            .then(|| ThesisTorque {
+                start_time: set.f64("rock.thesis_torque.start_time"),
+                mean: set.f64("rock.thesis_torque.mean"),
+                amplitude: set.f64("rock.thesis_torque.amplitude"),
+                harmonic: set.i64("rock.thesis_torque.harmonic") as u32,
+            }),
+        regularization_speed: set.f64("rock.regularization_speed"),
+        intrinsic_specific_energy: set.f64("rock.intrinsic_specific_energy"),
+        cutting_force_ratio: set.f64("rock.cutting_force_ratio"),
+        contact_strength: set.f64("rock.contact_strength"),
+        wearflat_length: set.f64("rock.wearflat_length"),
+        friction_coefficient: set.f64("rock.friction_coefficient"),
+        bit_geometry: set.f64("rock.bit_geometry"),
+        contact_stiffness: set.f64("rock.contact_stiffness"),
+        contact_damping: set.f64("rock.contact_damping"),
+    };
+    Ok(rock)
+}
+
+/// The stabilizers: where, how stiff, what clearance.
+fn stabilizers(set: &ParamSet, string: &StringParams) -> Result<Stabilizers, ParamError> {
+    let stabilizers = Stabilizers {
+        depths: set.f64_list("stabilizers.depths"),
+        stiffness: set.f64("stabilizers.stiffness"),
+        damping: set.f64("stabilizers.damping"),
+        clearance: set.f64("stabilizers.clearance"),
+    };
+    let depths_text = Value::FloatList(stabilizers.depths.clone()).to_string();
+    if stabilizers.depths.len() > string.segments {
+        return Err(ParamError::Invalid {
+            key: "stabilizers.depths".into(),
+            value: format!("a list of {} depths", stabilizers.depths.len()),
+            reason: format!(
+                "more stabilizers than bodies (string.segments = {}): each stabilizer supports the body at its depth, and a rigid body is held by one support as well as by several; allowed are at most {} stabilizers",
+                string.segments, string.segments
+            ),
+        });
+    }
+    for (i, d) in stabilizers.depths.iter().enumerate() {
+        if *d <= 0.0 || *d > string.length {
+            return Err(ParamError::Invalid {
+                key: "stabilizers.depths".into(),
+                value: depths_text,
+                reason: format!(
+                    "depth {d:?} m is outside the string (0, {:?}] m: a stabilizer below the bit or at the top",
+                    string.length
+                ),
+            });
+        }
+        if i > 0 && *d <= stabilizers.depths[i - 1] {
+            return Err(ParamError::Invalid {
+                key: "stabilizers.depths".into(),
+                value: depths_text,
+                reason: "depths must be strictly increasing".into(),
+            });
+        }
+    }
+    Ok(stabilizers)
+}
+
+/// The step and the Newton iteration.
+fn numerics(set: &ParamSet) -> Result<Numerics, ParamError> {
+    let simulation = Numerics {
+        time_step: set.f64("simulation.time_step"),
+        max_iterations: set.i64("simulation.max_iterations") as usize,
+        tolerance: set.f64("simulation.tolerance"),
+    };
+    Ok(simulation)
+}
+
+/// The VARD tool and its rated limits.
+fn vard(set: &ParamSet, string: &StringParams, simulation: &Numerics) -> Result<Vard, ParamError> {
+    let vard = Vard {
+        enabled: set.bool("vard.enabled"),
+        amplitude: set.f64("vard.amplitude"),
+        frequency: set.f64("vard.frequency"),
+        depth: set.f64("vard.depth"),
+        max_amplitude: set.f64("vard.max_amplitude"),
+        max_frequency: set.f64("vard.max_frequency"),
+    };
+    if vard.depth > string.length {
+        return Err(invalid(
+            "vard.depth",
+            vard.depth,
+            format!("is below the bit (string.length = {:?} m)", string.length),
+        ));
+    }
+    if vard.amplitude > vard.max_amplitude {
+        return Err(invalid(
+            "vard.amplitude",
+            vard.amplitude,
+            format!("exceeds vard.max_amplitude = {:?} N", vard.max_amplitude),
+        ));
+    }
+    if vard.frequency > vard.max_frequency {
+        return Err(invalid(
+            "vard.frequency",
+            vard.frequency,
+            format!("exceeds vard.max_frequency = {:?} Hz", vard.max_frequency),
+        ));
+    }
+    let nyquist_guard = 0.2 / simulation.time_step;
+    if vard.max_frequency > nyquist_guard {
+        return Err(invalid(
+            "vard.max_frequency",
+            vard.max_frequency,
+            format!(
+                "must be at most 0.2 / simulation.time_step = {nyquist_guard:?} Hz (5 steps per period)"
+            ),
+        ));
+    }
+    Ok(vard)
+}
+
+/// The scripted loads named in `loads.names`.
+fn loads(set: &ParamSet, string: &StringParams) -> Result<Vec<ScriptedLoad>, ParamError> {
+    let mut loads = Vec::new();
+    let names = set.names();
+    for key in set.given_keys() {
+        if let Some(rest) = key.strip_prefix("loads.") {
+            if let Some((name, _)) = rest.split_once('.') {
+                if !names.iter().any(|n| n == name) {
+                    return Err(ParamError::Invalid {
+                        key: key.clone(),
+                        value: set.value(key).to_string(),
+                        reason: format!(
+                            "load `{name}` is not listed in loads.names = {}",
+                            set.value("loads.names")
+                        ),
+                    });
+                }
+            }
+        }
+    }
+    for name in &names {
+        let k = |f: &str| format!("loads.{name}.{f}");
+        let load = ScriptedLoad {
+            name: name.clone(),
+            kind: set.choice(
+                &k("kind"),
+                &[("force", LoadKind::Force), ("torque", LoadKind::Torque)],
+            ),
+            profile: set.choice(
+                &k("profile"),
+                &[
+                    ("impulse", LoadProfile::Impulse),
+                    ("step", LoadProfile::Step),
+                    ("harmonic", LoadProfile::Harmonic),
+                ],
+            ),
+            depth: set.f64(&k("depth")),
+            axis: set.choice(
+                &k("direction"),
+                &[("x", Axis::X), ("y", Axis::Y), ("z", Axis::Z)],
+            ),
+            magnitude: set.f64(&k("magnitude")),
+            start_time: set.f64(&k("start_time")),
+            duration: set.f64(&k("duration")),
+            frequency: set.f64(&k("frequency")),
+        };
+        if load.depth > string.length {
+            return Err(invalid(
+                &k("depth"),
+                load.depth,
+                format!("is below the bit (string.length = {:?} m)", string.length),
+            ));
+        }
+        if load.profile == LoadProfile::Impulse && load.duration <= 0.0 {
+            return Err(invalid(
+                &k("duration"),
+                load.duration,
+                "an impulse needs a positive duration".into(),
+            ));
+        }
+        loads.push(load);
+    }
+    Ok(loads)
+}
+
+/// The initial state.
+fn initial(set: &ParamSet) -> Result<Initial, ParamError> {
+    let initial = Initial {
+        angular_velocity: set.f64("initial.angular_velocity"),
+        static_equilibrium: set.bool("initial.static_equilibrium"),
+    };
+    Ok(initial)
+}
+
+/// The ROS node's settings.
+fn node(set: &ParamSet) -> Result<NodeParams, ParamError> {
+    let node = NodeParams {
+        publish_rate: set.f64("node.publish_rate"),
+        clock_rate: set.f64("node.clock_rate"),
+        diagnostics_rate: set.f64("node.diagnostics_rate"),
+        real_time_factor: check_real_time_factor(set.f64("node.real_time_factor"))?,
+        start_paused: set.bool("node.start_paused"),
+        frame_id: set.str("node.frame_id"),
+        record: set.bool("node.record"),
+        record_path: set.str("node.record_path"),
+    };
+    Ok(node)
+}
