@@ -94,8 +94,8 @@ impl Sample {
                 in_contact: f.in_contact,
             })
             .collect();
-        let (top_arm, _) = chain.hinge_arms(0);
-        let (_, bot_arm) = chain.hinge_arms(n - 1);
+        let (top_arm, _) = chain.bodies[0].hinge_arms();
+        let (_, bot_arm) = chain.bodies[n - 1].hinge_arms();
         let top = &state.bodies[0];
         let bit = &state.bodies[n - 1];
         let top_arm_w = top.orientation * top_arm;

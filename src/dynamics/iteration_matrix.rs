@@ -221,8 +221,6 @@ pub struct IterationMatrix {
     coupling: Matrix6<f64>,
     schur: Option<nalgebra::LU<f64, nalgebra::U6, nalgebra::U6>>,
     bit_preload: (f64, f64),
-    /// Number of refactorizations of the lateral systems (diagnostics).
-    pub refactorizations: u64,
 }
 
 /// T = [I, -[a]x]: the displacement of a point at arm `a` for (dc, dth).
@@ -418,7 +416,6 @@ impl IterationMatrix {
             coupling: Matrix6::zeros(),
             schur: None,
             bit_preload,
-            refactorizations: 0,
         };
         m.refresh_interface();
         m.set_bit_state(BitState {
@@ -472,7 +469,6 @@ impl IterationMatrix {
                 self.bit = None;
                 self.set_bit_state(state)?;
             }
-            self.refactorizations += 1;
         }
         Ok(changed)
     }

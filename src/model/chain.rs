@@ -312,12 +312,6 @@ impl Chain {
         s.first_body + within
     }
 
-    /// Offsets of the top and bottom hinge of body i from its centre of
-    /// gravity, in the body frame.
-    pub fn hinge_arms(&self, i: usize) -> (Vector3<f64>, Vector3<f64>) {
-        self.bodies[i].hinge_arms()
-    }
-
     /// Total mass of the string (kg).
     pub fn mass(&self) -> f64 {
         self.bodies.iter().map(|b| b.segment.mass).sum()
