@@ -231,3 +231,70 @@ fn the_standard_types_written_out_here_match_their_ros_packages() {
         "bool success\nstring message\n",
     );
 }
+
+/// rosidl's RIHS01 hash of a message type, from its own type description
+/// file.
+fn rosidl_hash(type_name: &str) -> String {
+    let mut parts = type_name.split('/');
+    let (pkg, kind, ty) = (
+        parts.next().unwrap(),
+        parts.next().unwrap(),
+        parts.next().unwrap(),
+    );
+    let path = ["install", ".venv"]
+        .iter()
+        .map(|prefix| {
+            Path::new(ROOT)
+                .join(prefix)
+                .join("share")
+                .join(pkg)
+                .join(kind)
+                .join(format!("{ty}.json"))
+        })
+        .find(|p| p.exists())
+        .unwrap_or_else(|| {
+            panic!("no rosidl type description for {type_name}: run scripts/setup.sh")
+        });
+    let json: Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    json["type_hashes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|h| h["type_name"] == type_name)
+        .and_then(|h| h["hash_string"].as_str())
+        .unwrap_or_else(|| panic!("{} has no hash for {type_name}", path.display()))
+        .to_string()
+}
+
+/// The RIHS01 hashes the crate computes for every message type it defines
+/// equal rosidl's (a hash is all or nothing: one field name, type, bound,
+/// order or referenced type off, or one byte of the JSON layout, and it
+/// differs).
+#[test]
+fn type_hashes_equal_rosidls() {
+    let types = [
+        std_msgs::Time::TYPE_NAME,
+        std_msgs::Header::TYPE_NAME,
+        rosgraph_msgs::Clock::TYPE_NAME,
+        diagnostic_msgs::KeyValue::TYPE_NAME,
+        diagnostic_msgs::DiagnosticStatus::TYPE_NAME,
+        diagnostic_msgs::DiagnosticArray::TYPE_NAME,
+        msgs::BitState::TYPE_NAME,
+        msgs::SpanLateral::TYPE_NAME,
+        msgs::SpanLateralDisplacement::TYPE_NAME,
+        msgs::StabilizerReaction::TYPE_NAME,
+        msgs::StabilizerReactions::TYPE_NAME,
+        msgs::SurfaceState::TYPE_NAME,
+        msgs::SurfaceTorque::TYPE_NAME,
+        msgs::HookLoad::TYPE_NAME,
+        msgs::VardCommand::TYPE_NAME,
+    ];
+    for t in types {
+        let ours = msgs::type_hash::rihs01(t).unwrap_or_else(|| panic!("no description of {t}"));
+        assert_eq!(ours, rosidl_hash(t), "{t}");
+    }
+    // Every topic's type is among them.
+    for topic in drillstring_sim::topics::ALL {
+        assert!(types.contains(&topic.type_name), "{}", topic.type_name);
+    }
+}

@@ -121,6 +121,8 @@ impl BagWriter {
         };
         let mut meta = BTreeMap::new();
         meta.insert("offered_qos_profiles".to_string(), OFFERED_QOS.to_string());
+        // As rosbag2's MCAP storage records it (Jazzy on).
+        meta.insert("topic_type_hash".to_string(), type_hash(type_name));
         let id = self
             .mcap()?
             .add_channel(schema, topic, "cdr", &meta)
@@ -203,7 +205,7 @@ impl BagWriter {
                     r#type: c.type_name.clone(),
                     serialization_format: "cdr".into(),
                     offered_qos_profiles: vec![QosEntry::offered()],
-                    type_description_hash: String::new(),
+                    type_description_hash: type_hash(&c.type_name),
                 },
                 message_count: c.count,
             })
@@ -339,4 +341,11 @@ struct FileInfo {
     starting_time: SinceEpoch,
     duration: Nanos,
     message_count: u64,
+}
+
+/// The RIHS01 hash of a recorded type (every type the writer accepts has a
+/// definition, so it has a hash; empty otherwise, as rosbag2 writes for a
+/// type it cannot describe).
+fn type_hash(type_name: &str) -> String {
+    crate::msgs::type_hash::rihs01(type_name).unwrap_or_default()
 }

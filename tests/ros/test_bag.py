@@ -9,9 +9,12 @@ import subprocess
 import time
 from pathlib import Path
 
+import json
+
 import pytest
+import yaml
 from mcap.stream_reader import StreamReader
-from mcap.records import Message as McapMessage
+from mcap.records import Channel as McapChannel, Message as McapMessage
 from rosbags.highlevel import AnyReader
 
 from drillstring_sim.msg import BitState, SurfaceState, SurfaceTorque, VardCommand
@@ -32,6 +35,17 @@ def read_bag(path):
         for conn, stamp, raw in reader.messages():
             out.setdefault(conn.topic, []).append((stamp, bytes(raw), reader.deserialize(raw, conn.msgtype)))
     return out
+
+
+def rosidl_hash(type_name):
+    """The RIHS01 hash rosidl generated for a type (its type description file)."""
+    pkg, kind, name = type_name.split("/")
+    for prefix in ("install", ".venv"):
+        f = ROOT / prefix / "share" / pkg / kind / f"{name}.json"
+        if f.exists():
+            hashes = json.loads(f.read_text())["type_hashes"]
+            return next(h["hash_string"] for h in hashes if h["type_name"] == type_name)
+    raise AssertionError(f"no rosidl type description for {type_name}")
 
 
 def recorded_run(ros, start_node, tmp_path, stop_signal):
@@ -85,6 +99,19 @@ def test_a_stopped_node_leaves_a_complete_bag_with_everything_it_published(ros, 
     clocks = [ts for ts, raw, m in topics["/clock"]]
     assert clocks == sorted(clocks) and clocks[-1] == 2_000_000_000
     assert "/diagnostics" in topics
+    # Every topic carries its type's hash, rosidl's, where rosbag2 puts it:
+    # metadata.yaml and the MCAP channel's metadata.
+    meta = yaml.safe_load((bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+    recorded = {t["topic_metadata"]["name"]: t["topic_metadata"] for t in meta["topics_with_message_count"]}
+    assert set(recorded) == set(topics)
+    for name, t in recorded.items():
+        assert t["type_description_hash"] == rosidl_hash(t["type"]), name
+    mcap_file = next(bag.glob("*.mcap"))
+    with open(mcap_file, "rb") as f:
+        channels = [r for r in StreamReader(f, skip_magic=False).records if isinstance(r, McapChannel)]
+    assert {c.topic for c in channels} == set(recorded)
+    for c in channels:
+        assert c.metadata["topic_type_hash"] == recorded[c.topic]["type_description_hash"], c.topic
 
 
 def test_replaying_the_recorded_inputs_reproduces_the_outputs_bit_for_bit(ros, start_node, tmp_path):
