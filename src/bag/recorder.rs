@@ -46,6 +46,26 @@ impl Topics {
             diagnostics: full(table::DIAGNOSTICS.name),
         }
     }
+
+    /// Each topic's full name and the history depth the node offers on it
+    /// (the topic table's; the node's inputs as their publishers are not
+    /// known, the subscription's).
+    pub fn offered_depths(&self) -> Vec<(String, usize)> {
+        [
+            (&self.bit_state, table::BIT_STATE),
+            (&self.spans, table::SPANS),
+            (&self.stabilizers, table::STABILIZERS),
+            (&self.surface, table::SURFACE),
+            (&self.surface_torque, table::SURFACE_TORQUE),
+            (&self.hook_load, table::HOOK_LOAD),
+            (&self.vard_command, table::VARD_COMMAND),
+            (&self.clock, table::CLOCK),
+            (&self.diagnostics, table::DIAGNOSTICS),
+        ]
+        .into_iter()
+        .map(|(name, spec)| (name.clone(), spec.depth))
+        .collect()
+    }
 }
 
 /// One message for the bag.
@@ -125,9 +145,13 @@ pub struct Recorder {
 const QUEUE: usize = 8192;
 
 impl Recorder {
-    /// Creates the bag and starts the recorder thread.
-    pub fn start(dir: PathBuf) -> Result<Recorder, BagError> {
+    /// Creates the bag and starts the recorder thread; `offered` gives each
+    /// topic's offered history depth.
+    pub fn start(dir: PathBuf, offered: &[(String, usize)]) -> Result<Recorder, BagError> {
         let mut bag = BagWriter::create(&dir)?;
+        for (topic, depth) in offered {
+            bag.set_offered_depth(topic, *depth);
+        }
         let (tx, rx): (SyncSender<RecordItem>, Receiver<RecordItem>) =
             std::sync::mpsc::sync_channel(QUEUE);
         let stop = Arc::new(AtomicBool::new(false));

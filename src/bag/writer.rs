@@ -17,7 +17,8 @@ use super::BagError;
 
 /// The offered QoS of every topic the simulator writes (reliable, keep last
 /// 10, volatile), in rosbag2's version-9 YAML form.
-pub const OFFERED_QOS: &str = "- history: keep_last\n  depth: 10\n  reliability: reliable\n  durability: volatile\n  deadline:\n    sec: 9223372036\n    nsec: 854775807\n  lifespan:\n    sec: 9223372036\n    nsec: 854775807\n  liveliness: automatic\n  liveliness_lease_duration:\n    sec: 9223372036\n    nsec: 854775807\n  avoid_ros_namespace_conventions: false";
+/// History depth offered for a topic the writer was told nothing about.
+pub const DEFAULT_OFFERED_DEPTH: usize = 10;
 
 /// Target chunk size: large enough for efficient writes, small enough that
 /// memory stays bounded and a kill loses at most one chunk.
@@ -47,6 +48,9 @@ pub struct BagWriter {
     mcap: Option<mcap::Writer<BufWriter<File>>>,
     schemas: BTreeMap<String, u16>,
     channels: BTreeMap<String, Channel>,
+    /// History depth each topic's publishers offer (what the bag records
+    /// as the topic's offered QoS).
+    offered_depths: BTreeMap<String, usize>,
     sequence: u32,
     first: Option<u64>,
     last: u64,
@@ -84,6 +88,7 @@ impl BagWriter {
             mcap: Some(mcap),
             schemas: BTreeMap::new(),
             channels: BTreeMap::new(),
+            offered_depths: BTreeMap::new(),
             sequence: 0,
             first: None,
             last: 0,
@@ -120,7 +125,8 @@ impl BagWriter {
             }
         };
         let mut meta = BTreeMap::new();
-        meta.insert("offered_qos_profiles".to_string(), OFFERED_QOS.to_string());
+        let offered = QosEntry::offered(self.offered_depth(topic));
+        meta.insert("offered_qos_profiles".to_string(), offered.yaml()?);
         // As rosbag2's MCAP storage records it (Jazzy on).
         meta.insert("topic_type_hash".to_string(), type_hash(type_name));
         let id = self
@@ -136,6 +142,19 @@ impl BagWriter {
             },
         );
         Ok(id)
+    }
+
+    /// Records that `topic`'s publishers offer history `depth` (before its
+    /// first message; otherwise [`DEFAULT_OFFERED_DEPTH`]).
+    pub fn set_offered_depth(&mut self, topic: &str, depth: usize) {
+        self.offered_depths.insert(topic.to_string(), depth);
+    }
+
+    fn offered_depth(&self, topic: &str) -> usize {
+        self.offered_depths
+            .get(topic)
+            .copied()
+            .unwrap_or(DEFAULT_OFFERED_DEPTH)
     }
 
     /// Writes one CDR message at `time_ns` (sim time, log and publish time).
@@ -204,7 +223,7 @@ impl BagWriter {
                     name: name.clone(),
                     r#type: c.type_name.clone(),
                     serialization_format: "cdr".into(),
-                    offered_qos_profiles: vec![QosEntry::offered()],
+                    offered_qos_profiles: vec![QosEntry::offered(self.offered_depth(name))],
                     type_description_hash: type_hash(&c.type_name),
                 },
                 message_count: c.count,
@@ -314,16 +333,16 @@ struct SecNsec {
 }
 
 impl QosEntry {
-    /// The same profile as [`OFFERED_QOS`] (infinite durations as rosbag2
-    /// writes them).
-    fn offered() -> QosEntry {
+    /// The profile the node's publishers offer, with history `depth`
+    /// (infinite durations as rosbag2 writes them).
+    fn offered(depth: usize) -> QosEntry {
         let inf = || SecNsec {
             sec: 9_223_372_036,
             nsec: 854_775_807,
         };
         QosEntry {
             history: "keep_last",
-            depth: 10,
+            depth: u32::try_from(depth).unwrap_or(u32::MAX),
             reliability: "reliable",
             durability: "volatile",
             deadline: inf(),
@@ -332,6 +351,16 @@ impl QosEntry {
             liveliness_lease_duration: inf(),
             avoid_ros_namespace_conventions: false,
         }
+    }
+}
+
+impl QosEntry {
+    /// The profile as the YAML list rosbag2 puts in a channel's
+    /// `offered_qos_profiles` metadata.
+    fn yaml(&self) -> Result<String, BagError> {
+        serde_yaml::to_string(&[self])
+            .map(|s| s.trim_end().to_string())
+            .map_err(|e| BagError::Mcap(format!("offered QoS: {e}")))
     }
 }
 

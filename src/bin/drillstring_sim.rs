@@ -217,6 +217,9 @@ fn simulate(
         let dir = std::path::PathBuf::from(output.trim_end_matches(".mcap"));
         let mut bag = BagWriter::create(&dir)?;
         let topics = Topics::new(namespace, |n| n.to_string());
+        for (topic, depth) in topics.offered_depths() {
+            bag.set_offered_depth(&topic, depth);
+        }
         let sim = offline::run(
             sim,
             total,

@@ -20,6 +20,7 @@ use super::endpoints::{Factory, Publishers, Servers, Subscriptions};
 use crate::bag::recorder::{output_record, RecordItem, Recorder, Topics};
 use crate::inputs::InputLimits;
 use crate::msgs;
+use crate::params::qos::{QosOverride, Role};
 use crate::params::{ParamError, ParamSet, Params};
 use crate::realtime::{Command, LoopConfig, LoopStatus, PhysicsLoop};
 use crate::runner::Output;
@@ -160,7 +161,7 @@ async fn serve(
     );
     let physics = PhysicsLoop::new(sim, &params.node.frame_id, config, out_tx, status.clone());
     let topics = Topics::new(&args.namespace, |n| args.remap(n));
-    let recorder = start_recorder(&params, &log)?;
+    let recorder = start_recorder(&params, &log, &offered_depths(&topics, &overrides))?;
     let physics_thread = spawn_thread("physics", move || physics.run(cmd_rx))?;
     let record = recorder.as_ref().map(|r| r.sender());
     let topics_out = topics.clone();
@@ -249,6 +250,7 @@ fn start_node(
 fn start_recorder(
     params: &Params,
     log: &ros2_client::rosout::NodeLoggingHandle,
+    offered: &[(String, usize)],
 ) -> Result<Option<Recorder>, NodeError> {
     if !params.node.record {
         return Ok(None);
@@ -261,10 +263,29 @@ fn start_recorder(
     } else {
         std::path::PathBuf::from(&params.node.record_path)
     };
-    let r = Recorder::start(dir.clone())
+    let r = Recorder::start(dir.clone(), offered)
         .map_err(|e| NodeError::Environment(format!("recording: {e}")))?;
     rosout!(*log, LogLevel::Info, "recording to {}", dir.display());
     Ok(Some(r))
+}
+
+/// The history depth of each recorded topic as the node's endpoint has it:
+/// the topic table's, or a `qos_overrides` depth for that endpoint.
+fn offered_depths(
+    topics: &Topics,
+    overrides: &std::collections::BTreeMap<(String, Role), QosOverride>,
+) -> Vec<(String, usize)> {
+    topics
+        .offered_depths()
+        .into_iter()
+        .map(|(name, depth)| {
+            let depth = [Role::Publisher, Role::Subscription]
+                .into_iter()
+                .find_map(|role| overrides.get(&(name.clone(), role)).and_then(|o| o.depth))
+                .unwrap_or(depth);
+            (name, depth)
+        })
+        .collect()
 }
 
 fn spawn_thread(

@@ -112,6 +112,16 @@ def test_a_stopped_node_leaves_a_complete_bag_with_everything_it_published(ros, 
     assert {c.topic for c in channels} == set(recorded)
     for c in channels:
         assert c.metadata["topic_type_hash"] == recorded[c.topic]["type_description_hash"], c.topic
+    # The offered QoS is what the node's endpoints have (src/topics.rs:
+    # outputs keep 100 so bursts reach reliable readers whole, /clock 1,
+    # /diagnostics 10, inputs 10), in both places rosbag2 keeps it.
+    depth = {name: t["offered_qos_profiles"][0]["depth"] for name, t in recorded.items()}
+    assert depth[n.topic("bit_state")] == depth[n.topic("surface_state")] == 100
+    assert depth["/clock"] == 1 and depth["/diagnostics"] == 10
+    assert depth[n.topic("surface_torque")] == 10
+    for c in channels:
+        offered = yaml.safe_load(c.metadata["offered_qos_profiles"])
+        assert offered == recorded[c.topic]["offered_qos_profiles"], c.topic
 
 
 def test_replaying_the_recorded_inputs_reproduces_the_outputs_bit_for_bit(ros, start_node, tmp_path):
