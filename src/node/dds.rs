@@ -136,7 +136,9 @@ async fn serve(
     dp: rustdds::DomainParticipant,
 ) -> Result<(), NodeError> {
     let (cmd_tx, cmd_rx) = mpsc::channel::<Command>();
-    let mut node = start_node(&args, &set, dp, &cmd_tx)?;
+    let (mut node, own) = start_node(&args, &set, dp, &cmd_tx)?;
+    let (refuse_tx, mut refuse_rx) = tokio::sync::mpsc::channel::<String>(1);
+    watch_for_duplicates(&node, own, args.fully_qualified(), refuse_tx);
     let log = node.logging_handle();
     let overrides = set.qos_overrides()?;
     let mut factory = Factory {
@@ -203,7 +205,7 @@ async fn serve(
         params.node.real_time_factor
     );
 
-    wait_for_shutdown(physics_thread).await?;
+    let refused = wait_for_shutdown(physics_thread, &mut refuse_rx).await?;
     let _ = cmd_tx.send(Command::Shutdown);
     // The physics thread ends on Shutdown and drops its output queue; the
     // publisher thread then drains what is left and ends.
@@ -222,7 +224,10 @@ async fn serve(
         eprintln!();
     }
     node.stop_spinner();
-    Ok(())
+    match refused {
+        Some(why) => Err(NodeError::Environment(why)),
+        None => Ok(()),
+    }
 }
 
 /// The ROS node with rosout and its parameters, its spinner running.
@@ -231,7 +236,8 @@ fn start_node(
     set: &ParamSet,
     dp: rustdds::DomainParticipant,
     cmd_tx: &mpsc::Sender<Command>,
-) -> Result<Node, NodeError> {
+) -> Result<(Node, ros2_client::Gid), NodeError> {
+    let own = ros2_client::Gid::from(rustdds::RTPSEntity::guid(&dp));
     let context = Context::from_domain_participant(dp).map_err(dds("context"))?;
     let started = Arc::new(AtomicBool::new(false));
     let options = super::parameters::node_options(set, cmd_tx.clone(), started.clone());
@@ -242,7 +248,59 @@ fn start_node(
     started.store(true, std::sync::atomic::Ordering::SeqCst);
     let spinner = node.spinner().map_err(dds("spinner"))?;
     tokio::spawn(spinner.spin());
-    Ok(node)
+    Ok((node, own))
+}
+
+/// How long after its start a node yields to another live node of the same
+/// full name: the newcomer yields, the node found later is warned about.
+/// ROS discovery on loopback finds a running node in ~0.1 s; two nodes
+/// started within this window of each other both refuse (a configuration
+/// error either way, reported by both).
+const DUPLICATE_WINDOW: Duration = Duration::from_secs(1);
+
+/// Watches the ROS graph for another node of this node's full name. Within
+/// [`DUPLICATE_WINDOW`] of the start this node is the newcomer: it logs an
+/// error and sends the reason on `refuse` (two would both publish `/clock`,
+/// interleaved and so going backwards, and answer the same services).
+/// Later, a newcomer is warned about once per participant.
+fn watch_for_duplicates(
+    node: &Node,
+    own: ros2_client::Gid,
+    fq: String,
+    refuse: tokio::sync::mpsc::Sender<String>,
+) {
+    let Some(events) = node.status_receiver() else {
+        return;
+    };
+    let log = node.logging_handle();
+    let started = std::time::Instant::now();
+    tokio::spawn(async move {
+        let mut warned = std::collections::BTreeSet::new();
+        while let Ok(event) = events.recv().await {
+            let ros2_client::NodeEvent::ParticipantEntities(info) = event else {
+                continue;
+            };
+            if info.gid() == own || !info.nodes().iter().any(|n| n.fully_qualified_name() == fq) {
+                continue;
+            }
+            let other = format!("{:?}", info.gid());
+            if started.elapsed() < DUPLICATE_WINDOW {
+                let why = format!(
+                    "another node named {fq} is already running (DDS participant {other}): two would both publish /clock (interleaved, so going backwards) and answer the same services; start this one under another name (-r __node:=NAME) or namespace (-r __ns:=/NS)"
+                );
+                rosout!(log, LogLevel::Error, "{why}");
+                let _ = refuse.send(why).await;
+                return;
+            }
+            if warned.insert(other.clone()) {
+                rosout!(
+                    log,
+                    LogLevel::Warn,
+                    "a second node named {fq} appeared (DDS participant {other}); it should stop itself, as this one would"
+                );
+            }
+        }
+    });
 }
 
 /// The bag recorder, when `node.record` asks for one: every output and
@@ -350,17 +408,22 @@ fn spawn_status_line(status: &Arc<Mutex<LoopStatus>>, rejected: &Arc<Rejections>
     });
 }
 
-/// Until SIGINT or SIGTERM, or the physics thread ending.
-async fn wait_for_shutdown(physics: std::thread::JoinHandle<()>) -> Result<(), NodeError> {
+/// Until SIGINT or SIGTERM, the physics thread ending, or a reason to
+/// refuse to run (returned).
+async fn wait_for_shutdown(
+    physics: std::thread::JoinHandle<()>,
+    refuse: &mut tokio::sync::mpsc::Receiver<String>,
+) -> Result<Option<String>, NodeError> {
     let mut term = tokio::signal::unix::signal(tokio::signal::unix::SignalKind::terminate())
         .map_err(|e| NodeError::Environment(format!("signal handler: {e}")))?;
     let physics_done = tokio::task::spawn_blocking(move || {
         let _ = physics.join();
     });
-    tokio::select! {
-        _ = tokio::signal::ctrl_c() => {}
-        _ = term.recv() => {}
-        _ = physics_done => {}
-    }
-    Ok(())
+    let refused = tokio::select! {
+        _ = tokio::signal::ctrl_c() => None,
+        _ = term.recv() => None,
+        _ = physics_done => None,
+        Some(why) = refuse.recv() => Some(why),
+    };
+    Ok(refused)
 }

@@ -160,3 +160,36 @@ def test_more_stabilizers_than_bodies_are_refused():
     p = subprocess.run([str(NODE), "--ros-args", "--params-file", str(ROOT / "params/default.yaml"),
                         "-p", f"stabilizers.depths:={depths}"], capture_output=True, text=True, timeout=30)
     assert p.returncode == 2 and "stabilizers.depths" in p.stderr and "at most 30" in p.stderr, p.stderr
+
+
+def test_a_second_node_of_the_same_name_refuses_to_start_and_the_first_runs_on(ros, start_node):
+    """Two nodes of one full name would both publish /clock (interleaved, so
+    going backwards) and answer the same services. The newcomer finds the
+    running one in the ROS graph, exits non-zero naming it; the first is
+    unaffected."""
+    first = start_node(overrides=["node.publish_rate:=100.0"])
+    bits = ros.collect(BitState, first.topic("bit_state"), matched=True)
+    # Past its start window (1 s, src/node/dds.rs): at real-time factor 1,
+    # sim time past 1.5 s is more than 1.5 s since the start.
+    ros.spin_until(lambda: bits and t(bits[-1].header.stamp) > 1.5, 20.0, "the first node 1.5 s on")
+    # The first node is in the graph (its ros_discovery_info is out).
+    ns = first.namespace
+    ros.spin_until(lambda: ("drillstring_sim", ns) in ros.node.get_node_names_and_namespaces(),
+                   20.0, "the first node in the ROS graph")
+    second = start_node(namespace=ns)
+    t0 = time.monotonic()
+    try:
+        rc = second.proc.wait(timeout=30)
+    except subprocess.TimeoutExpired:
+        pytest.fail("the second node of the same name kept running")
+    took = time.monotonic() - t0
+    err = second.proc.stderr.read()
+    print(f"the second node exited with {rc} after {took:.2f} s")
+    assert rc != 0, err
+    assert "already running" in err and f"{ns}/drillstring_sim" in err, err
+    # The first runs on: still publishing, still answering.
+    assert first.proc.poll() is None
+    n0 = len(bits)
+    ros.spin_until(lambda: len(bits) > n0 + 20, 20.0, "the first node still publishing")
+    r = ros.call(SetBool, first.topic("pause"), SetBool.Request(data=True))
+    assert r.success, r.message
