@@ -3,7 +3,8 @@
 //! with the installed ROS packages): field names, types and order of the
 //! definition text the MCAP schemas carry, the serde field order (the CDR
 //! order), and the CDR size of a default value against the layout rosidl
-//! describes. rosidl's type descriptions (`share/<pkg>/<kind>/<Type>.json`)
+//! describes; and the crate's type descriptions and RIHS01 hashes are
+//! rosidl's. rosidl's type descriptions (`share/<pkg>/<kind>/<Type>.json`)
 //! are written by `scripts/setup.sh`; this test needs them.
 
 use std::path::{Path, PathBuf};
@@ -14,9 +15,9 @@ use serde_json::Value;
 
 const ROOT: &str = env!("CARGO_MANIFEST_DIR");
 
-/// rosidl's description of `type_name` (`pkg/kind/Type`, or a service's
-/// `pkg/srv/Type_Request`): its fields as (name, type_id, capacity, nested).
-fn rosidl_fields(type_name: &str) -> Vec<(String, u64, u64, String)> {
+/// rosidl's type description file of `type_name` (`pkg/kind/Type`; a
+/// service's `pkg/srv/Type_Request` is in `Type.json`), parsed.
+fn rosidl_json(type_name: &str) -> (PathBuf, Value) {
     let mut parts = type_name.split('/');
     let (pkg, kind, ty) = (
         parts.next().unwrap(),
@@ -43,7 +44,14 @@ fn rosidl_fields(type_name: &str) -> Vec<(String, u64, u64, String)> {
             "no rosidl type description for {type_name} at {candidates:?}: run scripts/setup.sh (it builds the interfaces this test compares against)"
         )
     });
-    let json: Value = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let json = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    (path.clone(), json)
+}
+
+/// rosidl's description of `type_name` (`pkg/kind/Type`, or a service's
+/// `pkg/srv/Type_Request`): its fields as (name, type_id, capacity, nested).
+fn rosidl_fields(type_name: &str) -> Vec<(String, u64, u64, String)> {
+    let (path, json) = rosidl_json(type_name);
     let msg = &json["type_description_msg"];
     let all = std::iter::once(&msg["type_description"])
         .chain(msg["referenced_type_descriptions"].as_array().unwrap());
@@ -67,62 +75,20 @@ fn rosidl_fields(type_name: &str) -> Vec<(String, u64, u64, String)> {
         .collect()
 }
 
-/// rosidl's field type id of a `.msg` primitive (rosidl
-/// `type_description_interfaces/msg/FieldType`).
-fn primitive_id(ros: &str) -> Option<u64> {
-    Some(match ros {
-        "int8" => 2,
-        "uint8" | "char" => 3,
-        "int16" => 4,
-        "uint16" => 5,
-        "int32" => 6,
-        "uint32" => 7,
-        "int64" => 8,
-        "uint64" => 9,
-        "float32" => 10,
-        "float64" => 11,
-        "bool" => 15,
-        "byte" => 16,
-        "string" => 17,
-        "wstring" => 18,
-        _ => return None,
-    })
-}
-
-/// The fields of a definition text as rosidl would describe them: constants
-/// skipped, nested names made full (`pkg/msg/Type`), arrays as rosidl's
-/// id offsets (+48 fixed, +96 bounded, +144 unbounded).
+/// The fields of a definition text as the crate describes them (the same
+/// description its type hashes are computed from): name, type id,
+/// capacity, nested type.
 fn definition_fields(type_name: &str, text: &str) -> Vec<(String, u64, u64, String)> {
-    let pkg = type_name.split('/').next().unwrap();
-    text.lines()
-        .map(|l| l.split('#').next().unwrap_or("").trim())
-        .filter(|l| !l.is_empty())
-        .filter(|l| !l.split_whitespace().nth(1).unwrap_or("").contains('='))
-        .map(|l| {
-            let mut w = l.split_whitespace();
-            let (ty, name) = (w.next().unwrap(), w.next().unwrap());
-            let (base, offset, capacity) = match ty.split_once('[') {
-                None => (ty, 0, 0),
-                Some((b, "]")) => (b, 144, 0),
-                Some((b, rest)) => {
-                    let n = rest.trim_end_matches(']');
-                    match n.strip_prefix("<=") {
-                        Some(n) => (b, 96, n.parse().unwrap()),
-                        None => (b, 48, n.parse().unwrap()),
-                    }
-                }
-            };
-            let (id, nested) = match primitive_id(base) {
-                Some(id) => (id, String::new()),
-                None => {
-                    let nested = match base.split_once('/') {
-                        Some((p, t)) => format!("{p}/msg/{t}"),
-                        None => format!("{pkg}/msg/{base}"),
-                    };
-                    (1, nested)
-                }
-            };
-            (name.to_string(), id + offset, capacity, nested)
+    msgs::type_hash::fields(type_name, text)
+        .unwrap_or_else(|| panic!("{type_name}: a line is not a field: {text:?}"))
+        .into_iter()
+        .map(|f| {
+            (
+                f.name,
+                u64::from(f.ty.type_id),
+                f.ty.capacity,
+                f.ty.nested_type_name,
+            )
         })
         .collect()
 }
@@ -235,27 +201,7 @@ fn the_standard_types_written_out_here_match_their_ros_packages() {
 /// rosidl's RIHS01 hash of a message type, from its own type description
 /// file.
 fn rosidl_hash(type_name: &str) -> String {
-    let mut parts = type_name.split('/');
-    let (pkg, kind, ty) = (
-        parts.next().unwrap(),
-        parts.next().unwrap(),
-        parts.next().unwrap(),
-    );
-    let path = ["install", ".venv"]
-        .iter()
-        .map(|prefix| {
-            Path::new(ROOT)
-                .join(prefix)
-                .join("share")
-                .join(pkg)
-                .join(kind)
-                .join(format!("{ty}.json"))
-        })
-        .find(|p| p.exists())
-        .unwrap_or_else(|| {
-            panic!("no rosidl type description for {type_name}: run scripts/setup.sh")
-        });
-    let json: Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    let (path, json) = rosidl_json(type_name);
     json["type_hashes"]
         .as_array()
         .unwrap()
