@@ -268,8 +268,7 @@ impl StepSolver {
         h: f64,
         depth: usize,
     ) -> Result<(), StepError> {
-        let last = depth == MAX_SUBSTEP_DEPTH;
-        if self.attempt(model, inputs, state, t0, h, depth, last)? {
+        if self.attempt(model, inputs, state, t0, h, depth)? {
             return Ok(());
         }
         self.substeps_taken += 1;
@@ -278,10 +277,9 @@ impl StepSolver {
     }
 
     /// One (sub)step of length `h` from `t0`: predict, iterate, commit.
-    /// Commits and returns true if the iteration converged (or
-    /// `commit_anyway`); otherwise leaves the state's bodies untouched and
-    /// returns false.
-    #[allow(clippy::too_many_arguments)]
+    /// Commits and returns true if the iteration converged (or the step
+    /// cannot be halved further, [`MAX_SUBSTEP_DEPTH`]); otherwise leaves
+    /// the state's bodies untouched and returns false.
     fn attempt(
         &mut self,
         model: &Model,
@@ -290,8 +288,8 @@ impl StepSolver {
         t0: f64,
         h: f64,
         depth: usize,
-        commit_anyway: bool,
     ) -> Result<bool, StepError> {
+        let commit_anyway = depth == MAX_SUBSTEP_DEPTH;
         while self.matrices.len() <= depth {
             let hk = self.settings.time_step / (1u64 << self.matrices.len()) as f64;
             self.matrices.push(iteration_matrix(&model.chain, hk)?);

@@ -109,7 +109,7 @@ impl Body {
     /// Offsets of the top and bottom hinge from the centre of gravity, in
     /// the body frame.
     pub fn hinge_arms(&self) -> (Vector3<f64>, Vector3<f64>) {
-        let h = self.segment.length / 2.0;
+        let h = self.half_length();
         let e = self.cg_offset;
         (
             Vector3::new(0.0, 0.0, h) - e,
