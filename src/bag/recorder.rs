@@ -28,6 +28,10 @@ pub struct Topics {
     pub vard_command: String,
     pub clock: String,
     pub diagnostics: String,
+    /// Every topic's full name and the history depth the node offers on it
+    /// (the topic table's; for the inputs, whose publishers are not known,
+    /// the subscription's).
+    offered: Vec<(String, usize)>,
 }
 
 impl Topics {
@@ -44,27 +48,16 @@ impl Topics {
             vard_command: full(table::VARD_COMMAND.name),
             clock: full(table::CLOCK.name),
             diagnostics: full(table::DIAGNOSTICS.name),
+            offered: table::ALL
+                .iter()
+                .map(|spec| (full(spec.name), spec.depth))
+                .collect(),
         }
     }
 
-    /// Each topic's full name and the history depth the node offers on it
-    /// (the topic table's; the node's inputs as their publishers are not
-    /// known, the subscription's).
-    pub fn offered_depths(&self) -> Vec<(String, usize)> {
-        [
-            (&self.bit_state, table::BIT_STATE),
-            (&self.spans, table::SPANS),
-            (&self.stabilizers, table::STABILIZERS),
-            (&self.surface, table::SURFACE),
-            (&self.surface_torque, table::SURFACE_TORQUE),
-            (&self.hook_load, table::HOOK_LOAD),
-            (&self.vard_command, table::VARD_COMMAND),
-            (&self.clock, table::CLOCK),
-            (&self.diagnostics, table::DIAGNOSTICS),
-        ]
-        .into_iter()
-        .map(|(name, spec)| (name.clone(), spec.depth))
-        .collect()
+    /// Each topic's full name and the history depth the node offers on it.
+    pub fn offered_depths(&self) -> &[(String, usize)] {
+        &self.offered
     }
 }
 

@@ -27,6 +27,8 @@ const CHUNK_SIZE: u64 = 256 * 1024;
 struct Channel {
     id: u16,
     type_name: String,
+    /// RIHS01 hash of the type, as its channel metadata carries it.
+    type_hash: String,
     count: u64,
 }
 
@@ -128,7 +130,8 @@ impl BagWriter {
         let offered = QosEntry::offered(self.offered_depth(topic));
         meta.insert("offered_qos_profiles".to_string(), offered.yaml()?);
         // As rosbag2's MCAP storage records it (Jazzy on).
-        meta.insert("topic_type_hash".to_string(), type_hash(type_name));
+        let type_hash = type_hash(type_name);
+        meta.insert("topic_type_hash".to_string(), type_hash.clone());
         let id = self
             .mcap()?
             .add_channel(schema, topic, "cdr", &meta)
@@ -138,6 +141,7 @@ impl BagWriter {
             Channel {
                 id,
                 type_name: type_name.into(),
+                type_hash,
                 count: 0,
             },
         );
@@ -224,7 +228,7 @@ impl BagWriter {
                     r#type: c.type_name.clone(),
                     serialization_format: "cdr".into(),
                     offered_qos_profiles: vec![QosEntry::offered(self.offered_depth(name))],
-                    type_description_hash: type_hash(&c.type_name),
+                    type_description_hash: c.type_hash.clone(),
                 },
                 message_count: c.count,
             })

@@ -218,7 +218,7 @@ fn simulate(
         let mut bag = BagWriter::create(&dir)?;
         let topics = Topics::new(namespace, |n| n.to_string());
         for (topic, depth) in topics.offered_depths() {
-            bag.set_offered_depth(&topic, depth);
+            bag.set_offered_depth(topic, *depth);
         }
         let sim = offline::run(
             sim,

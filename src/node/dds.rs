@@ -335,13 +335,13 @@ fn offered_depths(
 ) -> Vec<(String, usize)> {
     topics
         .offered_depths()
-        .into_iter()
+        .iter()
         .map(|(name, depth)| {
             let depth = [Role::Publisher, Role::Subscription]
                 .into_iter()
                 .find_map(|role| overrides.get(&(name.clone(), role)).and_then(|o| o.depth))
-                .unwrap_or(depth);
-            (name, depth)
+                .unwrap_or(*depth);
+            (name.clone(), depth)
         })
         .collect()
 }
