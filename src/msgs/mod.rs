@@ -176,51 +176,18 @@ pub fn definition(type_name: &str) -> Option<&'static str> {
     })
 }
 
-/// Full names of the non-primitive field types of a definition, resolving
-/// `pkg/Type` to `pkg/msg/Type` and bare `Type` to the same package.
-pub fn dependencies(type_name: &str, text: &str) -> Vec<String> {
-    let package = type_name.split('/').next().unwrap_or("");
-    let mut out = Vec::new();
-    for line in text.lines() {
-        let line = line.split('#').next().unwrap_or("").trim();
-        let Some(ty) = line.split_whitespace().next() else {
-            continue;
-        };
-        if line.contains('=') {
-            continue; // a constant
-        }
-        let ty = ty.trim_end_matches("[]");
-        let ty = ty.split('[').next().unwrap_or(ty);
-        let primitive = matches!(
-            ty,
-            "bool"
-                | "byte"
-                | "char"
-                | "int8"
-                | "uint8"
-                | "int16"
-                | "uint16"
-                | "int32"
-                | "uint32"
-                | "int64"
-                | "uint64"
-                | "float32"
-                | "float64"
-                | "string"
-                | "wstring"
-        );
-        if primitive {
-            continue;
-        }
-        let full = match ty.split_once('/') {
-            Some((pkg, name)) => format!("{pkg}/msg/{name}"),
-            None => format!("{package}/msg/{ty}"),
-        };
-        if !out.contains(&full) {
-            out.push(full);
+/// Full names of the nested field types of a definition, each once, in
+/// the order they first appear (`pkg/Type` resolved to `pkg/msg/Type`, a
+/// bare `Type` to the same package), or `None` if a line is not a field.
+pub fn dependencies(type_name: &str, text: &str) -> Option<Vec<String>> {
+    let mut out: Vec<String> = Vec::new();
+    for f in type_hash::fields(type_name, text)? {
+        let nested = f.ty.nested_type_name;
+        if !nested.is_empty() && !out.contains(&nested) {
+            out.push(nested);
         }
     }
-    out
+    Some(out)
 }
 
 /// The complete `ros2msg` definition of a type (rosbag2's
@@ -231,7 +198,7 @@ pub fn complete_definition(type_name: &str) -> Option<String> {
     let mut text = top.trim_end().to_string();
     text.push('\n');
     let mut seen = vec![type_name.to_string()];
-    let mut stack: Vec<String> = dependencies(type_name, top).into_iter().rev().collect();
+    let mut stack: Vec<String> = dependencies(type_name, top)?.into_iter().rev().collect();
     while let Some(dep) = stack.pop() {
         if seen.contains(&dep) {
             continue;
@@ -241,7 +208,7 @@ pub fn complete_definition(type_name: &str) -> Option<String> {
         text.push_str(&format!("\nMSG: {dep}\n"));
         text.push_str(body.trim_end());
         text.push('\n');
-        for d in dependencies(&dep, body).into_iter().rev() {
+        for d in dependencies(&dep, body)?.into_iter().rev() {
             stack.push(d);
         }
         seen.push(dep);
