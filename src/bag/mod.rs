@@ -4,6 +4,7 @@
 
 pub mod reader;
 pub mod recorder;
+pub mod repair;
 pub mod writer;
 
 use thiserror::Error;
@@ -30,4 +31,18 @@ pub enum BagError {
     TypeMismatch(String, String, String),
     #[error("the bag is already closed")]
     Closed,
+}
+
+/// An MCAP error with its cause: the crate's I/O error says only "I/O
+/// error from writing"; the OS error under it ("File too large", "No space
+/// left on device") is what the user needs.
+pub(crate) fn mcap_error(e: mcap::McapError) -> BagError {
+    let mut text = e.to_string();
+    let mut source = std::error::Error::source(&e);
+    while let Some(s) = source {
+        text.push_str(": ");
+        text.push_str(&s.to_string());
+        source = s.source();
+    }
+    BagError::Mcap(text)
 }

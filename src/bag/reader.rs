@@ -6,7 +6,7 @@ use std::path::Path;
 
 use serde::de::DeserializeOwned;
 
-use super::BagError;
+use super::{mcap_error, BagError};
 
 /// One message of a bag.
 #[derive(Debug, Clone, PartialEq)]
@@ -69,10 +69,10 @@ pub fn read_messages(path: &Path) -> Result<Vec<BagMessage>, BagError> {
     let file = mcap_path(path)?;
     let bytes = std::fs::read(&file)
         .map_err(|e| BagError::Io(file.display().to_string(), e.to_string()))?;
-    let stream = mcap::MessageStream::new(&bytes).map_err(|e| BagError::Mcap(e.to_string()))?;
+    let stream = mcap::MessageStream::new(&bytes).map_err(mcap_error)?;
     let mut out = Vec::new();
     for m in stream {
-        let m = m.map_err(|e| BagError::Mcap(e.to_string()))?;
+        let m = m.map_err(mcap_error)?;
         out.push(BagMessage {
             topic: m.channel.topic.clone(),
             type_name: m

@@ -1,12 +1,14 @@
 //! The recorder: a thread that drains a bounded queue of outputs and inputs
 //! into a bag, so writing never stalls the physics loop (a full queue drops
 //! and counts instead), flushing chunks as it goes and finishing the bag
-//! when told to stop.
+//! when told to stop. The first write failure (a full disk) is kept and
+//! reported at once through a callback; what arrives after it is counted
+//! as lost, not written.
 
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::mpsc::{Receiver, RecvTimeoutError, SyncSender, TrySendError};
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
 use std::time::Duration;
 
 use super::writer::{to_cdr, BagWriter};
@@ -131,6 +133,7 @@ pub struct Recorder {
     queue: SyncSender<RecordItem>,
     stop: Arc<AtomicBool>,
     dropped: Arc<AtomicU64>,
+    failure: Arc<OnceLock<BagError>>,
     thread: std::thread::JoinHandle<Result<PathBuf, BagError>>,
 }
 
@@ -139,8 +142,13 @@ const QUEUE: usize = 8192;
 
 impl Recorder {
     /// Creates the bag and starts the recorder thread; `offered` gives each
-    /// topic's offered history depth.
-    pub fn start(dir: PathBuf, offered: &[(String, usize)]) -> Result<Recorder, BagError> {
+    /// topic's offered history depth; `on_failure` is called once, from the
+    /// recorder thread, with the first write failure.
+    pub fn start(
+        dir: PathBuf,
+        offered: &[(String, usize)],
+        on_failure: impl Fn(&BagError) + Send + 'static,
+    ) -> Result<Recorder, BagError> {
         let mut bag = BagWriter::create(&dir)?;
         for (topic, depth) in offered {
             bag.set_offered_depth(topic, *depth);
@@ -148,34 +156,25 @@ impl Recorder {
         let (tx, rx): (SyncSender<RecordItem>, Receiver<RecordItem>) =
             std::sync::mpsc::sync_channel(QUEUE);
         let stop = Arc::new(AtomicBool::new(false));
-        let stop_t = stop.clone();
+        let dropped = Arc::new(AtomicU64::new(0));
+        let failure = Arc::new(OnceLock::new());
+        let worker = Worker {
+            dir,
+            rx,
+            stop: stop.clone(),
+            dropped: dropped.clone(),
+            failure: failure.clone(),
+            on_failure: Box::new(on_failure),
+        };
         let thread = std::thread::Builder::new()
             .name("recorder".into())
-            .spawn(move || {
-                loop {
-                    match rx.recv_timeout(Duration::from_millis(200)) {
-                        Ok(it) => bag.write_cdr(&it.topic, it.type_name, it.time_ns, &it.data)?,
-                        Err(RecvTimeoutError::Timeout) => {
-                            if stop_t.load(Ordering::SeqCst) {
-                                break;
-                            }
-                            // Idle: make what is buffered durable.
-                            bag.flush()?;
-                        }
-                        Err(RecvTimeoutError::Disconnected) => break,
-                    }
-                }
-                // Whatever is still queued goes in before the bag closes.
-                while let Ok(it) = rx.try_recv() {
-                    bag.write_cdr(&it.topic, it.type_name, it.time_ns, &it.data)?;
-                }
-                bag.finish()
-            })
+            .spawn(move || worker.run(bag))
             .map_err(|e| BagError::Io("recorder thread".into(), e.to_string()))?;
         Ok(Recorder {
             queue: tx,
             stop,
-            dropped: Arc::new(AtomicU64::new(0)),
+            dropped,
+            failure,
             thread,
         })
     }
@@ -185,21 +184,92 @@ impl Recorder {
         RecordSender {
             queue: self.queue.clone(),
             dropped: self.dropped.clone(),
+            failure: self.failure.clone(),
         }
     }
 
-    /// Messages dropped because the queue was full.
+    /// Messages dropped because the queue was full or the bag had failed.
     pub fn dropped(&self) -> u64 {
         self.dropped.load(Ordering::Relaxed)
     }
 
-    /// Writes what is queued, finishes the bag, returns its directory.
-    pub fn finish(self) -> Result<PathBuf, BagError> {
+    /// Writes what is queued, finishes the bag, returns its directory (or
+    /// the first write failure, if there was one) and how many messages
+    /// were dropped in all.
+    pub fn finish(self) -> (Result<PathBuf, BagError>, u64) {
         self.stop.store(true, Ordering::SeqCst);
         drop(self.queue);
-        self.thread
+        let result = self
+            .thread
             .join()
-            .map_err(|_| BagError::Io("recorder thread".into(), "panicked".into()))?
+            .unwrap_or_else(|_| Err(BagError::Io("recorder thread".into(), "panicked".into())));
+        (result, self.dropped.load(Ordering::Relaxed))
+    }
+}
+
+/// The recorder thread's side.
+struct Worker {
+    dir: PathBuf,
+    rx: Receiver<RecordItem>,
+    stop: Arc<AtomicBool>,
+    dropped: Arc<AtomicU64>,
+    failure: Arc<OnceLock<BagError>>,
+    on_failure: Box<dyn Fn(&BagError) + Send>,
+}
+
+impl Worker {
+    fn run(self, mut bag: BagWriter) -> Result<PathBuf, BagError> {
+        if let Err(e) = self.write_until_stopped(&mut bag) {
+            self.fail(e);
+            // Nothing more is written; what comes is counted as lost until
+            // the node stops. The bag is still finished as far as it goes.
+            while !self.stop.load(Ordering::SeqCst) {
+                match self.rx.recv_timeout(Duration::from_millis(200)) {
+                    Ok(_) => {
+                        self.dropped.fetch_add(1, Ordering::Relaxed);
+                    }
+                    Err(RecvTimeoutError::Timeout) => {}
+                    Err(RecvTimeoutError::Disconnected) => break,
+                }
+            }
+            let lost = self.rx.try_iter().count() as u64;
+            self.dropped.fetch_add(lost, Ordering::Relaxed);
+            let _ = bag.finish();
+        } else if let Err(e) = bag.finish() {
+            self.fail(e);
+        }
+        match self.failure.get() {
+            Some(e) => Err(e.clone()),
+            None => Ok(self.dir),
+        }
+    }
+
+    /// Writes what arrives (flushing when idle) until told to stop, then
+    /// whatever is still queued.
+    fn write_until_stopped(&self, bag: &mut BagWriter) -> Result<(), BagError> {
+        loop {
+            match self.rx.recv_timeout(Duration::from_millis(200)) {
+                Ok(it) => bag.write_cdr(&it.topic, it.type_name, it.time_ns, &it.data)?,
+                Err(RecvTimeoutError::Timeout) => {
+                    if self.stop.load(Ordering::SeqCst) {
+                        break;
+                    }
+                    // Idle: make what is buffered durable.
+                    bag.flush()?;
+                }
+                Err(RecvTimeoutError::Disconnected) => break,
+            }
+        }
+        while let Ok(it) = self.rx.try_recv() {
+            bag.write_cdr(&it.topic, it.type_name, it.time_ns, &it.data)?;
+        }
+        Ok(())
+    }
+
+    fn fail(&self, e: BagError) {
+        if self.failure.set(e.clone()).is_ok() {
+            (self.on_failure)(&e);
+        }
     }
 }
 
@@ -208,9 +278,20 @@ impl Recorder {
 pub struct RecordSender {
     queue: SyncSender<RecordItem>,
     dropped: Arc<AtomicU64>,
+    failure: Arc<OnceLock<BagError>>,
 }
 
 impl RecordSender {
+    /// The first write failure of the bag, if it has failed.
+    pub fn failure(&self) -> Option<&BagError> {
+        self.failure.get()
+    }
+
+    /// Messages dropped so far (queue full, or after a failure).
+    pub fn dropped(&self) -> u64 {
+        self.dropped.load(Ordering::Relaxed)
+    }
+
     pub fn send(&self, item: RecordItem) {
         match self.queue.try_send(item) {
             Ok(()) => {}

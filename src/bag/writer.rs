@@ -2,8 +2,10 @@
 //! directory with `<name>_0.mcap` (profile `ros2`, one channel per topic with
 //! `cdr` messages, `ros2msg` schemas with their nested definitions, offered
 //! QoS in the channel metadata) and `metadata.yaml` (format version 9).
-//! Chunks are flushed to disk as they fill and at least every second, so a
-//! killed writer leaves every completed chunk readable.
+//! Chunks are flushed to disk as they fill and at least every second, and
+//! `metadata.yaml` is written at the start and rewritten at every flush, so
+//! a killed writer leaves every completed chunk readable and a metadata file
+//! that counts them ([`super::repair`] then completes the MCAP file).
 
 use std::collections::BTreeMap;
 use std::fs::File;
@@ -13,10 +15,8 @@ use std::time::{Duration, Instant};
 
 use serde::Serialize;
 
-use super::BagError;
+use super::{mcap_error, BagError};
 
-/// The offered QoS of every topic the simulator writes (reliable, keep last
-/// 10, volatile), in rosbag2's version-9 YAML form.
 /// History depth offered for a topic the writer was told nothing about.
 pub const DEFAULT_OFFERED_DEPTH: usize = 10;
 
@@ -29,6 +29,8 @@ struct Channel {
     type_name: String,
     /// RIHS01 hash of the type, as its channel metadata carries it.
     type_hash: String,
+    /// The offered QoS profiles, as metadata.yaml lists them.
+    offered: serde_yaml::Value,
     count: u64,
 }
 
@@ -72,8 +74,13 @@ impl BagWriter {
             .and_then(|s| s.to_str())
             .unwrap_or("bag")
             .to_string();
-        let file_name = format!("{stem}_0.mcap");
-        let path = dir.join(&file_name);
+        BagWriter::create_file(dir, &format!("{stem}_0.mcap"))
+    }
+
+    /// Starts a new MCAP file `file_name` in the existing directory `dir`
+    /// (replacing a file of that name) and writes `metadata.yaml` for it.
+    pub fn create_file(dir: &Path, file_name: &str) -> Result<BagWriter, BagError> {
+        let path = dir.join(file_name);
         let file = File::create(&path)
             .map_err(|e| BagError::Io(path.display().to_string(), e.to_string()))?;
         let options = mcap::WriteOptions::new()
@@ -83,10 +90,10 @@ impl BagWriter {
             .chunk_size(Some(CHUNK_SIZE));
         let mcap = options
             .create(BufWriter::new(file))
-            .map_err(|e| BagError::Mcap(e.to_string()))?;
-        Ok(BagWriter {
+            .map_err(mcap_error)?;
+        let bag = BagWriter {
             dir: dir.to_path_buf(),
-            file_name,
+            file_name: file_name.to_string(),
             mcap: Some(mcap),
             schemas: BTreeMap::new(),
             channels: BTreeMap::new(),
@@ -95,7 +102,9 @@ impl BagWriter {
             first: None,
             last: 0,
             last_flush: Instant::now(),
-        })
+        };
+        bag.write_metadata()?;
+        Ok(bag)
     }
 
     fn mcap(&mut self) -> Result<&mut mcap::Writer<BufWriter<File>>, BagError> {
@@ -113,35 +122,53 @@ impl BagWriter {
             }
             return Ok(c.id);
         }
-        let schema = match self.schemas.get(type_name) {
-            Some(id) => *id,
-            None => {
-                let text = crate::msgs::complete_definition(type_name)
-                    .ok_or_else(|| BagError::UnknownType(type_name.into()))?;
-                let id = self
-                    .mcap()?
-                    .add_schema(type_name, "ros2msg", text.as_bytes())
-                    .map_err(|e| BagError::Mcap(e.to_string()))?;
-                self.schemas.insert(type_name.into(), id);
-                id
-            }
-        };
+        let text = crate::msgs::complete_definition(type_name)
+            .ok_or_else(|| BagError::UnknownType(type_name.into()))?;
         let mut meta = BTreeMap::new();
         let offered = QosEntry::offered(self.offered_depth(topic));
         meta.insert("offered_qos_profiles".to_string(), offered.yaml()?);
         // As rosbag2's MCAP storage records it (Jazzy on).
-        let type_hash = type_hash(type_name);
-        meta.insert("topic_type_hash".to_string(), type_hash.clone());
+        meta.insert("topic_type_hash".to_string(), type_hash(type_name));
+        self.add_channel(topic, type_name, "ros2msg", text.as_bytes(), &meta)
+    }
+
+    /// Adds a channel for `topic` with its schema and channel metadata
+    /// (`offered_qos_profiles`, `topic_type_hash`) as given: the node's own
+    /// channels, or those of a bag being copied.
+    pub fn add_channel(
+        &mut self,
+        topic: &str,
+        type_name: &str,
+        schema_encoding: &str,
+        schema: &[u8],
+        meta: &BTreeMap<String, String>,
+    ) -> Result<u16, BagError> {
+        let schema_id = match self.schemas.get(type_name) {
+            Some(id) => *id,
+            None => {
+                let id = self
+                    .mcap()?
+                    .add_schema(type_name, schema_encoding, schema)
+                    .map_err(mcap_error)?;
+                self.schemas.insert(type_name.into(), id);
+                id
+            }
+        };
+        let offered = meta
+            .get("offered_qos_profiles")
+            .and_then(|y| serde_yaml::from_str::<serde_yaml::Value>(y).ok())
+            .unwrap_or(serde_yaml::Value::Sequence(Vec::new()));
         let id = self
             .mcap()?
-            .add_channel(schema, topic, "cdr", &meta)
-            .map_err(|e| BagError::Mcap(e.to_string()))?;
+            .add_channel(schema_id, topic, "cdr", meta)
+            .map_err(mcap_error)?;
         self.channels.insert(
             topic.into(),
             Channel {
                 id,
                 type_name: type_name.into(),
-                type_hash,
+                type_hash: meta.get("topic_type_hash").cloned().unwrap_or_default(),
+                offered,
                 count: 0,
             },
         );
@@ -179,7 +206,7 @@ impl BagWriter {
         };
         self.mcap()?
             .write_to_known_channel(&header, data)
-            .map_err(|e| BagError::Mcap(e.to_string()))?;
+            .map_err(mcap_error)?;
         if let Some(c) = self.channels.get_mut(topic) {
             c.count += 1;
         }
@@ -203,19 +230,46 @@ impl BagWriter {
         self.write_cdr(topic, type_name, time_ns, &data)
     }
 
-    /// Ends the current chunk and pushes everything to the file.
+    /// Ends the current chunk, pushes everything to the file, and brings
+    /// `metadata.yaml` up to what is now in the file.
     pub fn flush(&mut self) -> Result<(), BagError> {
         self.last_flush = Instant::now();
+        // The MCAP writer ends the chunk and flushes the file buffer too.
         self.mcap()?
             .flush()
-            .map_err(|e| BagError::Mcap(e.to_string()))
+            .map_err(mcap_error)?;
+        self.write_metadata()
     }
 
     /// Writes the MCAP summary and footer and `metadata.yaml`.
     pub fn finish(mut self) -> Result<PathBuf, BagError> {
         let mut mcap = self.mcap.take().ok_or(BagError::Closed)?;
-        mcap.finish().map_err(|e| BagError::Mcap(e.to_string()))?;
-        drop(mcap);
+        mcap.finish().map_err(mcap_error)?;
+        let mut file = mcap
+            .into_inner()
+            .into_inner()
+            .map_err(|e| BagError::Io(self.file_name.clone(), e.error().to_string()))?;
+        // A full disk may only show here, when the last bytes are written.
+        std::io::Write::flush(&mut file)
+            .and_then(|()| file.sync_all())
+            .map_err(|e| BagError::Io(self.file_name.clone(), e.to_string()))?;
+        self.write_metadata()?;
+        Ok(self.dir.clone())
+    }
+
+    /// Writes `metadata.yaml` for the messages written so far (through a
+    /// temporary file, so a kill never leaves half of one).
+    fn write_metadata(&self) -> Result<(), BagError> {
+        let yaml = self.metadata_yaml()?;
+        let path = self.dir.join("metadata.yaml");
+        let tmp = self.dir.join(".metadata.yaml.tmp");
+        std::fs::write(&tmp, yaml)
+            .and_then(|()| std::fs::rename(&tmp, &path))
+            .map_err(|e| BagError::Io(path.display().to_string(), e.to_string()))
+    }
+
+    /// rosbag2's `metadata.yaml` (version 9) for what has been written.
+    fn metadata_yaml(&self) -> Result<String, BagError> {
         let start = self.first.unwrap_or(0);
         let duration = self.last.saturating_sub(start);
         let total: u64 = self.channels.values().map(|c| c.count).sum();
@@ -227,7 +281,7 @@ impl BagWriter {
                     name: name.clone(),
                     r#type: c.type_name.clone(),
                     serialization_format: "cdr".into(),
-                    offered_qos_profiles: vec![QosEntry::offered(self.offered_depth(name))],
+                    offered_qos_profiles: c.offered.clone(),
                     type_description_hash: c.type_hash.clone(),
                 },
                 message_count: c.count,
@@ -262,11 +316,7 @@ impl BagWriter {
                 ros_distro: "kilted".into(),
             },
         };
-        let yaml = serde_yaml::to_string(&info).map_err(|e| BagError::Encode(e.to_string()))?;
-        let path = self.dir.join("metadata.yaml");
-        std::fs::write(&path, yaml)
-            .map_err(|e| BagError::Io(path.display().to_string(), e.to_string()))?;
-        Ok(self.dir.clone())
+        serde_yaml::to_string(&info).map_err(|e| BagError::Encode(e.to_string()))
     }
 }
 
@@ -312,7 +362,7 @@ struct TopicMetadata {
     name: String,
     r#type: String,
     serialization_format: String,
-    offered_qos_profiles: Vec<QosEntry>,
+    offered_qos_profiles: serde_yaml::Value,
     type_description_hash: String,
 }
 

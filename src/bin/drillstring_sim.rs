@@ -113,6 +113,23 @@ enum Command {
         #[arg(long)]
         output: Option<String>,
     },
+    /// Bag maintenance.
+    Bag {
+        #[command(subcommand)]
+        command: BagCommand,
+    },
+}
+
+#[derive(Subcommand)]
+enum BagCommand {
+    /// Complete a bag whose recorder was killed (kill -9, power loss): keep
+    /// every message the MCAP file holds whole, write its summary and
+    /// footer and a matching metadata.yaml; the damaged file is kept as
+    /// NAME_0.mcap.damaged. A finished bag is left as it is.
+    Repair {
+        /// The bag directory.
+        dir: String,
+    },
 }
 
 fn main() {
@@ -160,11 +177,39 @@ fn main() {
             count,
             output,
         } => campbell(&params, &set, &rpm, count, output.as_deref()),
+        Command::Bag {
+            command: BagCommand::Repair { dir },
+        } => repair(&dir),
     };
     if let Err(e) = result {
         eprintln!("error: {e:#}");
         std::process::exit(2);
     }
+}
+
+fn repair(dir: &str) -> Result<()> {
+    use drillstring_sim::bag::repair::Repair;
+    match drillstring_sim::bag::repair::repair(std::path::Path::new(dir))
+        .with_context(|| format!("repairing {dir}"))?
+    {
+        Repair::Intact { file } => println!("{}: finished, nothing to repair", file.display()),
+        Repair::Repaired {
+            file,
+            original,
+            messages,
+            last_time_ns,
+            stopped_at,
+        } => {
+            let last =
+                last_time_ns.map_or("none".to_string(), |t| format!("{:.3} s", t as f64 * 1e-9));
+            println!(
+                "{}: rewritten with {messages} messages (last at {last}); reading stopped at: {stopped_at}; the damaged file is kept as {}",
+                file.display(),
+                original.display()
+            );
+        }
+    }
+    Ok(())
 }
 
 fn simulate(

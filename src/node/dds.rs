@@ -163,7 +163,12 @@ async fn serve(
     );
     let physics = PhysicsLoop::new(sim, &params.node.frame_id, config, out_tx, status.clone());
     let topics = Topics::new(&args.namespace, |n| args.remap(n));
-    let recorder = start_recorder(&params, &log, &offered_depths(&topics, &overrides))?;
+    let recorder = start_recorder(
+        &params,
+        &log,
+        node.logging_handle(),
+        &offered_depths(&topics, &overrides),
+    )?;
     let physics_thread = spawn_thread("physics", move || physics.run(cmd_rx))?;
     let record = recorder.as_ref().map(|r| r.sender());
     let topics_out = topics.clone();
@@ -210,21 +215,21 @@ async fn serve(
     // The physics thread ends on Shutdown and drops its output queue; the
     // publisher thread then drains what is left and ends.
     let _ = tokio::task::spawn_blocking(move || publisher_thread.join()).await;
+    let mut recording_failed = None;
     if let Some(r) = recorder {
-        let dropped = r.dropped();
         match r.finish() {
-            Ok(dir) => eprintln!(
+            (Ok(dir), dropped) => eprintln!(
                 "bag written: {} ({dropped} messages dropped)",
                 dir.display()
             ),
-            Err(e) => eprintln!("error: finishing the bag: {e}"),
+            (Err(e), _) => recording_failed = Some(format!("recording failed: {e}")),
         }
     }
     if args.status {
         eprintln!();
     }
     node.stop_spinner();
-    match refused {
+    match refused.or(recording_failed) {
         Some(why) => Err(NodeError::Environment(why)),
         None => Ok(()),
     }
@@ -305,9 +310,13 @@ fn watch_for_duplicates(
 
 /// The bag recorder, when `node.record` asks for one: every output and
 /// applied input, in sim time.
+/// Starts the recorder if `node.record` asks for it; its first write
+/// failure is logged at once on `failure_log` (rosout ERROR), shows in
+/// `/diagnostics` and makes the node's exit status non-zero.
 fn start_recorder(
     params: &Params,
     log: &ros2_client::rosout::NodeLoggingHandle,
+    failure_log: ros2_client::rosout::NodeLoggingHandle,
     offered: &[(String, usize)],
 ) -> Result<Option<Recorder>, NodeError> {
     if !params.node.record {
@@ -321,7 +330,15 @@ fn start_recorder(
     } else {
         std::path::PathBuf::from(&params.node.record_path)
     };
-    let r = Recorder::start(dir.clone(), offered)
+    let shown = dir.display().to_string();
+    let on_failure = move |e: &crate::bag::BagError| {
+        rosout!(
+            failure_log,
+            LogLevel::Error,
+            "recording to {shown} failed: {e}; the simulation runs on, nothing more is recorded, and the node will exit non-zero (the bag holds what was written before; `drillstring_sim bag repair` completes it)"
+        );
+    };
+    let r = Recorder::start(dir.clone(), offered, on_failure)
         .map_err(|e| NodeError::Environment(format!("recording: {e}")))?;
     rosout!(*log, LogLevel::Info, "recording to {}", dir.display());
     Ok(Some(r))
@@ -376,8 +393,9 @@ fn spawn_diagnostics(
             tick.tick().await;
             let snapshot = status.lock().map(|s| s.clone()).ok();
             if let Some(s) = snapshot {
-                let d = diagnostic_array(&fq, &frame, &s, &rejected);
+                let mut d = diagnostic_array(&fq, &frame, &s, &rejected);
                 if let Some(rec) = &record {
+                    d.status.push(super::diagnostics::recorder_status(&fq, rec));
                     let t = d.header.stamp.nanos().max(0) as u64;
                     if let Ok(data) = crate::bag::writer::to_cdr(&d) {
                         rec.send(RecordItem {

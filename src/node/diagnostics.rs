@@ -3,6 +3,7 @@
 
 use std::sync::atomic::{AtomicU64, Ordering};
 
+use crate::bag::recorder::RecordSender;
 use crate::msgs::convert::stamp;
 use crate::msgs::diagnostic_msgs::{DiagnosticArray, DiagnosticStatus, KeyValue};
 use crate::msgs::std_msgs::Header;
@@ -120,6 +121,25 @@ pub fn diagnostic_array(
             message,
             hardware_id: "drillstring_sim".to_string(),
             values,
+        }],
+    }
+}
+
+/// The recorder's status, a second entry beside the physics one: ERROR
+/// with the cause once a write has failed (nothing more is recorded then).
+pub fn recorder_status(node: &str, record: &RecordSender) -> DiagnosticStatus {
+    let (level, message) = match record.failure() {
+        Some(e) => (DiagnosticStatus::ERROR, format!("recording failed: {e}")),
+        None => (DiagnosticStatus::OK, "recording".to_string()),
+    };
+    DiagnosticStatus {
+        level,
+        name: format!("{node}: recorder"),
+        message,
+        hardware_id: "drillstring_sim".to_string(),
+        values: vec![KeyValue {
+            key: "dropped_messages".to_string(),
+            value: record.dropped().to_string(),
         }],
     }
 }

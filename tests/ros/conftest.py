@@ -72,12 +72,13 @@ class Ros:
 class NodeProcess:
     """The drillstring node as a subprocess."""
 
-    def __init__(self, namespace, params, overrides=(), extra=()):
+    def __init__(self, namespace, params, overrides=(), extra=(), preexec_fn=None):
         self.namespace = namespace
         args = [str(NODE), *extra, "--ros-args", "--params-file", str(ROOT / params), "-r", f"__ns:={namespace}"]
         for o in overrides:
             args += ["-p", o]
-        self.proc = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        self.proc = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                                     preexec_fn=preexec_fn)
 
     def topic(self, name):
         return f"{self.namespace}/{name}"
@@ -113,12 +114,12 @@ def start_node(request):
     started = []
     counter = [0]
 
-    def start(params="params/default.yaml", overrides=(), extra=(), namespace=None):
+    def start(params="params/default.yaml", overrides=(), extra=(), namespace=None, preexec_fn=None):
         counter[0] += 1
         # A valid ROS namespace: letters, digits, single underscores.
         base = re.sub(r"[^A-Za-z0-9]+", "_", request.node.name)[:30].strip("_")
         ns = namespace or f"/t_{base}_{counter[0]}"
-        n = NodeProcess(ns, params, overrides, extra)
+        n = NodeProcess(ns, params, overrides, extra, preexec_fn)
         started.append(n)
         return n
 

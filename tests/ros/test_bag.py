@@ -1,6 +1,7 @@
 """Recording: the node records every input and output into a rosbag2 MCAP
 bag that tools the project did not write (rosbags, mcap) read back; SIGINT
-and SIGTERM finish it, SIGKILL leaves its completed chunks readable; the
+and SIGTERM finish it; after SIGKILL `drillstring_sim bag repair` completes
+it; a write failure (full disk) is reported at once and fails the exit; the
 offline simulator replays the recorded inputs and reproduces the recorded
 outputs bit for bit."""
 
@@ -23,7 +24,8 @@ from std_srvs.srv import SetBool
 
 from conftest import ROOT, QOS
 from test_node import publisher, diag_value, t
-from diagnostic_msgs.msg import DiagnosticArray
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+from rcl_interfaces.msg import Log
 
 SIM = ROOT / "install" / "lib" / "drillstring_sim" / "drillstring_sim"
 
@@ -143,7 +145,7 @@ def test_replaying_the_recorded_inputs_reproduces_the_outputs_bit_for_bit(ros, s
     assert [(ts, raw) for ts, raw, m in recorded["/clock"]] == [(ts, raw) for ts, raw, m in replayed["/clock"]]
 
 
-def test_sigkill_leaves_the_chunks_already_written_readable(ros, start_node, tmp_path):
+def test_a_killed_recording_is_repaired_and_opens_in_rosbags(ros, start_node, tmp_path):
     bag = tmp_path / "killed"
     n = start_node("params/default.yaml", ["node.record:=true", f"node.record_path:={bag}",
                                            "node.real_time_factor:=2.0"])
@@ -154,15 +156,71 @@ def test_sigkill_leaves_the_chunks_already_written_readable(ros, start_node, tmp
     n.proc.send_signal(signal.SIGKILL)
     n.proc.wait(timeout=10)
     files = list(bag.glob("*.mcap"))
-    assert len(files) == 1 and not (bag / "metadata.yaml").exists()
-    stamps = []
+    assert len(files) == 1
+    # The metadata is kept current at each flush: it counts what was
+    # durable then, never more than the file holds.
+    counted = yaml.safe_load((bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]["message_count"]
+    raw = []
     with open(files[0], "rb") as f:
         try:
             for record in StreamReader(f, skip_magic=False).records:
                 if isinstance(record, McapMessage):
-                    stamps.append(record.log_time)
+                    raw.append((record.log_time, bytes(record.data)))
         except Exception:
-            pass  # the tail after the last complete chunk is cut
-    # At least the first 3 s of sim time (flushed well before the kill) are
-    # there, in order, every 10 ms per state topic.
-    assert stamps and max(stamps) >= 3_000_000_000, max(stamps, default=None)
+            pass  # the tail after the last complete record is cut
+    assert 0 < counted <= len(raw), (counted, len(raw))
+    # Unfinished, rosbags cannot open it; repaired, it can, with every
+    # message the file held (the 2x real-time run reached 6 s, the flush
+    # at most 1 s wall before the kill keeps at least the first 3 s).
+    with pytest.raises(Exception):
+        read_bag(bag)
+    out = subprocess.run([str(SIM), "bag", "repair", str(bag)], capture_output=True, text=True, timeout=60)
+    assert out.returncode == 0, out.stderr
+    assert "damaged" in out.stdout, out.stdout
+    repaired = read_bag(bag)
+    back = sorted((ts, data) for msgs in repaired.values() for ts, data, _ in msgs)
+    assert back == sorted(raw), "the repaired bag holds exactly what the killed file held whole"
+    assert max(ts for ts, _ in back) >= 3_000_000_000
+    info = yaml.safe_load((bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+    assert info["message_count"] == len(back)
+    assert set(repaired) == {tm["topic_metadata"]["name"] for tm in info["topics_with_message_count"]}
+
+
+def test_a_recording_write_failure_is_reported_at_once_and_the_exit_is_non_zero(ros, start_node, tmp_path):
+    """A full disk, made with a file size limit (the write fails with EFBIG
+    as it would with ENOSPC): rosout ERROR and /diagnostics at once, the
+    simulation runs on, the exit status is non-zero."""
+    import resource
+
+    limit = 300_000
+
+    def small_disk():
+        signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
+        resource.setrlimit(resource.RLIMIT_FSIZE, (limit, limit))
+
+    bag = tmp_path / "full"
+    logs = ros.collect(Log, "/rosout")
+    diags = ros.collect(DiagnosticArray, "/diagnostics")
+    n = start_node("params/default.yaml", ["node.record:=true", f"node.record_path:={bag}",
+                                           "node.publish_rate:=500.0"], preexec_fn=small_disk)
+    bits = ros.collect(BitState, n.topic("bit_state"), matched=True)
+    errors = lambda: [m for m in logs if m.level == 40 and "recording" in m.msg]
+    ros.spin_until(errors, 30.0, "a rosout ERROR about the recording")
+    assert "too large" in errors()[0].msg, errors()[0].msg
+    failed_at = t(bits[-1].header.stamp) if bits else 0.0
+
+    def recorder_error():
+        for d in diags[-3:]:
+            for s in d.status:
+                if s.name.endswith(": recorder") and s.level == DiagnosticStatus.ERROR:
+                    return s
+        return None
+
+    ros.spin_until(recorder_error, 10.0, "/diagnostics reporting the recorder's failure")
+    assert "too large" in recorder_error().message
+    # The plant runs on: another simulated second goes by.
+    ros.spin_until(lambda: bits and t(bits[-1].header.stamp) > failed_at + 1.0, 20.0, "the simulation going on")
+    assert len(errors()) == 1, "the failure is reported once, not per message"
+    assert n.stop() != 0
+    assert "recording failed" in n.proc.stderr.read()
+    assert (bag / "metadata.yaml").exists()
