@@ -17,6 +17,8 @@ pub struct NodeArgs {
     pub status: bool,
     /// Topic remappings `from:=to` (of the node's own relative names).
     pub remaps: Vec<(String, String)>,
+    /// The SROS2 enclave (`--enclave /name`), if given.
+    pub enclave: Option<String>,
 }
 
 /// A refused argument.
@@ -34,7 +36,8 @@ pub const USAGE: &str = "\
 drillstring_node: the drillstring simulator as a ROS 2 node
 
 usage: drillstring_node [--status] [--ros-args [--params-file FILE] [-p KEY:=VALUE]...
-                                        [-r __ns:=/NAMESPACE] [-r __node:=NAME] [-r FROM:=TO]]
+                                        [-r __ns:=/NAMESPACE] [-r __node:=NAME] [-r FROM:=TO]
+                                        [--enclave /NAME]]
 
   --status            print a one-line live status on stderr
   --params-file FILE  ROS 2 params YAML (section `<node name>:` or `/**:`)
@@ -42,8 +45,12 @@ usage: drillstring_node [--status] [--ros-args [--params-file FILE] [-p KEY:=VAL
   -r __ns:=/NS        namespace (default /drillstring)
   -r __node:=NAME     node name (default drillstring_sim)
   -r FROM:=TO         remap a topic or service name of the node
+  --enclave /NAME     SROS2 enclave (see ROS_SECURITY_* below)
 Environment: ROS_DOMAIN_ID (default 0), ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST
-keeps all traffic on the loopback interface.";
+keeps all traffic on the loopback interface. ROS_SECURITY_ENABLE,
+ROS_SECURITY_STRATEGY, ROS_SECURITY_KEYSTORE, ROS_SECURITY_ENCLAVE_OVERRIDE
+as in rcl: under Enforce the node refuses to start when it cannot secure
+itself (this build has no DDS Security support, so it always refuses then).";
 
 impl NodeArgs {
     pub fn parse(args: &[String]) -> Result<NodeArgs, ArgsError> {
@@ -117,7 +124,11 @@ impl NodeArgs {
                     }
                     i += 1;
                 }
-                (true, "--log-level" | "--enclave") => i += 1,
+                (true, "--enclave" | "-e") => {
+                    out.enclave = Some(value(i, a)?);
+                    i += 1;
+                }
+                (true, "--log-level") => i += 1,
                 (true, other) if other.starts_with("--log") => {}
                 (_, other) => {
                     return Err(ArgsError::Invalid {

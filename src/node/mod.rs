@@ -12,6 +12,7 @@ mod endpoints;
 mod inputs;
 mod parameters;
 mod qos;
+pub mod security;
 mod services;
 mod throttle;
 

@@ -8,6 +8,7 @@ import math
 import os
 import signal
 import subprocess
+import sys
 import time
 
 import pytest
@@ -193,3 +194,53 @@ def test_a_second_node_of_the_same_name_refuses_to_start_and_the_first_runs_on(r
     ros.spin_until(lambda: len(bits) > n0 + 20, 20.0, "the first node still publishing")
     r = ros.call(SetBool, first.topic("pause"), SetBool.Request(data=True))
     assert r.success, r.message
+
+
+def secured_env(**settings):
+    env = dict(os.environ)
+    env.update(settings)
+    return env
+
+
+def test_under_enforce_a_node_that_cannot_secure_itself_refuses_to_start_as_rcl_does(tmp_path):
+    cmd = [str(NODE), "--ros-args", "--params-file", str(ROOT / "params/default.yaml")]
+    enforce = dict(ROS_SECURITY_ENABLE="true", ROS_SECURITY_STRATEGY="Enforce")
+    # No keystore: rclpy refuses, and so does the node, naming the path.
+    env = secured_env(**enforce, ROS_SECURITY_KEYSTORE="/nonexistent")
+    peer = subprocess.run([sys.executable, "-c", "import rclpy; rclpy.init(); rclpy.create_node('peer')"],
+                          env=env, capture_output=True, text=True, timeout=60)
+    assert peer.returncode != 0, "rclpy itself refuses under Enforce without a keystore"
+    p = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=30)
+    assert p.returncode == 2, (p.returncode, p.stderr)
+    assert "Enforce" in p.stderr and "no enclave / in keystore /nonexistent" in p.stderr, p.stderr
+    # An enclave in the shape sros2 writes, but incomplete: the missing
+    # files are named. Complete: refused still, since this build cannot
+    # encrypt or authenticate (it would otherwise run open beside peers
+    # that trust the keystore).
+    enclave = tmp_path / "keystore" / "enclaves" / "rig" / "sim"
+    enclave.mkdir(parents=True)
+    for f in ("identity_ca.cert.pem", "cert.pem", "key.pem", "permissions_ca.cert.pem"):
+        (enclave / f).write_text("-")
+    env = secured_env(**enforce, ROS_SECURITY_KEYSTORE=str(tmp_path / "keystore"))
+    p = subprocess.run(cmd + ["--enclave", "/rig/sim"], env=env, capture_output=True, text=True, timeout=30)
+    assert p.returncode == 2 and "lacks governance.p7s, permissions.p7s" in p.stderr, p.stderr
+    for f in ("governance.p7s", "permissions.p7s"):
+        (enclave / f).write_text("-")
+    p = subprocess.run(cmd + ["--enclave", "/rig/sim"], env=env, capture_output=True, text=True, timeout=30)
+    assert p.returncode == 2 and "no DDS Security support" in p.stderr, p.stderr
+
+
+def test_under_permissive_the_node_runs_unsecured_and_says_so(ros, tmp_path):
+    env = secured_env(ROS_SECURITY_ENABLE="true", ROS_SECURITY_STRATEGY="Permissive",
+                      ROS_SECURITY_KEYSTORE="/nonexistent")
+    ns = "/t_permissive"
+    proc = subprocess.Popen([str(NODE), "--ros-args", "--params-file", str(ROOT / "params/default.yaml"),
+                             "-r", f"__ns:={ns}"], env=env, stderr=subprocess.PIPE, text=True)
+    try:
+        bits = ros.collect(BitState, f"{ns}/bit_state", matched=True)
+        ros.spin_until(lambda: bits, 20.0, "a bit state from the unsecured node")
+    finally:
+        proc.send_signal(signal.SIGINT)
+        proc.wait(timeout=15)
+    err = proc.stderr.read()
+    assert "running unsecured" in err and "/nonexistent" in err, err
