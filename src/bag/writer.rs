@@ -88,9 +88,7 @@ impl BagWriter {
             .library(concat!("drillstring_sim ", env!("CARGO_PKG_VERSION")))
             .compression(None)
             .chunk_size(Some(CHUNK_SIZE));
-        let mcap = options
-            .create(BufWriter::new(file))
-            .map_err(mcap_error)?;
+        let mcap = options.create(BufWriter::new(file)).map_err(mcap_error)?;
         let bag = BagWriter {
             dir: dir.to_path_buf(),
             file_name: file_name.to_string(),
@@ -235,9 +233,7 @@ impl BagWriter {
     pub fn flush(&mut self) -> Result<(), BagError> {
         self.last_flush = Instant::now();
         // The MCAP writer ends the chunk and flushes the file buffer too.
-        self.mcap()?
-            .flush()
-            .map_err(mcap_error)?;
+        self.mcap()?.flush().map_err(mcap_error)?;
         self.write_metadata()
     }
 

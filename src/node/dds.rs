@@ -117,10 +117,8 @@ fn participant() -> Result<rustdds::DomainParticipant, NodeError> {
 pub fn run(args: NodeArgs) -> Result<(), NodeError> {
     let (params, set) = load_params(&args)?;
     let sim = Simulator::new(&params).map_err(|e| NodeError::Simulator(e.to_string()))?;
-    let security = super::security::Security::from_env(
-        |k| std::env::var(k).ok(),
-        args.enclave.as_deref(),
-    );
+    let security =
+        super::security::Security::from_env(|k| std::env::var(k).ok(), args.enclave.as_deref());
     if let Some(warning) = security
         .check()
         .map_err(|e| NodeError::Environment(e.to_string()))?

@@ -50,7 +50,9 @@ pub struct Security {
 
 /// Why the node refuses to start.
 #[derive(Debug, Error, Clone, PartialEq)]
-#[error("security (ROS_SECURITY_STRATEGY=Enforce): {0}; the node does not run unsecured under Enforce")]
+#[error(
+    "security (ROS_SECURITY_STRATEGY=Enforce): {0}; the node does not run unsecured under Enforce"
+)]
 pub struct SecurityError(pub String);
 
 impl Security {
@@ -178,25 +180,40 @@ mod tests {
         let mut vars = enforce.to_vec();
         let ks = root.display().to_string();
         vars.push(("ROS_SECURITY_KEYSTORE", &ks));
-        let e = with(&vars, Some("/rig/sim")).check().unwrap_err().to_string();
-        assert!(e.contains("no enclave /rig/sim") && e.contains("enclaves/rig/sim"), "{e}");
+        let e = with(&vars, Some("/rig/sim"))
+            .check()
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("no enclave /rig/sim") && e.contains("enclaves/rig/sim"),
+            "{e}"
+        );
 
         let dir = enclave_dir(&root, "/rig/sim");
         std::fs::create_dir_all(&dir).unwrap();
         for f in &ENCLAVE_FILES[..4] {
             std::fs::write(dir.join(f), "x").unwrap();
         }
-        let e = with(&vars, Some("/rig/sim")).check().unwrap_err().to_string();
+        let e = with(&vars, Some("/rig/sim"))
+            .check()
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("lacks governance.p7s, permissions.p7s"), "{e}");
 
         for f in &ENCLAVE_FILES[4..] {
             std::fs::write(dir.join(f), "x").unwrap();
         }
-        let e = with(&vars, Some("/rig/sim")).check().unwrap_err().to_string();
+        let e = with(&vars, Some("/rig/sim"))
+            .check()
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("no DDS Security support"), "{e}");
         // The override wins over the argument, as in rcl.
         vars.push(("ROS_SECURITY_ENCLAVE_OVERRIDE", "/other"));
-        let e = with(&vars, Some("/rig/sim")).check().unwrap_err().to_string();
+        let e = with(&vars, Some("/rig/sim"))
+            .check()
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("no enclave /other"), "{e}");
         let _ = std::fs::remove_dir_all(&root);
     }
@@ -212,6 +229,9 @@ mod tests {
             None,
         );
         let w = s.check().unwrap().unwrap();
-        assert!(w.contains("running unsecured") && w.contains("/nonexistent"), "{w}");
+        assert!(
+            w.contains("running unsecured") && w.contains("/nonexistent"),
+            "{w}"
+        );
     }
 }
