@@ -174,7 +174,7 @@ proptest! {
     fn arbitrary_overrides_never_panic(o in "[ -~]{0,60}") {
         let mut set = ParamSet::new();
         match set.apply_override(&o) {
-            Err(e) => names_what_it_refused(&e.to_string(), &[o.clone()]),
+            Err(e) => names_what_it_refused(&e.to_string(), std::slice::from_ref(&o)),
             Ok(()) => {
                 if let Err(e) = Params::from_set(&set) {
                     names_what_it_refused(&e.to_string(), &[]);
