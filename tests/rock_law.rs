@@ -84,7 +84,7 @@ fn drilling_on_bottom_settles_where_statics_and_the_law_put_it() {
     let law = BitRock::new(&p.rock, p.bit.radius);
     // Steady within ~3 s (the torsional time constant J / (c L) is < 1 s).
     let end = run(&p, 8.0, 1000).pop().expect("samples");
-    let s = &p.string;
+    let s = p.string.top(); // the one section of the collar
     let area = PI / 4.0 * (s.outer_diameter.powi(2) - s.inner_diameter.powi(2));
     let weight = s.density * area * s.length * p.gravity;
     let omega = end.bodies.last().expect("bodies").omega;

@@ -331,8 +331,9 @@ impl Forces {
         }
     }
 
-    /// Mud pressure: on the exposed end faces (normal to them) and on each
-    /// body's lateral surface (see `Body::lateral_pressure`).
+    /// Mud pressure: on the exposed end faces and the annular steps where
+    /// the section changes (normal to them) and on each body's lateral
+    /// surface (see `Body::lateral_pressure`).
     fn mud_pressure(&mut self, chain: &Chain) {
         let n = chain.body_count();
         if chain.hydraulic_top != 0.0 || chain.hydraulic_bottom != 0.0 {
@@ -340,6 +341,10 @@ impl Forces {
             self.point_force(0, true, n0 * -chain.hydraulic_top);
             let nb = self.eval.rotation[n - 1].column(2).into_owned();
             self.point_force(n - 1, false, nb * chain.hydraulic_bottom);
+        }
+        for step in &chain.hydraulic_steps {
+            let axis = self.eval.rotation[step.body].column(2).into_owned();
+            self.point_force(step.body, false, axis * step.force);
         }
         for (i, body) in chain.bodies.iter().enumerate() {
             if body.lateral_pressure != 0.0 {

@@ -152,6 +152,22 @@ pub struct Stretch {
     pub body_length: f64,
 }
 
+/// Mud pressure times displaced area along one stretch.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct PressureArea {
+    pub top: f64,
+    pub gradient: f64,
+}
+
+/// The mud's force on the annular step at a section change: along the axis
+/// of the body above the change, at its bottom hinge, positive up (a
+/// smaller section below: the step faces down, the mud pushes it up).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Step {
+    pub body: usize,
+    pub force: f64,
+}
+
 /// The immutable description of the multibody chain.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Chain {
@@ -172,79 +188,120 @@ pub struct Chain {
     /// to the exposed end face (along the end body's axis).
     pub hydraulic_top: f64,
     pub hydraulic_bottom: f64,
-    /// Mud pressure times steel area at the top of the string (N) and its
-    /// growth per metre of depth (N/m): p(s) A = top + gradient s.
-    pub pressure_area_top: f64,
-    pub pressure_area_gradient: f64,
+    /// Forces of the mud on the annular steps where the section changes.
+    pub hydraulic_steps: Vec<Step>,
+    /// Per stretch, mud pressure times steel area at its top (N) and its
+    /// growth per metre (N/m): p(s) A = top + gradient (s - stretch top).
+    pub pressure_area: Vec<PressureArea>,
     /// Body carrying the VARD tool.
     pub vard_body: usize,
 }
 
 impl Chain {
     pub fn new(p: &Params) -> Chain {
-        let section = Section::new(&p.string);
-        let n = p.string.segments;
-        let l = p.string.length / n as f64;
-        let segment = Segment::new(&section, l);
-        let hinge = hinge_joint(p, &section, &segment);
-        let stretch = Stretch {
-            top_depth: 0.0,
-            first_body: 0,
-            bodies: n,
-            body_length: l,
-        };
+        let stretches = lay_out(p);
+        let sections: Vec<Section> = p.string.sections.iter().map(Section::of).collect();
+        let segments: Vec<Segment> = stretches
+            .iter()
+            .zip(&sections)
+            .map(|(s, section)| Segment::new(section, s.body_length))
+            .collect();
+        let damping = DampingRule::new(p, &sections);
+        let joints: Vec<Joint> = sections
+            .iter()
+            .zip(&segments)
+            .map(|(section, segment)| damping.joint(section, segment))
+            .collect();
         let g = p.gravity;
         let mud = p.mud.hydraulic_forces;
-        let lateral_pressure = if mud {
-            p.mud.density * g * section.area * l
-        } else {
-            0.0
-        };
-        let mut bodies: Vec<Body> = (0..n)
-            .map(|j| Body {
-                section,
-                segment,
-                top_depth: stretch.top_depth + j as f64 * l,
-                centre_depth: stretch.top_depth + (j as f64 + 0.5) * l,
-                cg_offset: Vector3::zeros(),
-                drag_lateral: p.mud.lateral_drag * l,
-                drag_axial: p.mud.axial_drag * l,
-                drag_torsional: p.mud.torsional_drag * l,
-                lateral_pressure,
-            })
-            .collect();
+        let mut bodies = Vec::with_capacity(p.string.segments);
+        let mut hinges = Vec::with_capacity(p.string.segments.saturating_sub(1));
+        for (k, stretch) in stretches.iter().enumerate() {
+            let (section, segment) = (sections[k], segments[k]);
+            let l = stretch.body_length;
+            let lateral_pressure = if mud {
+                p.mud.density * g * section.displaced_area * l
+            } else {
+                0.0
+            };
+            if k > 0 {
+                // The hinge across a section change: the two half-bodies it
+                // joins in series.
+                hinges.push(damping.junction(
+                    (&sections[k - 1], &segments[k - 1]),
+                    (&section, &segment),
+                ));
+            }
+            for j in 0..stretch.bodies {
+                if j > 0 {
+                    hinges.push(joints[k]);
+                }
+                bodies.push(Body {
+                    section,
+                    segment,
+                    top_depth: stretch.top_depth + j as f64 * l,
+                    centre_depth: stretch.top_depth + (j as f64 + 0.5) * l,
+                    cg_offset: Vector3::zeros(),
+                    drag_lateral: p.mud.lateral_drag * l,
+                    drag_axial: p.mud.axial_drag * l,
+                    drag_torsional: p.mud.torsional_drag * l,
+                    lateral_pressure,
+                });
+            }
+        }
+        let n = bodies.len();
         bodies[n - 1].cg_offset = Vector3::new(p.bit.cg_offset, 0.0, 0.0);
-        let stretches = vec![stretch];
-        let top = &bodies[0];
-        let bit = &bodies[n - 1];
+        let last = stretches[stretches.len() - 1];
+        let length = last.top_depth + last.bodies as f64 * last.body_length;
+        let rho_g = p.mud.density * g;
+        let top_area = bodies[0].section.displaced_area;
+        let bit_area = bodies[n - 1].section.displaced_area;
         let (hydraulic_top, hydraulic_bottom) = if mud {
             (
-                p.mud.density * g * p.mud.pipe_length * (top.section.area - p.mud.pipe_area),
-                p.mud.density * g * (p.mud.pipe_length + p.string.length) * bit.section.area,
+                rho_g * p.mud.pipe_length * (top_area - p.mud.pipe_area),
+                rho_g * (p.mud.pipe_length + p.string.length) * bit_area,
             )
         } else {
             (0.0, 0.0)
         };
-        let (pressure_area_top, pressure_area_gradient) = if mud {
-            (
-                p.mud.density * g * p.mud.pipe_length * top.section.area,
-                p.mud.density * g * top.section.area,
-            )
-        } else {
-            (0.0, 0.0)
-        };
+        let pressure = stretches
+            .iter()
+            .zip(&sections)
+            .map(|(s, section)| {
+                if mud {
+                    PressureArea {
+                        top: rho_g * (p.mud.pipe_length + s.top_depth) * section.displaced_area,
+                        gradient: rho_g * section.displaced_area,
+                    }
+                } else {
+                    PressureArea::default()
+                }
+            })
+            .collect::<Vec<_>>();
+        // Each section change: the mud's pressure on the annular step,
+        // p (A_above - A_below), up along the body above it.
+        let steps = (1..stretches.len())
+            .filter(|_| mud)
+            .map(|k| Step {
+                body: stretches[k].first_body - 1,
+                force: rho_g
+                    * (p.mud.pipe_length + stretches[k].top_depth)
+                    * (sections[k - 1].displaced_area - sections[k].displaced_area),
+            })
+            .filter(|s| s.force != 0.0)
+            .collect();
         let mut chain = Chain {
-            hinges: vec![hinge; n - 1],
-            top_anchor: hinge.restrained(Restraint::top(p)),
-            bottom_anchor: hinge.restrained(Restraint::bit(p)),
-            length: l * n as f64,
+            hinges,
+            top_anchor: joints[0].restrained(Restraint::top(p)),
+            bottom_anchor: joints[joints.len() - 1].restrained(Restraint::bit(p)),
+            length,
             stretches,
             bodies,
             stabilizers: Vec::new(),
             hydraulic_top,
             hydraulic_bottom,
-            pressure_area_top,
-            pressure_area_gradient,
+            hydraulic_steps: steps,
+            pressure_area: pressure,
             vard_body: 0,
         };
         chain.vard_body = chain.body_at(p.vard.depth);
@@ -274,8 +331,16 @@ impl Chain {
 
     /// Mud pressure at a depth times the steel area (N): what the true axial
     /// force exceeds the effective force by (effective tension principle).
+    /// At a section change, the area below it (a hinge there carries the
+    /// force of the section below: the step force acts on the body above).
     pub fn pressure_area(&self, depth: f64) -> f64 {
-        self.pressure_area_top + self.pressure_area_gradient * depth
+        let k = self
+            .stretches
+            .iter()
+            .rposition(|s| s.top_depth <= depth)
+            .unwrap_or(0);
+        let pa = self.pressure_area[k];
+        pa.top + pa.gradient * (depth - self.stretches[k].top_depth)
     }
 
     /// Length of the string (m).
@@ -324,47 +389,131 @@ fn retardation(zeta: f64, omega_ref: f64) -> f64 {
     2.0 * zeta / omega_ref
 }
 
-/// The hinge element: Table 2 stiffnesses, dampers from the damping setting.
-fn hinge_joint(p: &Params, section: &Section, segment: &Segment) -> Joint {
-    let big_l = p.string.length;
-    let (c_axial, c_transverse, c_bending, c_torsional) = match p.hinge_damping {
-        HingeDamping::Ratio {
-            axial,
-            torsional,
-            lateral,
-            lateral_reference,
-        } => {
-            // Axial and torsional: the ratio holds at the first fixed-free
-            // mode of the continuum, (pi / 2L) c (the thesis's tuning).
-            // Lateral: at the stated reference frequency.
-            let w_axial = std::f64::consts::PI * section.axial_wave_speed() / (2.0 * big_l);
-            let w_torsion = std::f64::consts::PI * section.torsional_wave_speed() / (2.0 * big_l);
-            let w_lateral = 2.0 * std::f64::consts::PI * lateral_reference;
-            let b_a = retardation(axial, w_axial);
-            let b_t = retardation(torsional, w_torsion);
-            let b_l = retardation(lateral, w_lateral);
-            (
-                b_a * segment.axial_stiffness,
-                b_l * segment.transverse_stiffness,
-                b_l * segment.bending_stiffness,
-                b_t * segment.torsional_stiffness,
-            )
+/// How a hinge's dampers follow from its stiffness: stiffness-proportional
+/// with one retardation time per direction for the whole string (so the
+/// damping ratio is what was asked at the reference mode, whatever the
+/// sections), or fixed coefficients.
+enum DampingRule {
+    /// Retardation times (s): axial, lateral (transverse and bending),
+    /// torsional.
+    Proportional { axial: f64, lateral: f64, torsional: f64 },
+    Coefficients(HingeDamping),
+}
+
+impl DampingRule {
+    fn new(p: &Params, sections: &[Section]) -> DampingRule {
+        match p.hinge_damping {
+            HingeDamping::Ratio {
+                axial,
+                torsional,
+                lateral,
+                lateral_reference,
+            } => {
+                // Axial and torsional: the ratio holds at the first
+                // fixed-free mode of the continuum (the thesis's tuning),
+                // pi / (2 T) with T the wave's travel time down the string.
+                let w_axial = first_mode(p, sections, Section::axial_wave_speed);
+                let w_torsion = first_mode(p, sections, Section::torsional_wave_speed);
+                let w_lateral = 2.0 * std::f64::consts::PI * lateral_reference;
+                DampingRule::Proportional {
+                    axial: retardation(axial, w_axial),
+                    lateral: retardation(lateral, w_lateral),
+                    torsional: retardation(torsional, w_torsion),
+                }
+            }
+            ref c @ HingeDamping::Coefficients { .. } => DampingRule::Coefficients(c.clone()),
         }
-        HingeDamping::Coefficients {
-            axial,
-            transverse,
-            bending,
-            torsional,
-        } => (axial, transverse, bending, torsional),
-    };
-    Joint {
-        k_transverse: segment.transverse_stiffness,
-        k_axial: segment.axial_stiffness,
-        k_bending: segment.bending_stiffness,
-        k_torsional: segment.torsional_stiffness,
-        c_transverse,
-        c_axial,
-        c_bending,
-        c_torsional,
     }
+
+    /// The hinge element inside a section: Table 2 stiffnesses and their
+    /// dampers.
+    fn joint(&self, _section: &Section, segment: &Segment) -> Joint {
+        self.with_stiffness(
+            segment.transverse_stiffness,
+            segment.axial_stiffness,
+            segment.bending_stiffness,
+            segment.torsional_stiffness,
+        )
+    }
+
+    /// The hinge across a section change: each stiffness is that of the
+    /// two half-bodies in series, 2 k_a k_b / (k_a + k_b) for body
+    /// stiffnesses k = EA / l etc. (a half-body is twice as stiff).
+    fn junction(&self, above: (&Section, &Segment), below: (&Section, &Segment)) -> Joint {
+        let series = |a: f64, b: f64| 2.0 * a * b / (a + b);
+        let (a, b) = (above.1, below.1);
+        self.with_stiffness(
+            series(a.transverse_stiffness, b.transverse_stiffness),
+            series(a.axial_stiffness, b.axial_stiffness),
+            series(a.bending_stiffness, b.bending_stiffness),
+            series(a.torsional_stiffness, b.torsional_stiffness),
+        )
+    }
+
+    fn with_stiffness(&self, k_t: f64, k_a: f64, k_b: f64, k_tor: f64) -> Joint {
+        let (c_axial, c_transverse, c_bending, c_torsional) = match *self {
+            DampingRule::Proportional {
+                axial,
+                lateral,
+                torsional,
+            } => (axial * k_a, lateral * k_t, lateral * k_b, torsional * k_tor),
+            DampingRule::Coefficients(HingeDamping::Coefficients {
+                axial,
+                transverse,
+                bending,
+                torsional,
+            }) => (axial, transverse, bending, torsional),
+            DampingRule::Coefficients(HingeDamping::Ratio { .. }) => (0.0, 0.0, 0.0, 0.0),
+        };
+        Joint {
+            k_transverse: k_t,
+            k_axial: k_a,
+            k_bending: k_b,
+            k_torsional: k_tor,
+            c_transverse,
+            c_axial,
+            c_bending,
+            c_torsional,
+        }
+    }
+}
+
+/// The first fixed-free mode (rad/s) of a wave of speed `speed` down the
+/// string: pi c / (2 L) for one section; pi / (2 sum L_i / c_i) for
+/// several (the quarter wave's travel time; exact for equal impedances).
+fn first_mode(p: &Params, sections: &[Section], speed: fn(&Section) -> f64) -> f64 {
+    let pi = std::f64::consts::PI;
+    if let [only] = sections {
+        return pi * speed(only) / (2.0 * p.string.length);
+    }
+    let travel: f64 = p
+        .string
+        .sections
+        .iter()
+        .zip(sections)
+        .map(|(s, section)| s.length / speed(section))
+        .sum();
+    pi / (2.0 * travel)
+}
+
+/// The stretches of bodies, one per section, from the top down.
+fn lay_out(p: &Params) -> Vec<Stretch> {
+    let mut top_depth = 0.0;
+    let mut first_body = 0;
+    p.string
+        .sections
+        .iter()
+        .map(|s| {
+            let body_length = s.length / s.segments as f64;
+            let stretch = Stretch {
+                top_depth,
+                first_body,
+                bodies: s.segments,
+                body_length,
+            };
+            top_depth += s.segments as f64 * body_length;
+            first_body += s.segments;
+            stretch
+        })
+        .collect()
 }

@@ -2,7 +2,7 @@
 //! coefficient of thesis eq 57 and the hinge stiffnesses of thesis Table 2
 //! (k_a = EA/l, k_t = kappa A G/l, k_b = EI/l, k_tor = GJ/l).
 
-use crate::params::StringParams;
+use crate::params::{SectionParams, StringParams};
 
 /// Properties of the tube's cross-section and material.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -24,10 +24,28 @@ pub struct Section {
     /// Timoshenko shear coefficient kappa of a hollow circle (thesis eq 57,
     /// Hutchinson 2000).
     pub shear_coefficient: f64,
+    /// Mass per metre (kg/m): rho A, or the adjusted mass with tool joints.
+    pub linear_density: f64,
+    /// Steel area the mud's pressure acts on (m^2): A, or with tool joints
+    /// the adjusted mass over the density (the steel they add displaces
+    /// mud too, as the buoyancy factor of pipe tables assumes).
+    pub displaced_area: f64,
+    /// Radius at which it touches the wall (m): the tool joints', else the
+    /// tube's.
+    pub contact_radius: f64,
+    /// Mass per volume of tube (kg/m^3): the density, or the adjusted mass
+    /// over the area (what the wave speeds see).
+    pub mass_density: f64,
 }
 
 impl Section {
+    /// The top section of the string (a one-section string's only one).
     pub fn new(p: &StringParams) -> Section {
+        Section::of(p.top())
+    }
+
+    /// The properties of one section.
+    pub fn of(p: &SectionParams) -> Section {
         let a = p.outer_diameter / 2.0;
         let b = p.inner_diameter / 2.0;
         let area = std::f64::consts::PI * (a * a - b * b);
@@ -36,6 +54,10 @@ impl Section {
         let shear_modulus = p
             .shear_modulus
             .unwrap_or(p.youngs_modulus / (2.0 * (1.0 + nu)));
+        let (linear_density, displaced_area, mass_density) = match p.mass_per_length {
+            Some(m) => (m, m / p.density, m / area),
+            None => (p.density * area, area, p.density),
+        };
         Section {
             outer_radius: a,
             inner_radius: b,
@@ -46,22 +68,26 @@ impl Section {
             shear_modulus,
             density: p.density,
             shear_coefficient: shear_coefficient(a, b, nu),
+            linear_density,
+            displaced_area,
+            contact_radius: p.tool_joint_diameter.map_or(a, |d| d / 2.0),
+            mass_density,
         }
     }
 
-    /// Mass per metre rho A (kg/m).
+    /// Mass per metre (kg/m): rho A, or the adjusted mass.
     pub fn mass_per_length(&self) -> f64 {
-        self.density * self.area
+        self.linear_density
     }
 
-    /// Axial wave speed sqrt(E / rho) (m/s).
+    /// Axial wave speed sqrt(E / rho) (m/s), rho with the tool joints.
     pub fn axial_wave_speed(&self) -> f64 {
-        (self.youngs_modulus / self.density).sqrt()
+        (self.youngs_modulus / self.mass_density).sqrt()
     }
 
-    /// Torsional wave speed sqrt(G / rho) (m/s).
+    /// Torsional wave speed sqrt(G / rho) (m/s), rho with the tool joints.
     pub fn torsional_wave_speed(&self) -> f64 {
-        (self.shear_modulus / self.density).sqrt()
+        (self.shear_modulus / self.mass_density).sqrt()
     }
 
     /// Bending stiffness EI (N m^2).

@@ -13,13 +13,76 @@ pub use error::ParamError;
 pub use source::{ParamSet, NODE_NAME, NODE_NAMESPACE};
 pub use value::Value;
 
-/// Geometry and material of the string.
+/// The string: its sections from the top down (at least one), their total
+/// length and body count.
 #[derive(Debug, Clone, PartialEq)]
 pub struct StringParams {
     pub length: f64,
     pub segments: usize,
+    pub sections: Vec<SectionParams>,
+}
+
+impl StringParams {
+    /// The top section.
+    pub fn top(&self) -> &SectionParams {
+        &self.sections[0]
+    }
+
+    /// The bottom section (at the bit).
+    pub fn bottom(&self) -> &SectionParams {
+        &self.sections[self.sections.len() - 1]
+    }
+}
+
+/// What a section of the string is (a label; the physics comes from its
+/// geometry and material).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SectionKind {
+    DrillPipe,
+    HeavyWeight,
+    Collar,
+    Stabilizer,
+    Mwd,
+    Motor,
+    Jar,
+    Crossover,
+    BitSub,
+    Other,
+}
+
+impl SectionKind {
+    /// The kind of a schema name ([`spec::SECTION_KINDS`]); `Other` for an
+    /// unknown one.
+    pub fn from_name(name: &str) -> SectionKind {
+        match name {
+            "drill_pipe" => SectionKind::DrillPipe,
+            "heavy_weight" => SectionKind::HeavyWeight,
+            "collar" => SectionKind::Collar,
+            "stabilizer" => SectionKind::Stabilizer,
+            "mwd" => SectionKind::Mwd,
+            "motor" => SectionKind::Motor,
+            "jar" => SectionKind::Jar,
+            "crossover" => SectionKind::Crossover,
+            "bit_sub" => SectionKind::BitSub,
+            _ => SectionKind::Other,
+        }
+    }
+}
+
+/// One section: a length of uniform tube cut into equal bodies.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SectionParams {
+    pub name: String,
+    pub kind: SectionKind,
+    pub length: f64,
+    /// Number of bodies it is cut into.
+    pub segments: usize,
     pub outer_diameter: f64,
     pub inner_diameter: f64,
+    /// Tool-joint outer diameter, if it has tool joints.
+    pub tool_joint_diameter: Option<f64>,
+    /// Adjusted mass per metre (kg/m); `None`: the tube's density x area.
+    pub mass_per_length: Option<f64>,
     pub density: f64,
     pub youngs_modulus: f64,
     pub poisson_ratio: f64,

@@ -162,11 +162,13 @@ impl ParamSet {
             .iter()
             .map(|s| (s.key.to_string(), self.value(s.key)))
             .collect();
-        for name in self.names() {
-            for f in spec::LOAD_FIELDS {
-                let key = format!("loads.{name}.{}", f.key);
-                let v = self.value(&key);
-                out.push((key, v));
+        for g in spec::GROUPS {
+            for name in self.members(g) {
+                for f in g.fields {
+                    let key = format!("{}.{name}.{}", g.prefix, f.key);
+                    let v = self.value(&key);
+                    out.push((key, v));
+                }
             }
         }
         out.extend(self.qos.iter().map(|(k, v)| (k.clone(), v.clone())));
@@ -180,9 +182,9 @@ impl ParamSet {
         qos::collect(self.qos.iter())
     }
 
-    /// Names of the scripted loads.
-    pub fn names(&self) -> Vec<String> {
-        match self.value("loads.names") {
+    /// Names of the members of a named group (`loads.names`, ...).
+    pub fn members(&self, group: &spec::Group) -> Vec<String> {
+        match self.value(&group.names_key()) {
             Value::StrList(v) => v,
             _ => Vec::new(),
         }
@@ -330,24 +332,24 @@ pub fn lookup(key: &str) -> Result<&'static Spec, ParamError> {
     if let Some(s) = spec::find(key) {
         return Ok(s);
     }
-    if let Some(rest) = key.strip_prefix("loads.") {
-        if let Some((name, field)) = rest.split_once('.') {
-            if valid_name(name) {
-                if let Some(s) = spec::find_load_field(field) {
-                    return Ok(s);
-                }
-                return Err(ParamError::UnknownKey {
-                    key: key.into(),
-                    hint: format!(
-                        " (a scripted load has the fields {})",
-                        spec::LOAD_FIELDS
-                            .iter()
-                            .map(|s| s.key)
-                            .collect::<Vec<_>>()
-                            .join(", ")
-                    ),
-                });
+    if let Some((group, name, field)) = spec::group_of(key) {
+        if valid_name(name) {
+            if let Some(s) = group.fields.iter().find(|s| s.key == field) {
+                return Ok(s);
             }
+            return Err(ParamError::UnknownKey {
+                key: key.into(),
+                hint: format!(
+                    " ({} has the fields {})",
+                    group.member,
+                    group
+                        .fields
+                        .iter()
+                        .map(|s| s.key)
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+            });
         }
     }
     Err(ParamError::UnknownKey {

@@ -99,8 +99,8 @@ const fn spec(
 
 use DefaultValue as D;
 
-/// Every fixed key of the schema. Scripted loads are a named group, see
-/// [`LOAD_FIELDS`].
+/// Every fixed key of the schema. Scripted loads and string sections are
+/// named groups, see [`GROUPS`].
 pub const SPECS: &[Spec] = &[
     // --- the string (thesis Table 2) ---
     spec("string.length", pos(1.0e5), D::Float(60.0), "m", "Length of the modelled string (the thesis's drill collar)."),
@@ -111,6 +111,7 @@ pub const SPECS: &[Spec] = &[
     spec("string.youngs_modulus", pos(1.0e13), D::Float(210.0e9), "Pa", "Young's modulus E."),
     spec("string.poisson_ratio", Kind::Float { min: -1.0, max: 0.5, min_open: true, max_open: true }, D::Float(0.3), "-", "Poisson's ratio; gives G = E/(2(1+nu)) and the shear coefficient (thesis eq 57)."),
     spec("string.shear_modulus", nonneg(1.0e13), D::Float(0.0), "Pa", "Shear modulus G; 0 derives it from E and nu (the thesis's Table 2 used 81 GPa)."),
+    spec("string.sections.names", Kind::NameList, D::NameList, "-", "Sections of the string from the top down, each with its group string.sections.<name>.* (see below). Empty: one section made of the string.* keys above (the thesis collar). With sections, string.length and string.segments follow from them, and the one-section keys must not be given."),
     // --- internal (hinge) damping ---
     spec("hinge_damping.mode", Kind::Choice(&["ratio", "coefficients"]), D::Str("ratio"), "-", "ratio: derive the four hinge damping coefficients from damping ratios (stiffness-proportional, see docs/model.md); coefficients: use the *_coefficient values."),
     spec("hinge_damping.axial_ratio", range(0.0, 2.0), D::Float(0.10), "-", "Damping ratio of the first fixed-free axial mode (thesis: about 10 %)."),
@@ -211,14 +212,79 @@ pub const LOAD_FIELDS: &[Spec] = &[
     spec("frequency", nonneg(1.0e5), D::Float(0.0), "Hz", "Frequency of a harmonic load."),
 ];
 
+/// Fields of each string section `string.sections.<name>.<field>`.
+pub const SECTION_FIELDS: &[Spec] = &[
+    spec("kind", Kind::Choice(SECTION_KINDS), D::Str("collar"), "-", "What the section is (drill_pipe, heavy_weight, collar, stabilizer, mwd, motor, jar, crossover, bit_sub, other): a label for outputs and tools; the physics comes from the fields below."),
+    spec("length", pos(1.0e5), D::Float(10.0), "m", "Length of the section."),
+    spec("segment_length", pos(1.0e4), D::Float(2.0), "m", "Target body length in this section (e.g. 10 m in pipe, 1-2 m in the BHA): it gets round(length / segment_length) equal bodies (at least one); must not exceed the section's length."),
+    spec("outer_diameter", pos(5.0), D::Float(0.2), "m", "Outer diameter of the tube."),
+    spec("inner_diameter", nonneg(5.0), D::Float(0.08), "m", "Inner (bore) diameter; below the outer diameter."),
+    spec("tool_joint_diameter", nonneg(5.0), D::Float(0.0), "m", "Outer diameter of the tool joints (0: none); at least the outer diameter. Where the section touches the wall."),
+    spec("mass_per_length", nonneg(1.0e5), D::Float(0.0), "kg/m", "Adjusted mass per metre including tool joints, as pipe tables give it (0: the tube's density x area). Buoyancy displaces mass_per_length / density of steel."),
+    spec("density", pos(1.0e5), D::Float(7860.0), "kg/m^3", "Density of the steel."),
+    spec("youngs_modulus", pos(1.0e13), D::Float(210.0e9), "Pa", "Young's modulus E."),
+    spec("poisson_ratio", Kind::Float { min: -1.0, max: 0.5, min_open: true, max_open: true }, D::Float(0.3), "-", "Poisson's ratio."),
+    spec("shear_modulus", nonneg(1.0e13), D::Float(0.0), "Pa", "Shear modulus G; 0 derives it from E and nu."),
+];
+
+/// The kinds of string section.
+pub const SECTION_KINDS: &[&str] = &[
+    "drill_pipe",
+    "heavy_weight",
+    "collar",
+    "stabilizer",
+    "mwd",
+    "motor",
+    "jar",
+    "crossover",
+    "bit_sub",
+    "other",
+];
+
+/// A named group of keys: `<prefix>.names` lists the members, each with
+/// the fields `<prefix>.<name>.<field>`.
+#[derive(Debug, Clone, Copy)]
+pub struct Group {
+    pub prefix: &'static str,
+    pub fields: &'static [Spec],
+    /// What one member is, for messages ("a scripted load").
+    pub member: &'static str,
+}
+
+impl Group {
+    /// The key listing the members.
+    pub fn names_key(&self) -> String {
+        format!("{}.names", self.prefix)
+    }
+}
+
+/// The named groups of the schema.
+pub const GROUPS: &[Group] = &[
+    Group {
+        prefix: "loads",
+        fields: LOAD_FIELDS,
+        member: "a scripted load",
+    },
+    Group {
+        prefix: "string.sections",
+        fields: SECTION_FIELDS,
+        member: "a string section",
+    },
+];
+
 /// The spec of a fixed key, if it is one.
 pub fn find(key: &str) -> Option<&'static Spec> {
     SPECS.iter().find(|s| s.key == key)
 }
 
-/// The spec of a scripted-load field.
-pub fn find_load_field(field: &str) -> Option<&'static Spec> {
-    LOAD_FIELDS.iter().find(|s| s.key == field)
+/// The group whose member `key` would belong to, with the member's name
+/// and the field (`loads.kick.depth` -> loads, "kick", "depth").
+pub fn group_of(key: &str) -> Option<(&'static Group, &str, &str)> {
+    GROUPS.iter().find_map(|g| {
+        let rest = key.strip_prefix(g.prefix)?.strip_prefix('.')?;
+        let (name, field) = rest.split_once('.')?;
+        Some((g, name, field))
+    })
 }
 
 /// Human-readable allowed range of a spec.
@@ -291,8 +357,10 @@ pub fn markdown_table() -> String {
     for s in SPECS {
         out.push_str(&row(s.key, s));
     }
-    for s in LOAD_FIELDS {
-        out.push_str(&row(&format!("loads.<name>.{}", s.key), s));
+    for g in GROUPS {
+        for s in g.fields {
+            out.push_str(&row(&format!("{}.<name>.{}", g.prefix, s.key), s));
+        }
     }
     out
 }

@@ -43,29 +43,183 @@ impl Params {
     }
 }
 
-/// The tube: geometry and material.
+/// The string: one section from the `string.*` keys, or the sections of
+/// `string.sections`, with the length and body count they add up to.
 fn string(set: &ParamSet) -> Result<StringParams, ParamError> {
-    let string = StringParams {
-        length: set.f64("string.length"),
-        segments: set.i64("string.segments") as usize,
+    let names = members(set, &spec::GROUPS[1])?;
+    if names.is_empty() {
+        return one_section(set);
+    }
+    // With sections, the one-section keys would be silently ignored.
+    for key in ONE_SECTION_KEYS {
+        if set.given(key).is_some() {
+            return Err(ParamError::Invalid {
+                key: key.to_string(),
+                value: set.value(key).to_string(),
+                reason: "is the one-section shorthand; with string.sections each section has its own (string.sections.<name>.*)".into(),
+            });
+        }
+    }
+    let sections = names
+        .iter()
+        .map(|name| section(set, name))
+        .collect::<Result<Vec<_>, _>>()?;
+    let length: f64 = sections.iter().map(|s| s.length).sum();
+    let segments: usize = sections.iter().map(|s| s.segments).sum();
+    for (key, given, derived) in [
+        ("string.length", set.given("string.length"), Value::Float(length)),
+        (
+            "string.segments",
+            set.given("string.segments"),
+            Value::Int(segments as i64),
+        ),
+    ] {
+        if let Some(v) = given {
+            let agrees = match (v, &derived) {
+                (Value::Float(a), Value::Float(b)) => (a - b).abs() <= 1e-9 * b.abs(),
+                (a, b) => a == b,
+            };
+            if !agrees {
+                return Err(ParamError::Invalid {
+                    key: key.into(),
+                    value: v.to_string(),
+                    reason: format!(
+                        "the sections {names:?} add up to {derived}; leave it out or give that"
+                    ),
+                });
+            }
+        }
+    }
+    let max = match source::lookup("string.segments")?.kind {
+        spec::Kind::Int { max, .. } => max as usize,
+        _ => usize::MAX,
+    };
+    if segments > max {
+        return Err(ParamError::Invalid {
+            key: "string.sections.names".into(),
+            value: set.value("string.sections.names").to_string(),
+            reason: format!(
+                "the sections make {segments} bodies, more than the {max} the model carries; lengthen their segment_length"
+            ),
+        });
+    }
+    Ok(StringParams {
+        length,
+        segments,
+        sections,
+    })
+}
+
+/// The keys of the one-section shorthand (string.length and
+/// string.segments may be given beside sections if they agree).
+const ONE_SECTION_KEYS: [&str; 6] = [
+    "string.outer_diameter",
+    "string.inner_diameter",
+    "string.density",
+    "string.youngs_modulus",
+    "string.poisson_ratio",
+    "string.shear_modulus",
+];
+
+/// The thesis's form: one section from the `string.*` keys.
+fn one_section(set: &ParamSet) -> Result<StringParams, ParamError> {
+    let length = set.f64("string.length");
+    let segments = set.i64("string.segments") as usize;
+    let section = SectionParams {
+        name: "string".into(),
+        kind: SectionKind::Collar,
+        length,
+        segments,
         outer_diameter: set.f64("string.outer_diameter"),
         inner_diameter: set.f64("string.inner_diameter"),
+        tool_joint_diameter: None,
+        mass_per_length: None,
         density: set.f64("string.density"),
         youngs_modulus: set.f64("string.youngs_modulus"),
         poisson_ratio: set.f64("string.poisson_ratio"),
         shear_modulus: Some(set.f64("string.shear_modulus")).filter(|g| *g > 0.0),
     };
-    if string.inner_diameter >= string.outer_diameter {
+    check_tube(&section, "string.")?;
+    Ok(StringParams {
+        length,
+        segments,
+        sections: vec![section],
+    })
+}
+
+/// One section of `string.sections`.
+fn section(set: &ParamSet, name: &str) -> Result<SectionParams, ParamError> {
+    let prefix = format!("string.sections.{name}.");
+    let k = |f: &str| format!("{prefix}{f}");
+    let length = set.f64(&k("length"));
+    let segment_length = set.f64(&k("segment_length"));
+    if segment_length > length {
         return Err(invalid(
-            "string.inner_diameter",
-            string.inner_diameter,
+            &k("segment_length"),
+            segment_length,
+            format!("is longer than its section ({} = {length:?} m)", k("length")),
+        ));
+    }
+    let kinds: Vec<(&str, SectionKind)> = spec::SECTION_KINDS
+        .iter()
+        .map(|&n| (n, SectionKind::from_name(n)))
+        .collect();
+    let positive = |x: f64| Some(x).filter(|x| *x > 0.0);
+    let section = SectionParams {
+        name: name.to_string(),
+        kind: set.choice(&k("kind"), &kinds),
+        length,
+        segments: ((length / segment_length).round() as usize).max(1),
+        outer_diameter: set.f64(&k("outer_diameter")),
+        inner_diameter: set.f64(&k("inner_diameter")),
+        tool_joint_diameter: positive(set.f64(&k("tool_joint_diameter"))),
+        mass_per_length: positive(set.f64(&k("mass_per_length"))),
+        density: set.f64(&k("density")),
+        youngs_modulus: set.f64(&k("youngs_modulus")),
+        poisson_ratio: set.f64(&k("poisson_ratio")),
+        shear_modulus: positive(set.f64(&k("shear_modulus"))),
+    };
+    check_tube(&section, &prefix)?;
+    Ok(section)
+}
+
+/// The checks of one tube: bore below the outer diameter, tool joints not
+/// smaller than the tube, adjusted mass not below the tube's.
+fn check_tube(s: &SectionParams, prefix: &str) -> Result<(), ParamError> {
+    if s.inner_diameter >= s.outer_diameter {
+        return Err(invalid(
+            &format!("{prefix}inner_diameter"),
+            s.inner_diameter,
             format!(
-                "must be smaller than string.outer_diameter = {:?}",
-                string.outer_diameter
+                "must be smaller than {prefix}outer_diameter = {:?}",
+                s.outer_diameter
             ),
         ));
     }
-    Ok(string)
+    if let Some(tj) = s.tool_joint_diameter {
+        if tj < s.outer_diameter {
+            return Err(invalid(
+                &format!("{prefix}tool_joint_diameter"),
+                tj,
+                format!(
+                    "must be 0 (none) or at least {prefix}outer_diameter = {:?}",
+                    s.outer_diameter
+                ),
+            ));
+        }
+    }
+    if let Some(m) = s.mass_per_length {
+        let tube = s.density * std::f64::consts::PI / 4.0
+            * (s.outer_diameter.powi(2) - s.inner_diameter.powi(2));
+        if m < tube * (1.0 - 1e-9) {
+            return Err(invalid(
+                &format!("{prefix}mass_per_length"),
+                m,
+                format!("must be 0 (the tube's) or at least the tube's own {tube:.3} kg/m"),
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// How the hinge dampers are set.
@@ -185,13 +339,15 @@ fn bit(set: &ParamSet, string: &StringParams) -> Result<Bit, ParamError> {
         cg_offset: set.f64("bit.cg_offset"),
         radius: set.f64("bit.radius"),
     };
-    if bit.cg_offset.abs() >= string.outer_diameter / 2.0 {
+    let bottom = string.bottom();
+    if bit.cg_offset.abs() >= bottom.outer_diameter / 2.0 {
         return Err(invalid(
             "bit.cg_offset",
             bit.cg_offset,
             format!(
-                "must lie inside the collar, |offset| < outer radius {:?} m",
-                string.outer_diameter / 2.0
+                "must lie inside the bottom section ({}), |offset| < outer radius {:?} m",
+                bottom.name,
+                bottom.outer_diameter / 2.0
             ),
         ));
     }
@@ -317,26 +473,32 @@ fn vard(set: &ParamSet, string: &StringParams, simulation: &Numerics) -> Result<
     Ok(vard)
 }
 
-/// The scripted loads named in `loads.names`.
-fn loads(set: &ParamSet, string: &StringParams) -> Result<Vec<ScriptedLoad>, ParamError> {
-    let mut loads = Vec::new();
-    let names = set.names();
+/// The members of a named group, each given field of which must belong to
+/// a listed member.
+fn members(set: &ParamSet, group: &spec::Group) -> Result<Vec<String>, ParamError> {
+    let names = set.members(group);
     for key in set.given_keys() {
-        if let Some(rest) = key.strip_prefix("loads.") {
-            if let Some((name, _)) = rest.split_once('.') {
-                if !names.iter().any(|n| n == name) {
-                    return Err(ParamError::Invalid {
-                        key: key.clone(),
-                        value: set.value(key).to_string(),
-                        reason: format!(
-                            "load `{name}` is not listed in loads.names = {}",
-                            set.value("loads.names")
-                        ),
-                    });
-                }
+        if let Some((g, name, _)) = spec::group_of(key) {
+            if g.prefix == group.prefix && !names.iter().any(|n| n == name) {
+                return Err(ParamError::Invalid {
+                    key: key.clone(),
+                    value: set.value(key).to_string(),
+                    reason: format!(
+                        "`{name}` is not listed in {} = {}",
+                        group.names_key(),
+                        set.value(&group.names_key())
+                    ),
+                });
             }
         }
     }
+    Ok(names)
+}
+
+/// The scripted loads named in `loads.names`.
+fn loads(set: &ParamSet, string: &StringParams) -> Result<Vec<ScriptedLoad>, ParamError> {
+    let mut loads = Vec::new();
+    let names = members(set, &spec::GROUPS[0])?;
     for name in &names {
         let k = |f: &str| format!("loads.{name}.{f}");
         let load = ScriptedLoad {
