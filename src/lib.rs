@@ -25,6 +25,7 @@ pub mod realtime;
 pub mod runner;
 pub mod topics;
 pub mod units;
+pub mod well;
 
 pub use dynamics::Simulator;
 pub use params::Params;

@@ -49,7 +49,15 @@ fn load(text: &str) -> Result<Params, String> {
 /// pipe and 8 in collars.
 fn pipe_hw_collars(pipe_length: f64) -> Vec<Sec> {
     vec![
-        Sec("pipe", "drill_pipe", pipe_length, 20.0, 0.127, 0.1086, ", tool_joint_diameter: 0.168, mass_per_length: 29.0"),
+        Sec(
+            "pipe",
+            "drill_pipe",
+            pipe_length,
+            20.0,
+            0.127,
+            0.1086,
+            ", tool_joint_diameter: 0.168, mass_per_length: 29.0",
+        ),
         Sec("hwdp", "heavy_weight", 90.0, 9.0, 0.127, 0.0762, ""),
         Sec("collars", "collar", 60.0, 3.0, 0.2032, 0.0714, ""),
     ]
@@ -149,7 +157,10 @@ fn a_two_section_string_has_the_torsional_modes_of_two_shafts_in_series() {
         .find(|m| m.direction == Direction::Torsional && !m.rigid)
         .map(|m| m.frequency_hz)
         .unwrap();
-    eprintln!("first torsional mode {first:.5} Hz, continuum {exact:.5} Hz ({:+.3} %)", 100.0 * (first / exact - 1.0));
+    eprintln!(
+        "first torsional mode {first:.5} Hz, continuum {exact:.5} Hz ({:+.3} %)",
+        100.0 * (first / exact - 1.0)
+    );
     assert!(rel(first, exact) < 0.01);
 }
 
@@ -192,7 +203,11 @@ fn pipe_with_a_short_bha_is_the_torsional_pendulum() {
         .find(|m| m.direction == Direction::Torsional && !m.rigid)
         .map(|m| m.frequency_hz)
         .unwrap();
-    eprintln!("pendulum: {first:.5} Hz, beta tan beta: {exact:.5} Hz ({:+.3} %), period {:.2} s", 100.0 * (first / exact - 1.0), 1.0 / first);
+    eprintln!(
+        "pendulum: {first:.5} Hz, beta tan beta: {exact:.5} Hz ({:+.3} %), period {:.2} s",
+        100.0 * (first / exact - 1.0),
+        1.0 / first
+    );
     assert!(rel(first, exact) < 0.01);
 }
 
@@ -207,22 +222,45 @@ fn section_lists_that_cannot_be_right_are_refused_naming_the_key() {
             &["string.length", "600", "add up to 700"],
         ),
         (
-            params_text(
-                &[Sec("a", "collar", 10.0, 2.0, 0.2, 0.2, "")],
-                "",
-            ),
+            params_text(&[Sec("a", "collar", 10.0, 2.0, 0.2, 0.2, "")], ""),
             &["string.sections.a.inner_diameter", "smaller than"],
         ),
         (
             params_text(&[Sec("a", "collar", 10.0, 12.0, 0.2, 0.1, "")], ""),
-            &["string.sections.a.segment_length", "12", "longer than its section"],
+            &[
+                "string.sections.a.segment_length",
+                "12",
+                "longer than its section",
+            ],
         ),
         (
-            params_text(&[Sec("a", "drill_pipe", 10.0, 2.0, 0.127, 0.1, ", tool_joint_diameter: 0.1")], ""),
+            params_text(
+                &[Sec(
+                    "a",
+                    "drill_pipe",
+                    10.0,
+                    2.0,
+                    0.127,
+                    0.1,
+                    ", tool_joint_diameter: 0.1",
+                )],
+                "",
+            ),
             &["string.sections.a.tool_joint_diameter", "at least"],
         ),
         (
-            params_text(&[Sec("a", "drill_pipe", 10.0, 2.0, 0.127, 0.1, ", mass_per_length: 1.0")], ""),
+            params_text(
+                &[Sec(
+                    "a",
+                    "drill_pipe",
+                    10.0,
+                    2.0,
+                    0.127,
+                    0.1,
+                    ", mass_per_length: 1.0",
+                )],
+                "",
+            ),
             &["string.sections.a.mass_per_length", "tube's own"],
         ),
         (
@@ -235,7 +273,10 @@ fn section_lists_that_cannot_be_right_are_refused_naming_the_key() {
         ),
         (
             format!("{}        extra: {{length: 5.0}}\n", params_text(&base, "")),
-            &["string.sections.extra.length", "not listed in string.sections.names"],
+            &[
+                "string.sections.extra.length",
+                "not listed in string.sections.names",
+            ],
         ),
         (
             params_text(&[Sec("a", "collar", 10000.0, 1.0, 0.2, 0.1, "")], ""),
@@ -248,7 +289,10 @@ fn section_lists_that_cannot_be_right_are_refused_naming_the_key() {
             Err(e) => e,
         };
         for needle in needles {
-            assert!(e.contains(needle), "error {e:?} lacks {needle:?} for:\n{text}");
+            assert!(
+                e.contains(needle),
+                "error {e:?} lacks {needle:?} for:\n{text}"
+            );
         }
     }
 }

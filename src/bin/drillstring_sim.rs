@@ -113,6 +113,29 @@ enum Command {
         #[arg(long)]
         output: Option<String>,
     },
+    /// Static torque and drag (soft string, Johancsik 1984) of the string in
+    /// its well for several friction factors: hook loads tripping out and
+    /// in and rotating, surface torque off and on bottom, with the model's
+    /// own static hook load beside them in a vertical hole; optionally the
+    /// profiles (CSV) and the broomstick plot (PNG).
+    Drag {
+        #[arg(long, default_value = "params/default.yaml")]
+        params: String,
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+        /// Friction factors (default: 0.1, 0.2, 0.3, 0.4 and well.friction).
+        #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
+        friction: Vec<f64>,
+        /// Weight on bit for "on bottom" (N).
+        #[arg(long, default_value_t = 100.0e3)]
+        wob: f64,
+        /// Torque on bit for "on bottom" (N m).
+        #[arg(long, default_value_t = 5.0e3)]
+        tob: f64,
+        /// Directory for drag_profiles.csv and broomstick.png.
+        #[arg(long)]
+        output_dir: Option<String>,
+    },
     /// Bag maintenance.
     Bag {
         #[command(subcommand)]
@@ -180,11 +203,114 @@ fn main() {
         Command::Bag {
             command: BagCommand::Repair { dir },
         } => repair(&dir),
+        Command::Drag {
+            params,
+            set,
+            friction,
+            wob,
+            tob,
+            output_dir,
+        } => drag(&params, &set, &friction, wob, tob, output_dir.as_deref()),
     };
     if let Err(e) = result {
         eprintln!("error: {e:#}");
         std::process::exit(2);
     }
+}
+
+fn drag(
+    path: &str,
+    set: &[String],
+    friction: &[f64],
+    wob: f64,
+    tob: f64,
+    output_dir: Option<&str>,
+) -> Result<()> {
+    use drillstring_sim::well::drag::study;
+    use drillstring_sim::well::soft_string::BitLoad;
+    let (params, _) = Params::load(path, set)?;
+    let mut frictions = if friction.is_empty() {
+        vec![0.1, 0.2, 0.3, 0.4, params.well.friction]
+    } else {
+        friction.to_vec()
+    };
+    for f in &frictions {
+        if !(f.is_finite() && (0.0..=2.0).contains(f)) {
+            bail!("--friction {f}: allowed are friction factors in [0, 2]");
+        }
+    }
+    if !(wob.is_finite() && tob.is_finite()) {
+        bail!("--wob {wob} and --tob {tob} must be finite");
+    }
+    frictions.sort_by(f64::total_cmp);
+    frictions.dedup();
+    let d = study(&params, &frictions, BitLoad { wob, tob }, 40);
+    // The model's own statics: hung off bottom, not rotating (its hole is
+    // vertical for now, where the soft string's friction plays no part).
+    let model_hook = if params.well.survey.is_vertical() {
+        let mut quiet = params.clone();
+        quiet.initial.static_equilibrium = true;
+        Simulator::new(&quiet)
+            .map(|s| format!("{:.1} kN", s.last_forces().top_axial_force / 1e3))
+            .unwrap_or_else(|e| format!("({e})"))
+    } else {
+        "n/a (curved hole: wall contact to come)".into()
+    };
+    println!(
+        "string {:.0} m in {} sections; hook loads kN, torques kN m; on bottom: WOB {:.0} kN, TOB {:.1} kN m",
+        params.string.length,
+        params.string.sections.len(),
+        wob / 1e3,
+        tob / 1e3
+    );
+    println!("model statics, hung off bottom: {model_hook}");
+    println!(
+        "{:>8} {:>10} {:>10} {:>10} {:>10} {:>12} {:>12}",
+        "friction", "trip out", "trip in", "rotating", "on bottom", "torque off", "torque on"
+    );
+    for s in &d.surface {
+        println!(
+            "{:>8.2} {:>10.1} {:>10.1} {:>10.1} {:>10.1} {:>12.2} {:>12.2}",
+            s.friction,
+            s.trip_out / 1e3,
+            s.trip_in / 1e3,
+            s.rotating / 1e3,
+            s.hook_on_bottom / 1e3,
+            s.torque_off_bottom / 1e3,
+            s.torque_on_bottom / 1e3
+        );
+    }
+    if let Some(dir) = output_dir {
+        let dir = std::path::Path::new(dir);
+        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+        let csv = dir.join("drag_profiles.csv");
+        let mut w = BufWriter::new(
+            std::fs::File::create(&csv).with_context(|| format!("creating {}", csv.display()))?,
+        );
+        writeln!(w, "friction,md,tension_trip_out,tension_trip_in,tension_rotating,torque_off_bottom,tension_on_bottom,torque_on_bottom")?;
+        for (s, set) in d.surface.iter().zip(&d.profiles) {
+            let [out, inn, rot, on] = set;
+            for (((a, b), c), e) in out.iter().zip(inn).zip(rot).zip(on) {
+                writeln!(
+                    w,
+                    "{},{},{},{},{},{},{},{}",
+                    s.friction,
+                    a.md,
+                    a.tension,
+                    b.tension,
+                    c.tension,
+                    c.torque,
+                    e.tension,
+                    e.torque
+                )?;
+            }
+        }
+        w.flush()?;
+        let png = dir.join("broomstick.png");
+        drillstring_sim::plot::drag::broomstick(&d, &png)?;
+        println!("wrote {} and {}", csv.display(), png.display());
+    }
+    Ok(())
 }
 
 fn repair(dir: &str) -> Result<()> {

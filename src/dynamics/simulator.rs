@@ -27,6 +27,11 @@ impl Simulator {
     /// Builds the simulator in its initial state (static equilibrium first
     /// if the parameters ask for it).
     pub fn new(params: &Params) -> Result<Simulator, StepError> {
+        if !params.well.survey.is_vertical() {
+            return Err(StepError::Unsupported(
+                "well.survey: the dynamic model's hole is vertical for now (wall contact along a curved hole is still to come); an inclined survey is used by `drillstring_sim drag`".into(),
+            ));
+        }
         let model = Model::new(params);
         let settings = SolverSettings::new(params);
         let solver = StepSolver::new(&model, settings)?;

@@ -46,6 +46,8 @@ pub enum StepError {
     Singular(#[from] Singular),
     #[error("no static equilibrium: {0}")]
     NoEquilibrium(String),
+    #[error("not supported: {0}")]
+    Unsupported(String),
 }
 
 /// Counters of the Newton solver.

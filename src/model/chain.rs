@@ -227,10 +227,9 @@ impl Chain {
             if k > 0 {
                 // The hinge across a section change: the two half-bodies it
                 // joins in series.
-                hinges.push(damping.junction(
-                    (&sections[k - 1], &segments[k - 1]),
-                    (&section, &segment),
-                ));
+                hinges.push(
+                    damping.junction((&sections[k - 1], &segments[k - 1]), (&section, &segment)),
+                );
             }
             for j in 0..stretch.bodies {
                 if j > 0 {
@@ -396,7 +395,11 @@ fn retardation(zeta: f64, omega_ref: f64) -> f64 {
 enum DampingRule {
     /// Retardation times (s): axial, lateral (transverse and bending),
     /// torsional.
-    Proportional { axial: f64, lateral: f64, torsional: f64 },
+    Proportional {
+        axial: f64,
+        lateral: f64,
+        torsional: f64,
+    },
     Coefficients(HingeDamping),
 }
 

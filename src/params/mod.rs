@@ -69,6 +69,14 @@ impl SectionKind {
     }
 }
 
+/// The well: the hole's axis, its diameter along it, the wall's friction.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Well {
+    pub survey: crate::well::Survey,
+    pub hole: crate::well::Hole,
+    pub friction: f64,
+}
+
 /// One section: a length of uniform tube cut into equal bodies.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SectionParams {
@@ -306,6 +314,7 @@ pub struct NodeParams {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Params {
     pub string: StringParams,
+    pub well: Well,
     pub hinge_damping: HingeDamping,
     /// Gravitational acceleration, 0 when gravity is off.
     pub gravity: f64,

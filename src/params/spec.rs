@@ -112,6 +112,14 @@ pub const SPECS: &[Spec] = &[
     spec("string.poisson_ratio", Kind::Float { min: -1.0, max: 0.5, min_open: true, max_open: true }, D::Float(0.3), "-", "Poisson's ratio; gives G = E/(2(1+nu)) and the shear coefficient (thesis eq 57)."),
     spec("string.shear_modulus", nonneg(1.0e13), D::Float(0.0), "Pa", "Shear modulus G; 0 derives it from E and nu (the thesis's Table 2 used 81 GPa)."),
     spec("string.sections.names", Kind::NameList, D::NameList, "-", "Sections of the string from the top down, each with its group string.sections.<name>.* (see below). Empty: one section made of the string.* keys above (the thesis collar). With sections, string.length and string.segments follow from them, and the one-section keys must not be given."),
+    // --- the well ---
+    spec("well.survey.md", Kind::FloatList { min: 0.0, max: 1.0e5 }, D::FloatList(&[]), "m", "Measured depths of the survey stations, from 0 at the surface, strictly increasing (empty: a vertical hole). The hole's axis follows them by minimum curvature."),
+    spec("well.survey.inclination", Kind::FloatList { min: 0.0, max: 180.0 }, D::FloatList(&[]), "deg", "Inclination from vertical at each station (one per well.survey.md)."),
+    spec("well.survey.azimuth", Kind::FloatList { min: 0.0, max: 360.0 }, D::FloatList(&[]), "deg", "Azimuth from north towards east at each station (one per well.survey.md)."),
+    spec("well.max_dogleg_severity", pos(180.0), D::Float(30.0), "deg/30 m", "Largest dogleg severity accepted between two stations: beyond it the string could not pass (a typing error in a survey, usually)."),
+    spec("well.hole.bottoms", Kind::FloatList { min: 0.0, max: 1.0e5 }, D::FloatList(&[]), "m", "Bottom measured depth of each hole interval but the last (casing shoes), increasing."),
+    spec("well.hole.diameters", Kind::FloatList { min: 0.01, max: 5.0 }, D::FloatList(&[0.3]), "m", "Hole diameter of each interval (one more than well.hole.bottoms): casing inner diameter, then open hole. Larger than the string's contact diameter everywhere."),
+    spec("well.friction", nonneg(2.0), D::Float(0.25), "-", "Friction factor between string and wall (used by drillstring_sim drag; the dynamic model's wall contact is still to come)."),
     // --- internal (hinge) damping ---
     spec("hinge_damping.mode", Kind::Choice(&["ratio", "coefficients"]), D::Str("ratio"), "-", "ratio: derive the four hinge damping coefficients from damping ratios (stiffness-proportional, see docs/model.md); coefficients: use the *_coefficient values."),
     spec("hinge_damping.axial_ratio", range(0.0, 2.0), D::Float(0.10), "-", "Damping ratio of the first fixed-free axial mode (thesis: about 10 %)."),

@@ -9,6 +9,7 @@ impl Params {
     /// checked against the schema.
     pub fn from_set(set: &ParamSet) -> Result<Params, ParamError> {
         let string = string(set)?;
+        let well = well(set, &string)?;
         let hinge_damping = hinge_damping(set)?;
         let gravity = if set.bool("gravity.enabled") {
             set.f64("gravity.acceleration")
@@ -27,6 +28,7 @@ impl Params {
         let node = node(set)?;
         Ok(Params {
             string,
+            well,
             hinge_damping,
             gravity,
             mud,
@@ -67,7 +69,11 @@ fn string(set: &ParamSet) -> Result<StringParams, ParamError> {
     let length: f64 = sections.iter().map(|s| s.length).sum();
     let segments: usize = sections.iter().map(|s| s.segments).sum();
     for (key, given, derived) in [
-        ("string.length", set.given("string.length"), Value::Float(length)),
+        (
+            "string.length",
+            set.given("string.length"),
+            Value::Float(length),
+        ),
         (
             "string.segments",
             set.given("string.segments"),
@@ -157,7 +163,10 @@ fn section(set: &ParamSet, name: &str) -> Result<SectionParams, ParamError> {
         return Err(invalid(
             &k("segment_length"),
             segment_length,
-            format!("is longer than its section ({} = {length:?} m)", k("length")),
+            format!(
+                "is longer than its section ({} = {length:?} m)",
+                k("length")
+            ),
         ));
     }
     let kinds: Vec<(&str, SectionKind)> = spec::SECTION_KINDS
@@ -220,6 +229,95 @@ fn check_tube(s: &SectionParams, prefix: &str) -> Result<(), ParamError> {
         }
     }
     Ok(())
+}
+
+/// The well: the survey's stations (three lists of one length) as a
+/// minimum-curvature axis, the hole's intervals, and a hole that is larger
+/// than the string wherever the string is.
+fn well(set: &ParamSet, string: &StringParams) -> Result<Well, ParamError> {
+    let md = set.f64_list("well.survey.md");
+    let inc = set.f64_list("well.survey.inclination");
+    let azi = set.f64_list("well.survey.azimuth");
+    for (key, list) in [
+        ("well.survey.inclination", &inc),
+        ("well.survey.azimuth", &azi),
+    ] {
+        if list.len() != md.len() {
+            return Err(ParamError::Invalid {
+                key: key.into(),
+                value: Value::FloatList(list.clone()).to_string(),
+                reason: format!(
+                    "has {} values for the {} stations of well.survey.md",
+                    list.len(),
+                    md.len()
+                ),
+            });
+        }
+    }
+    let survey = if md.is_empty() {
+        crate::well::Survey::vertical()
+    } else {
+        let stations = md
+            .iter()
+            .zip(&inc)
+            .zip(&azi)
+            .map(|((&md, &i), &a)| crate::well::Station {
+                md,
+                inclination: i.to_radians(),
+                azimuth: a.to_radians(),
+            })
+            .collect();
+        crate::well::Survey::new(stations, set.f64("well.max_dogleg_severity")).map_err(|e| {
+            ParamError::Invalid {
+                key: "well.survey.md".into(),
+                value: Value::FloatList(md.clone()).to_string(),
+                reason: e.to_string(),
+            }
+        })?
+    };
+    let bottoms = set.f64_list("well.hole.bottoms");
+    let diameters = set.f64_list("well.hole.diameters");
+    if diameters.len() != bottoms.len() + 1 {
+        return Err(ParamError::Invalid {
+            key: "well.hole.diameters".into(),
+            value: Value::FloatList(diameters).to_string(),
+            reason: format!(
+                "needs one diameter more than well.hole.bottoms has depths ({}): one per interval, the last reaching on",
+                bottoms.len()
+            ),
+        });
+    }
+    if bottoms.windows(2).any(|w| w[1] <= w[0]) {
+        return Err(ParamError::Invalid {
+            key: "well.hole.bottoms".into(),
+            value: Value::FloatList(bottoms).to_string(),
+            reason: "depths must be strictly increasing".into(),
+        });
+    }
+    let hole = crate::well::Hole { bottoms, diameters };
+    let mut top = 0.0;
+    for s in &string.sections {
+        let contact = s.tool_joint_diameter.unwrap_or(s.outer_diameter);
+        let smallest = hole.smallest(top, top + s.length);
+        if contact >= smallest {
+            return Err(ParamError::Invalid {
+                key: "well.hole.diameters".into(),
+                value: Value::FloatList(hole.diameters.clone()).to_string(),
+                reason: format!(
+                    "the hole ({smallest:?} m) is not larger than section `{}` ({contact:?} m across its {}) between {top:?} and {:?} m",
+                    s.name,
+                    if s.tool_joint_diameter.is_some() { "tool joints" } else { "tube" },
+                    top + s.length
+                ),
+            });
+        }
+        top += s.length;
+    }
+    Ok(Well {
+        survey,
+        hole,
+        friction: set.f64("well.friction"),
+    })
 }
 
 /// How the hinge dampers are set.

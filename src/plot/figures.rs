@@ -20,7 +20,7 @@ static REGISTER: Once = Once::new();
 /// Pixel size of every figure.
 pub const SIZE: (u32, u32) = (1400, 900);
 
-const COLORS: [RGBColor; 8] = [
+pub(super) const COLORS: [RGBColor; 8] = [
     RGBColor(31, 119, 180),
     RGBColor(214, 39, 40),
     RGBColor(44, 160, 44),
@@ -165,7 +165,7 @@ fn spectrum_panel(
     Ok(())
 }
 
-fn figure(
+pub(super) fn figure(
     path: &Path,
     draw: impl FnOnce(&DrawingArea<BitMapBackend, Shift>) -> Result<(), String>,
 ) -> Result<(), PlotError> {
@@ -173,6 +173,13 @@ fn figure(
     root.fill(&WHITE).map_err(|e| err(path)(e.to_string()))?;
     draw(&root).map_err(err(path))?;
     root.present().map_err(|e| err(path)(e.to_string()))
+}
+
+/// Registers the embedded font (once).
+pub(super) fn register_font() {
+    REGISTER.call_once(|| {
+        let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, FONT);
+    });
 }
 
 /// Draws every figure into `dir`; returns the files written.

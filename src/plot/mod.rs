@@ -1,6 +1,7 @@
 //! Figures from a run (a CSV or a bag): what a drilling engineer reads.
 
 pub mod data;
+pub mod drag;
 pub mod figures;
 
 pub use data::{PlotData, PlotError};

@@ -1,0 +1,309 @@
+//! A directional survey turned into the hole's axis by the minimum-curvature
+//! method: between two stations the axis is the circular arc that leaves
+//! the first with its direction and reaches the second with its own (the
+//! industry's standard, API Bulletin D20; Sawaryn and Thorogood, SPE 84246,
+//! 2005). Position, tangent, inclination and azimuth at any measured depth.
+//!
+//! Frame: x north, y east, z up (so true vertical depth is -z); the top of
+//! the hole is the origin. Inclination is from vertical-down, azimuth from
+//! north towards east.
+
+use nalgebra::Vector3;
+use thiserror::Error;
+
+/// One survey station: measured depth (m) along the hole, inclination and
+/// azimuth (rad).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Station {
+    pub md: f64,
+    pub inclination: f64,
+    pub azimuth: f64,
+}
+
+/// A survey that cannot describe a hole.
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum SurveyError {
+    #[error("station {index}: measured depth {md} m is not below the previous station's {previous} m; stations must be in order of strictly increasing depth")]
+    OutOfOrder {
+        index: usize,
+        md: f64,
+        previous: f64,
+    },
+    #[error(
+        "the first station is at measured depth {md} m; the survey must start at the surface (0 m)"
+    )]
+    NotAtSurface { md: f64 },
+    #[error("station {index} (md {md} m): a dogleg severity of {severity:.2} deg/30 m, above the {limit} deg/30 m a drillstring can pass")]
+    Dogleg {
+        index: usize,
+        md: f64,
+        severity: f64,
+        limit: f64,
+    },
+    #[error("the survey has no stations")]
+    Empty,
+}
+
+/// The hole's axis.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Survey {
+    stations: Vec<Station>,
+    /// Position of each station.
+    points: Vec<Vector3<f64>>,
+}
+
+/// The unit tangent (pointing down the hole) of an inclination and azimuth.
+pub fn tangent(inclination: f64, azimuth: f64) -> Vector3<f64> {
+    let (si, ci) = inclination.sin_cos();
+    let (sa, ca) = azimuth.sin_cos();
+    Vector3::new(si * ca, si * sa, -ci)
+}
+
+/// The dogleg angle between two directions (rad).
+fn dogleg(t1: &Vector3<f64>, t2: &Vector3<f64>) -> f64 {
+    // atan2 of the cross and dot products: accurate at small and large
+    // angles alike (acos of the dot loses half the digits near zero).
+    t1.cross(t2).norm().atan2(t1.dot(t2))
+}
+
+/// Position along the minimum-curvature arc from `t1` to `t2` (dogleg
+/// `beta`) after the fraction `f` of its length `length`, relative to its
+/// start.
+fn along_arc(t1: &Vector3<f64>, t2: &Vector3<f64>, beta: f64, length: f64, f: f64) -> Vector3<f64> {
+    if beta < 1e-9 {
+        // Straight (to O(beta^2) of the arc's sagitta).
+        return (t1 * (1.0 - f) + t2 * f).normalize() * (length * f);
+    }
+    let (sb, cb) = beta.sin_cos();
+    // Integral of the slerp of the tangents, t(s) = [sin((1-s) b) t1 +
+    // sin(s b) t2] / sin b, from 0 to f.
+    let a = ((1.0 - f) * beta).cos() - cb;
+    let b = 1.0 - (f * beta).cos();
+    (t1 * a + t2 * b) * (length / (beta * sb))
+}
+
+/// The unit tangent along the arc after the fraction `f`.
+fn tangent_on_arc(t1: &Vector3<f64>, t2: &Vector3<f64>, beta: f64, f: f64) -> Vector3<f64> {
+    if beta < 1e-9 {
+        return (t1 * (1.0 - f) + t2 * f).normalize();
+    }
+    ((t1 * ((1.0 - f) * beta).sin() + t2 * (f * beta).sin()) / beta.sin()).normalize()
+}
+
+impl Survey {
+    /// A vertical hole.
+    pub fn vertical() -> Survey {
+        Survey {
+            stations: vec![Station {
+                md: 0.0,
+                inclination: 0.0,
+                azimuth: 0.0,
+            }],
+            points: vec![Vector3::zeros()],
+        }
+    }
+
+    /// The hole's axis through `stations` (from the surface, in order), with
+    /// no dogleg severity above `max_dls` (deg per 30 m).
+    pub fn new(stations: Vec<Station>, max_dls: f64) -> Result<Survey, SurveyError> {
+        let first = stations.first().ok_or(SurveyError::Empty)?;
+        if first.md != 0.0 {
+            return Err(SurveyError::NotAtSurface { md: first.md });
+        }
+        let mut points = vec![Vector3::zeros()];
+        for i in 1..stations.len() {
+            let (a, b) = (stations[i - 1], stations[i]);
+            if b.md <= a.md {
+                return Err(SurveyError::OutOfOrder {
+                    index: i,
+                    md: b.md,
+                    previous: a.md,
+                });
+            }
+            let (t1, t2) = (
+                tangent(a.inclination, a.azimuth),
+                tangent(b.inclination, b.azimuth),
+            );
+            let beta = dogleg(&t1, &t2);
+            let length = b.md - a.md;
+            let severity = beta.to_degrees() * 30.0 / length;
+            if severity > max_dls {
+                return Err(SurveyError::Dogleg {
+                    index: i,
+                    md: b.md,
+                    severity,
+                    limit: max_dls,
+                });
+            }
+            points.push(points[i - 1] + along_arc(&t1, &t2, beta, length, 1.0));
+        }
+        Ok(Survey { stations, points })
+    }
+
+    /// Whether the hole is vertical all the way.
+    pub fn is_vertical(&self) -> bool {
+        self.stations.iter().all(|s| s.inclination == 0.0)
+    }
+
+    /// The stations.
+    pub fn stations(&self) -> &[Station] {
+        &self.stations
+    }
+
+    /// The interval holding `md`: the index of its upper station and the
+    /// fraction of the way to the next (beyond the last station the hole
+    /// goes straight on in the last direction).
+    fn locate(&self, md: f64) -> (usize, f64) {
+        let i = self
+            .stations
+            .partition_point(|s| s.md <= md)
+            .saturating_sub(1);
+        match self.stations.get(i + 1) {
+            Some(next) => {
+                let a = self.stations[i];
+                (i, ((md - a.md) / (next.md - a.md)).clamp(0.0, 1.0))
+            }
+            None => (i, 0.0),
+        }
+    }
+
+    fn tangents(&self, i: usize) -> (Vector3<f64>, Vector3<f64>, f64) {
+        let a = self.stations[i];
+        let t1 = tangent(a.inclination, a.azimuth);
+        let t2 = self
+            .stations
+            .get(i + 1)
+            .map_or(t1, |b| tangent(b.inclination, b.azimuth));
+        (t1, t2, dogleg(&t1, &t2))
+    }
+
+    /// The point of the hole's axis at measured depth `md` (m).
+    pub fn position(&self, md: f64) -> Vector3<f64> {
+        let (i, f) = self.locate(md);
+        let (t1, t2, beta) = self.tangents(i);
+        match self.stations.get(i + 1) {
+            Some(b) => self.points[i] + along_arc(&t1, &t2, beta, b.md - self.stations[i].md, f),
+            None => self.points[i] + t1 * (md - self.stations[i].md),
+        }
+    }
+
+    /// The unit tangent of the axis at `md`, pointing down the hole.
+    pub fn tangent(&self, md: f64) -> Vector3<f64> {
+        let (i, f) = self.locate(md);
+        let (t1, t2, beta) = self.tangents(i);
+        tangent_on_arc(&t1, &t2, beta, f)
+    }
+
+    /// Inclination and azimuth (rad) of the axis at `md`.
+    pub fn direction(&self, md: f64) -> (f64, f64) {
+        let t = self.tangent(md);
+        let inclination = t.x.hypot(t.y).atan2(-t.z);
+        let azimuth = if t.x.hypot(t.y) < 1e-15 {
+            0.0
+        } else {
+            t.y.atan2(t.x).rem_euclid(std::f64::consts::TAU)
+        };
+        (inclination, azimuth)
+    }
+
+    /// Curvature of the axis at `md` (rad/m): the interval's dogleg over its
+    /// length.
+    pub fn curvature(&self, md: f64) -> f64 {
+        let (i, _) = self.locate(md);
+        let (_, _, beta) = self.tangents(i);
+        match self.stations.get(i + 1) {
+            Some(b) => beta / (b.md - self.stations[i].md),
+            None => 0.0,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn st(md: f64, inc: f64, azi: f64) -> Station {
+        Station {
+            md,
+            inclination: inc.to_radians(),
+            azimuth: azi.to_radians(),
+        }
+    }
+
+    #[test]
+    fn a_quarter_circle_build_lands_on_its_radius() {
+        // Build from vertical to horizontal over a quarter circle of radius
+        // R: the arc's end is R down and R north, its length pi R / 2.
+        let r = 500.0;
+        let arc = std::f64::consts::FRAC_PI_2 * r;
+        let s = Survey::new(vec![st(0.0, 0.0, 0.0), st(arc, 90.0, 0.0)], 30.0).unwrap();
+        let end = s.position(arc);
+        assert!((end - Vector3::new(r, 0.0, -r)).norm() < 1e-9 * r, "{end}");
+        // Halfway: 45 deg, at R (1 - cos 45) north and R sin 45 down.
+        let mid = s.position(arc / 2.0);
+        let h = std::f64::consts::FRAC_1_SQRT_2;
+        assert!((mid - Vector3::new(r * (1.0 - h), 0.0, -r * h)).norm() < 1e-9 * r);
+        let (inc, _) = s.direction(arc / 2.0);
+        assert!((inc.to_degrees() - 45.0).abs() < 1e-9);
+        assert!((s.curvature(1.0) - 1.0 / r).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_textbook_minimum_curvature_interval() {
+        // Two stations (the method is unit-free): 3500 15 deg 20 deg,
+        // 3600 25 deg 35 deg. The step is the closed form dMD / 2 (t1 + t2)
+        // RF, RF = 2 tan(b / 2) / b, with the dogleg b of the classic
+        // cos b = cos(I2 - I1) - sin I1 sin I2 (1 - cos(A2 - A1)) = 11.16 deg.
+        let s = Survey::new(
+            vec![
+                st(0.0, 0.0, 0.0),
+                st(3500.0, 15.0, 20.0),
+                st(3600.0, 25.0, 35.0),
+            ],
+            1e9,
+        )
+        .unwrap();
+        let (a, b) = (s.position(3500.0), s.position(3600.0));
+        let t1 = tangent(15f64.to_radians(), 20f64.to_radians());
+        let t2 = tangent(25f64.to_radians(), 35f64.to_radians());
+        let (i1, i2, a1, a2) = (
+            15f64.to_radians(),
+            25f64.to_radians(),
+            20f64.to_radians(),
+            35f64.to_radians(),
+        );
+        let beta = ((i2 - i1).cos() - i1.sin() * i2.sin() * (1.0 - (a2 - a1).cos())).acos();
+        let rf = 2.0 / beta * (beta / 2.0).tan();
+        let expected = (t1 + t2) * (50.0 * rf);
+        assert!(
+            ((b - a) - expected).norm() < 1e-9,
+            "{} vs {expected}",
+            b - a
+        );
+        assert!(
+            (beta.to_degrees() - 11.16).abs() < 0.01,
+            "{}",
+            beta.to_degrees()
+        );
+        // North, east and TVD of the step, as tables list them.
+        eprintln!(
+            "dN {:.2} dE {:.2} dTVD {:.2}",
+            (b - a).x,
+            (b - a).y,
+            -(b - a).z
+        );
+    }
+
+    #[test]
+    fn bad_surveys_are_refused_naming_the_station() {
+        let e = Survey::new(
+            vec![st(0.0, 0.0, 0.0), st(100.0, 1.0, 0.0), st(90.0, 2.0, 0.0)],
+            30.0,
+        );
+        assert!(matches!(e, Err(SurveyError::OutOfOrder { index: 2, .. })));
+        let e = Survey::new(vec![st(0.0, 0.0, 0.0), st(10.0, 45.0, 0.0)], 30.0).unwrap_err();
+        assert!(e.to_string().contains("135.00 deg/30 m"), "{e}");
+        let e = Survey::new(vec![st(5.0, 0.0, 0.0)], 30.0).unwrap_err();
+        assert!(matches!(e, SurveyError::NotAtSurface { .. }));
+    }
+}
