@@ -23,6 +23,7 @@ pub mod params;
 pub mod plot;
 pub mod realtime;
 pub mod runner;
+pub mod sweep;
 pub mod topics;
 pub mod units;
 pub mod well;

@@ -136,6 +136,30 @@ enum Command {
         #[arg(long)]
         output_dir: Option<String>,
     },
+    /// Run a grid of parameter overrides on all cores: one CSV row per
+    /// point with its metrics (a failed point is recorded with its reason);
+    /// re-running with the same --output resumes, skipping the points done.
+    Sweep {
+        #[arg(long, default_value = "params/default.yaml")]
+        params: String,
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+        /// An axis KEY=START:STOP:COUNT (repeat for more axes).
+        #[arg(long, required = true)]
+        grid: Vec<String>,
+        /// Sim time per point (s).
+        #[arg(long)]
+        duration: f64,
+        /// Metrics to write (default: all of them).
+        #[arg(long)]
+        metric: Vec<String>,
+        /// The CSV to write (or resume).
+        #[arg(long)]
+        output: String,
+        /// Worker threads (default: every core).
+        #[arg(long)]
+        jobs: Option<usize>,
+    },
     /// Bag maintenance.
     Bag {
         #[command(subcommand)]
@@ -203,6 +227,15 @@ fn main() {
         Command::Bag {
             command: BagCommand::Repair { dir },
         } => repair(&dir),
+        Command::Sweep {
+            params,
+            set,
+            grid,
+            duration,
+            metric,
+            output,
+            jobs,
+        } => sweep(&params, &set, &grid, duration, &metric, &output, jobs),
         Command::Drag {
             params,
             set,
@@ -216,6 +249,65 @@ fn main() {
         eprintln!("error: {e:#}");
         std::process::exit(2);
     }
+}
+
+fn sweep(
+    params: &str,
+    set: &[String],
+    grid: &[String],
+    duration: f64,
+    metric: &[String],
+    output: &str,
+    jobs: Option<usize>,
+) -> Result<()> {
+    use drillstring_sim::sweep::{check_metrics, Axis, Sweep, METRICS};
+    if !(duration.is_finite() && duration > 0.0) {
+        bail!("--duration {duration} must be a positive number of seconds");
+    }
+    // The file and overrides are checked once up front: a typo there is
+    // not a failed point but a sweep that cannot start.
+    Params::load(params, set)?;
+    let axes = grid
+        .iter()
+        .map(|g| Axis::parse(g))
+        .collect::<Result<Vec<_>, _>>()?;
+    for a in &axes {
+        drillstring_sim::params::source::lookup(&a.key)
+            .with_context(|| format!("--grid {}", a.key))?;
+    }
+    let metrics: Vec<String> = if metric.is_empty() {
+        METRICS.iter().map(|(m, _)| m.to_string()).collect()
+    } else {
+        check_metrics(metric)?;
+        metric.to_vec()
+    };
+    let sweep = Sweep {
+        params: params.to_string(),
+        set: set.to_vec(),
+        axes,
+        duration,
+        metrics,
+    };
+    let jobs = jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let total = drillstring_sim::sweep::points(&sweep.axes).len() as u64;
+    let bar = if std::io::stderr().is_terminal() {
+        indicatif::ProgressBar::new(total)
+    } else {
+        indicatif::ProgressBar::hidden()
+    };
+    let started = std::time::Instant::now();
+    let summary = sweep.run(std::path::Path::new(output), jobs, || bar.inc(1))?;
+    bar.finish_and_clear();
+    let wall = started.elapsed().as_secs_f64();
+    println!(
+        "{} points: {} run ({} failed), {} already done; {wall:.2} s on {jobs} workers ({:.2} points/s); wrote {output}",
+        summary.points,
+        summary.run,
+        summary.failed,
+        summary.skipped,
+        summary.run as f64 / wall.max(1e-9)
+    );
+    Ok(())
 }
 
 fn drag(

@@ -1,0 +1,107 @@
+//! Sweeps: every point's row is what a single run of the same overrides
+//! gives, bit for bit, whatever the number of workers; a sweep cut short
+//! resumes, running only the points not yet written; a point whose
+//! parameters are refused is a failed row with the reason, and the sweep
+//! goes on.
+
+use drillstring_sim::sweep::{points, run_point, Axis, Sweep, METRICS};
+
+fn sweep(grid: &[&str]) -> Sweep {
+    Sweep {
+        params: "params/default.yaml".into(),
+        set: vec![],
+        axes: grid.iter().map(|g| Axis::parse(g).unwrap()).collect(),
+        duration: 0.3,
+        metrics: METRICS.iter().map(|(m, _)| m.to_string()).collect(),
+    }
+}
+
+fn tmp(name: &str) -> std::path::PathBuf {
+    let p = std::env::temp_dir().join(format!("ds_sweep_{}_{name}.csv", std::process::id()));
+    let _ = std::fs::remove_file(&p);
+    p
+}
+
+#[test]
+fn rows_are_single_runs_bit_for_bit_on_any_number_of_workers() {
+    let s = sweep(&["top.surface_torque=1000:5000:3", "bit.cg_offset=0.0:0.01:2"]);
+    let (one, two) = (tmp("one"), tmp("two"));
+    let a = s.run(&one, 1, || {}).unwrap();
+    let b = s.run(&two, 2, || {}).unwrap();
+    assert_eq!((a.points, a.run, a.failed), (6, 6, 0));
+    assert_eq!(b.run, 6);
+    let text = std::fs::read_to_string(&one).unwrap();
+    assert_eq!(text, std::fs::read_to_string(&two).unwrap());
+    let all = points(&s.axes);
+    for (i, line) in text.lines().skip(1).enumerate() {
+        let direct = run_point(&s.params, &s.set, &s.axes, &all[i], s.duration);
+        assert_eq!(line, s.row(i, &all[i], &direct));
+    }
+    // The grid reaches the physics: more torque, faster bit.
+    let rpm: Vec<f64> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(5).unwrap().parse().unwrap())
+        .collect();
+    assert!(rpm[0] < rpm[2] && rpm[2] < rpm[4], "{rpm:?}");
+}
+
+#[test]
+fn a_sweep_cut_short_resumes_with_only_the_points_not_written() {
+    let s = sweep(&["top.surface_torque=1000:4000:4"]);
+    let out = tmp("resume");
+    s.run(&out, 2, || {}).unwrap();
+    let full = std::fs::read_to_string(&out).unwrap();
+    // A crash after three rows, in the middle of writing the fourth.
+    let lines: Vec<&str> = full.lines().collect();
+    let cut = format!(
+        "{}\n{}\n{}\n{}\n{}",
+        lines[0],
+        lines[1],
+        lines[3],
+        lines[4],
+        &lines[2][..5]
+    );
+    std::fs::write(&out, cut).unwrap();
+    let ran = std::sync::atomic::AtomicUsize::new(0);
+    let r = s
+        .run(&out, 2, || {
+            ran.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        })
+        .unwrap();
+    assert_eq!((r.run, r.skipped), (1, 3));
+    assert_eq!(ran.into_inner(), 1);
+    assert_eq!(std::fs::read_to_string(&out).unwrap(), full);
+    // Another grid cannot resume into this file.
+    let e = sweep(&["top.surface_torque=1000:4000:4", "mud.lateral_drag=0:1:2"])
+        .run(&out, 1, || {})
+        .unwrap_err();
+    assert!(e.to_string().contains("another sweep"), "{e}");
+}
+
+#[test]
+fn a_refused_point_is_a_failed_row_and_the_sweep_goes_on() {
+    let s = sweep(&["stabilizers.clearance=-0.001:0.001:3"]);
+    let out = tmp("failed");
+    let r = s.run(&out, 2, || {}).unwrap();
+    assert_eq!((r.run, r.failed), (3, 1));
+    let text = std::fs::read_to_string(&out).unwrap();
+    let rows: Vec<&str> = text.lines().skip(1).collect();
+    assert!(
+        rows[0].contains(",failed,") && rows[0].contains("stabilizers.clearance"),
+        "{}",
+        rows[0]
+    );
+    assert!(rows[1].contains(",ok,") && rows[2].contains(",ok,"));
+}
+
+#[test]
+fn grid_axes_are_parsed_or_refused_by_name() {
+    let a = Axis::parse("string.segments=10:30:3").unwrap();
+    assert_eq!(a.values, vec![10.0, 20.0, 30.0]);
+    assert_eq!(Axis::parse("x=2:9:1").unwrap().values, vec![2.0]);
+    for bad in ["nokey", "k=1:2", "k=1:nan:3", "k=1:2:0"] {
+        let e = Axis::parse(bad).unwrap_err().to_string();
+        assert!(e.contains(bad), "{e}");
+    }
+}
