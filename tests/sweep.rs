@@ -105,3 +105,29 @@ fn grid_axes_are_parsed_or_refused_by_name() {
         assert!(e.contains(bad), "{e}");
     }
 }
+
+#[test]
+fn a_two_axis_sweep_is_mapped_and_a_one_axis_one_is_refused() {
+    use drillstring_sim::plot::sweep_map::draw;
+    let s = sweep(&["top.surface_torque=1000:3000:3", "bit.cg_offset=0.0:0.01:2"]);
+    let out = tmp("map");
+    s.run(&out, 2, || {}).unwrap();
+    let png = out.with_extension("png");
+    draw(&out, "max_stabilizer_reaction", Some(100.0), &png).unwrap();
+    let bytes = std::fs::read(&png).unwrap();
+    let size = (
+        u32::from_be_bytes(bytes[16..20].try_into().unwrap()),
+        u32::from_be_bytes(bytes[20..24].try_into().unwrap()),
+    );
+    assert_eq!(size, (1400, 900));
+    let e = draw(&out, "no_such_metric", None, &png)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("no_such_metric"), "{e}");
+    let one = tmp("map1");
+    sweep(&["top.surface_torque=1000:3000:2"])
+        .run(&one, 1, || {})
+        .unwrap();
+    let e = draw(&one, "max_wob", None, &png).unwrap_err().to_string();
+    assert!(e.contains("exactly two axes"), "{e}");
+}

@@ -159,6 +159,15 @@ enum Command {
         /// Worker threads (default: every core).
         #[arg(long)]
         jobs: Option<usize>,
+        /// Draw the map of a two-axis sweep into this PNG.
+        #[arg(long)]
+        map: Option<String>,
+        /// The metric the map colours by (default: the first written).
+        #[arg(long)]
+        map_metric: Option<String>,
+        /// Outline the cells whose metric is at least this (a boundary).
+        #[arg(long, allow_negative_numbers = true)]
+        boundary: Option<f64>,
     },
     /// Bag maintenance.
     Bag {
@@ -181,70 +190,89 @@ enum BagCommand {
 
 fn main() {
     let cli = Cli::parse();
-    let result = match cli.command {
-        Command::Simulate {
-            params,
-            set,
-            duration,
-            output,
-            rate,
-            inputs,
-            namespace,
-        } => simulate(
-            &params,
-            &set,
-            duration,
-            &output,
-            rate,
-            inputs.as_deref(),
-            &namespace,
-        ),
-        Command::Modes {
-            params,
-            set,
-            count,
-            output,
-        } => modes(&params, &set, count, output.as_deref()),
-        Command::Bench {
-            params,
-            set,
-            segments,
-            duration,
-            repeat,
-        } => bench(&params, &set, &segments, duration, repeat),
-        Command::Plot { input, output_dir } => plot(&input, &output_dir),
-        Command::ParamsTable => {
-            print!("{}", drillstring_sim::params::spec::markdown_table());
-            Ok(())
-        }
-        Command::Campbell {
-            params,
-            set,
-            rpm,
-            count,
-            output,
-        } => campbell(&params, &set, &rpm, count, output.as_deref()),
-        Command::Bag {
-            command: BagCommand::Repair { dir },
-        } => repair(&dir),
-        Command::Sweep {
-            params,
-            set,
-            grid,
-            duration,
-            metric,
-            output,
-            jobs,
-        } => sweep(&params, &set, &grid, duration, &metric, &output, jobs),
-        Command::Drag {
-            params,
-            set,
-            friction,
-            wob,
-            tob,
-            output_dir,
-        } => drag(&params, &set, &friction, wob, tob, output_dir.as_deref()),
-    };
+    let result =
+        match cli.command {
+            Command::Simulate {
+                params,
+                set,
+                duration,
+                output,
+                rate,
+                inputs,
+                namespace,
+            } => simulate(
+                &params,
+                &set,
+                duration,
+                &output,
+                rate,
+                inputs.as_deref(),
+                &namespace,
+            ),
+            Command::Modes {
+                params,
+                set,
+                count,
+                output,
+            } => modes(&params, &set, count, output.as_deref()),
+            Command::Bench {
+                params,
+                set,
+                segments,
+                duration,
+                repeat,
+            } => bench(&params, &set, &segments, duration, repeat),
+            Command::Plot { input, output_dir } => plot(&input, &output_dir),
+            Command::ParamsTable => {
+                print!("{}", drillstring_sim::params::spec::markdown_table());
+                Ok(())
+            }
+            Command::Campbell {
+                params,
+                set,
+                rpm,
+                count,
+                output,
+            } => campbell(&params, &set, &rpm, count, output.as_deref()),
+            Command::Bag {
+                command: BagCommand::Repair { dir },
+            } => repair(&dir),
+            Command::Sweep {
+                params,
+                set,
+                grid,
+                duration,
+                metric,
+                output,
+                jobs,
+                map,
+                map_metric,
+                boundary,
+            } => sweep(&params, &set, &grid, duration, &metric, &output, jobs).and_then(|first| {
+                match map {
+                    Some(png) => {
+                        let m = map_metric.unwrap_or(first);
+                        drillstring_sim::plot::sweep_map::draw(
+                            std::path::Path::new(&output),
+                            &m,
+                            boundary,
+                            std::path::Path::new(&png),
+                        )?;
+                        println!("wrote {png}");
+                        Ok(())
+                    }
+                    None => Ok(()),
+                }
+            }),
+            Command::Drag {
+                params,
+                set,
+                friction,
+                wob,
+                tob,
+                output_dir,
+            } => drag(&params, &set, &friction, wob, tob, output_dir.as_deref()),
+        };
     if let Err(e) = result {
         eprintln!("error: {e:#}");
         std::process::exit(2);
@@ -259,7 +287,7 @@ fn sweep(
     metric: &[String],
     output: &str,
     jobs: Option<usize>,
-) -> Result<()> {
+) -> Result<String> {
     use drillstring_sim::sweep::{check_metrics, Axis, Sweep, METRICS};
     if !(duration.is_finite() && duration > 0.0) {
         bail!("--duration {duration} must be a positive number of seconds");
@@ -307,7 +335,7 @@ fn sweep(
         summary.skipped,
         summary.run as f64 / wall.max(1e-9)
     );
-    Ok(())
+    Ok(sweep.metrics[0].clone())
 }
 
 fn drag(

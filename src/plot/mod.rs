@@ -3,6 +3,7 @@
 pub mod data;
 pub mod drag;
 pub mod figures;
+pub mod sweep_map;
 
 pub use data::{PlotData, PlotError};
 pub use figures::draw_all;
