@@ -23,6 +23,8 @@ pub struct BitRock {
     pub sigma: f64,
     pub wearflat: f64,
     pub mu: f64,
+    /// Velocity weakening: dynamic coefficient and weakening speed (rad/s).
+    pub weakening: Option<(f64, f64)>,
     pub gamma: f64,
     pub contact_stiffness: f64,
     pub contact_damping: f64,
@@ -58,6 +60,7 @@ impl BitRock {
             sigma: rock.contact_strength,
             wearflat: rock.wearflat_length,
             mu: rock.friction_coefficient,
+            weakening: rock.velocity_weakening,
             gamma: rock.bit_geometry,
             contact_stiffness: rock.contact_stiffness,
             contact_damping: rock.contact_damping,
@@ -117,7 +120,9 @@ impl BitRock {
         let depth_of_cut = w_cut / cut_coeff;
         let (sign, dsign) = smooth_sign(omega, self.regularization_speed);
         let t_cut = self.epsilon * self.radius * self.radius * depth_of_cut / 2.0;
-        let t_friction = self.mu * self.gamma * self.radius * w_friction / 2.0;
+        let (mu, dmu) = self.friction(omega);
+        let t_friction = mu * self.gamma * self.radius * w_friction / 2.0;
+        let dt_friction = dmu * self.gamma * self.radius * w_friction / 2.0;
         BitRockState {
             wob,
             tob: (t_cut + t_friction) * sign,
@@ -126,7 +131,24 @@ impl BitRock {
             in_contact,
             contact_stiffness: if in_contact { k } else { 0.0 },
             contact_damping: if in_contact { c } else { 0.0 },
-            tob_slope: (t_cut + t_friction) * dsign,
+            tob_slope: (t_cut + t_friction) * dsign + dt_friction * sign,
+        }
+    }
+
+    /// The wear flats' friction coefficient at bit speed `omega` and its
+    /// derivative: constant, or velocity weakening mu_d + (mu_s - mu_d)
+    /// exp(-|omega| / w_v) (static > dynamic makes the torque fall with
+    /// speed: negative damping, the stick-slip driver).
+    pub fn friction(&self, omega: f64) -> (f64, f64) {
+        match self.weakening {
+            None => (self.mu, 0.0),
+            Some((mu_d, w_v)) => {
+                let e = (-omega.abs() / w_v).exp();
+                (
+                    mu_d + (self.mu - mu_d) * e,
+                    -(self.mu - mu_d) * e / w_v * omega.signum(),
+                )
+            }
         }
     }
 }
@@ -147,4 +169,59 @@ pub fn thesis_torque(tt: &ThesisTorque, w0: f64, t: f64, phi: f64, omega: f64) -
     let magnitude = tt.mean + tt.amplitude * (tt.harmonic as f64 * phi).sin();
     let (sign, dsign) = smooth_sign(omega, w0);
     (magnitude * sign, magnitude.abs() * dsign)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn law(weakening: Option<(f64, f64)>) -> BitRock {
+        let p = crate::params::Params::default();
+        let mut rock = p.rock.clone();
+        rock.velocity_weakening = weakening;
+        BitRock::new(&rock, 0.1)
+    }
+
+    /// The bit pressed on the rock with its wear flats loaded to half their
+    /// capacity (all friction, no cutting), turning at `omega`.
+    fn torque(b: &BitRock, omega: f64) -> BitRockState {
+        let wob = 0.5 * b.friction_capacity();
+        let z = -wob / b.contact_stiffness;
+        b.evaluate(z, 0.0, omega, 0.0, 1e-3)
+    }
+
+    #[test]
+    fn velocity_weakening_falls_from_static_to_dynamic_and_is_off_by_default() {
+        let constant = law(None);
+        let weak = law(Some((0.4, 1.0)));
+        let wf = 0.5 * constant.friction_capacity();
+        let t = |mu: f64| mu * constant.gamma * constant.radius * wf / 2.0;
+        // Well above the regularisation speed (0.2 rad/s): the sign is 1.
+        let slow = torque(&weak, 2.0);
+        let fast = torque(&weak, 50.0);
+        let mu_at = |w: f64| 0.4 + (0.6 - 0.4) * (-w).exp();
+        assert!(
+            (slow.tob / t(mu_at(2.0)) - 1.0).abs() < 1e-3,
+            "{}",
+            slow.tob
+        );
+        assert!((fast.tob / t(0.4) - 1.0).abs() < 1e-3);
+        assert!(
+            slow.tob > fast.tob,
+            "static above dynamic: the torque falls with speed"
+        );
+        // Negative slope between (the destabilising part), matching a
+        // finite difference.
+        let (a, b) = (torque(&weak, 3.0), torque(&weak, 3.0 + 1e-6));
+        let fd = (b.tob - a.tob) / 1e-6;
+        assert!(
+            a.tob_slope < 0.0 && (a.tob_slope / fd - 1.0).abs() < 1e-4,
+            "{} vs {fd}",
+            a.tob_slope
+        );
+        // Off, the coefficient is the one given at every speed.
+        for w in [2.0, 50.0] {
+            assert!((torque(&constant, w).tob / t(0.6) - 1.0).abs() < 1e-3);
+        }
+    }
 }

@@ -214,6 +214,8 @@ pub struct Rock {
     pub contact_strength: f64,
     pub wearflat_length: f64,
     pub friction_coefficient: f64,
+    /// Velocity weakening: (dynamic coefficient, weakening speed rad/s).
+    pub velocity_weakening: Option<(f64, f64)>,
     pub bit_geometry: f64,
     pub contact_stiffness: f64,
     pub contact_damping: f64,

@@ -469,6 +469,12 @@ fn rock(set: &ParamSet) -> Result<Rock, ParamError> {
         contact_strength: set.f64("rock.contact_strength"),
         wearflat_length: set.f64("rock.wearflat_length"),
         friction_coefficient: set.f64("rock.friction_coefficient"),
+        velocity_weakening: set.bool("rock.velocity_weakening").then(|| {
+            (
+                set.f64("rock.dynamic_friction_coefficient"),
+                set.f64("rock.weakening_speed"),
+            )
+        }),
         bit_geometry: set.f64("rock.bit_geometry"),
         contact_stiffness: set.f64("rock.contact_stiffness"),
         contact_damping: set.f64("rock.contact_damping"),
