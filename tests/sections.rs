@@ -115,6 +115,38 @@ fn the_hung_string_in_mud_carries_its_buoyed_weight_below_at_every_hinge() {
     assert_eq!(chain.hydraulic_steps.len(), 2);
 }
 
+/// Torsion alone: no gravity or mud, the top held, the bit free.
+const TORSION: &str = "    gravity: {enabled: false}
+    mud: {hydraulic_forces: false}
+    top: {axial: held, lateral: pinned, torsional: held}
+    bit: {axial: free, lateral: free, torsional: free, cg_offset: 0.0}
+    stabilizers: {depths: []}
+";
+
+/// The root of `f` in [lo, hi] (f(lo) < 0 < f(hi)) by bisection.
+fn root(f: impl Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> f64 {
+    assert!(f(lo) < 0.0 && f(hi) > 0.0, "no sign change in [{lo}, {hi}]");
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if f(mid) > 0.0 {
+            hi = mid
+        } else {
+            lo = mid
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+/// The lowest torsional natural frequency from `modes` (Hz).
+fn first_torsional(p: &Params) -> f64 {
+    natural_modes(p)
+        .unwrap()
+        .iter()
+        .find(|m| m.direction == Direction::Torsional && !m.rigid)
+        .map(|m| m.frequency_hz)
+        .unwrap()
+}
+
 /// Two shafts in series, fixed at the top, free at the bottom: the
 /// frequency equation tan(w L1 / c1) tan(w L2 / c2) = Z1 / Z2 with the
 /// torsional impedances Z = rho J c. Its first root against `modes`.
@@ -124,14 +156,7 @@ fn a_two_section_string_has_the_torsional_modes_of_two_shafts_in_series() {
         Sec("pipe", "drill_pipe", 900.0, 6.0, 0.127, 0.1086, ""),
         Sec("collars", "collar", 100.0, 1.0, 0.2032, 0.0714, ""),
     ];
-    let rest = "    gravity: {enabled: false}
-    mud: {hydraulic_forces: false}
-    top: {axial: held, lateral: pinned, torsional: held}
-    bit: {axial: free, lateral: free, torsional: free, cg_offset: 0.0}
-    stabilizers: {depths: []}
-    vard: {depth: 1000.0}
-";
-    let p = load(&params_text(&sections, rest)).unwrap();
+    let p = load(&params_text(&sections, TORSION)).unwrap();
     let (e, nu, rho): (f64, f64, f64) = (210.0e9, 0.3, 7860.0);
     let c = (e / (2.0 * (1.0 + nu)) / rho).sqrt();
     let polar = |od: f64, id: f64| PI * (od.powi(4) - id.powi(4)) / 32.0;
@@ -140,23 +165,8 @@ fn a_two_section_string_has_the_torsional_modes_of_two_shafts_in_series() {
     let f = |w: f64| (w * 900.0 / c).tan() * (w * 100.0 / c).tan() - ratio;
     // First root: below the pipe's own quarter wave (tan of its argument
     // positive and finite), found by bisection.
-    let (mut lo, mut hi) = (1e-6, 0.5 * PI * c / 900.0 - 1e-9);
-    assert!(f(lo) < 0.0 && f(hi) > 0.0);
-    for _ in 0..200 {
-        let mid = 0.5 * (lo + hi);
-        if f(mid) > 0.0 {
-            hi = mid
-        } else {
-            lo = mid
-        }
-    }
-    let exact = 0.5 * (lo + hi) / (2.0 * PI);
-    let modes = natural_modes(&p).unwrap();
-    let first = modes
-        .iter()
-        .find(|m| m.direction == Direction::Torsional && !m.rigid)
-        .map(|m| m.frequency_hz)
-        .unwrap();
+    let exact = root(f, 1e-6, 0.5 * PI * c / 900.0 - 1e-9) / (2.0 * PI);
+    let first = first_torsional(&p);
     eprintln!(
         "first torsional mode {first:.5} Hz, continuum {exact:.5} Hz ({:+.3} %)",
         100.0 * (first / exact - 1.0)
@@ -172,37 +182,16 @@ fn pipe_with_a_short_bha_is_the_torsional_pendulum() {
         Sec("pipe", "drill_pipe", 1500.0, 10.0, 0.127, 0.1086, ""),
         Sec("bha", "collar", 15.0, 1.5, 0.2032, 0.0714, ""),
     ];
-    let rest = "    gravity: {enabled: false}
-    mud: {hydraulic_forces: false}
-    top: {axial: held, lateral: pinned, torsional: held}
-    bit: {axial: free, lateral: free, torsional: free, cg_offset: 0.0}
-    stabilizers: {depths: []}
-    vard: {depth: 1500.0}
-";
-    let p = load(&params_text(&sections, rest)).unwrap();
+    let p = load(&params_text(&sections, TORSION)).unwrap();
     let (e, nu, rho): (f64, f64, f64) = (210.0e9, 0.3, 7860.0);
     let c = (e / (2.0 * (1.0 + nu)) / rho).sqrt();
     let polar = |od: f64, id: f64| PI * (od.powi(4) - id.powi(4)) / 32.0;
     let (jp, jb) = (polar(0.127, 0.1086), polar(0.2032, 0.0714));
     let inertia_ratio = rho * jp * 1500.0 / (rho * jb * 15.0);
     let g = |b: f64| b * b.tan() - inertia_ratio;
-    let (mut lo, mut hi) = (1e-9, 0.5 * PI - 1e-12);
-    for _ in 0..200 {
-        let mid = 0.5 * (lo + hi);
-        if g(mid) > 0.0 {
-            hi = mid
-        } else {
-            lo = mid
-        }
-    }
-    let beta = 0.5 * (lo + hi);
+    let beta = root(g, 1e-9, 0.5 * PI - 1e-12);
     let exact = beta * c / 1500.0 / (2.0 * PI);
-    let modes = natural_modes(&p).unwrap();
-    let first = modes
-        .iter()
-        .find(|m| m.direction == Direction::Torsional && !m.rigid)
-        .map(|m| m.frequency_hz)
-        .unwrap();
+    let first = first_torsional(&p);
     eprintln!(
         "pendulum: {first:.5} Hz, beta tan beta: {exact:.5} Hz ({:+.3} %), period {:.2} s",
         100.0 * (first / exact - 1.0),
