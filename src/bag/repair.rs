@@ -81,7 +81,6 @@ pub fn repair(dir: &Path) -> Result<Repair, BagError> {
     }
     std::fs::rename(&file, &original).map_err(|e| io(&file, e))?;
     let mut bag = BagWriter::create_file(dir, &file_name)?;
-    let mut last_time_ns = None;
     let mut known = std::collections::BTreeSet::new();
     for m in &messages {
         let topic = m.channel.topic.as_str();
@@ -94,14 +93,13 @@ pub fn repair(dir: &Path) -> Result<Repair, BagError> {
             bag.add_channel(topic, type_name, encoding, schema, &m.channel.metadata)?;
         }
         bag.write_cdr(topic, type_name, m.log_time, &m.data)?;
-        last_time_ns = Some(m.log_time);
     }
     bag.finish()?;
     Ok(Repair::Repaired {
         file,
         original,
         messages: messages.len() as u64,
-        last_time_ns,
+        last_time_ns: messages.last().map(|m| m.log_time),
         stopped_at,
     })
 }

@@ -207,11 +207,7 @@ impl Chain {
             .map(|(s, section)| Segment::new(section, s.body_length))
             .collect();
         let damping = DampingRule::new(p, &sections);
-        let joints: Vec<Joint> = sections
-            .iter()
-            .zip(&segments)
-            .map(|(section, segment)| damping.joint(section, segment))
-            .collect();
+        let joints: Vec<Joint> = segments.iter().map(|s| damping.joint(s)).collect();
         let g = p.gravity;
         let mud = p.mud.hydraulic_forces;
         let mut bodies = Vec::with_capacity(p.string.segments);
@@ -227,9 +223,7 @@ impl Chain {
             if k > 0 {
                 // The hinge across a section change: the two half-bodies it
                 // joins in series.
-                hinges.push(
-                    damping.junction((&sections[k - 1], &segments[k - 1]), (&section, &segment)),
-                );
+                hinges.push(damping.junction(&segments[k - 1], &segment));
             }
             for j in 0..stretch.bodies {
                 if j > 0 {
@@ -333,11 +327,7 @@ impl Chain {
     /// At a section change, the area below it (a hinge there carries the
     /// force of the section below: the step force acts on the body above).
     pub fn pressure_area(&self, depth: f64) -> f64 {
-        let k = self
-            .stretches
-            .iter()
-            .rposition(|s| s.top_depth <= depth)
-            .unwrap_or(0);
+        let k = self.stretch_at(depth);
         let pa = self.pressure_area[k];
         pa.top + pa.gradient * (depth - self.stretches[k].top_depth)
     }
@@ -361,12 +351,7 @@ impl Chain {
     /// at the top; a depth on a hinge belongs to the body below it, the
     /// bit's depth to the last body, a depth above the top to body 0).
     pub fn body_at(&self, depth: f64) -> usize {
-        let s = self
-            .stretches
-            .iter()
-            .rev()
-            .find(|s| s.top_depth <= depth)
-            .unwrap_or(&self.stretches[0]);
+        let s = &self.stretches[self.stretch_at(depth)];
         let i = ((depth - s.top_depth) / s.body_length).floor();
         let within = if i < 0.0 {
             0
@@ -374,6 +359,15 @@ impl Chain {
             (i as usize).min(s.bodies - 1)
         };
         s.first_body + within
+    }
+
+    /// The stretch holding a depth: the last one starting at or above it
+    /// (the first for a depth above the top).
+    fn stretch_at(&self, depth: f64) -> usize {
+        self.stretches
+            .iter()
+            .rposition(|s| s.top_depth <= depth)
+            .unwrap_or(0)
     }
 
     /// Total mass of the string (kg).
@@ -400,7 +394,14 @@ enum DampingRule {
         lateral: f64,
         torsional: f64,
     },
-    Coefficients(HingeDamping),
+    /// Fixed coefficients: axial N s/m, transverse N s/m, bending and
+    /// torsional N m s/rad.
+    Coefficients {
+        axial: f64,
+        transverse: f64,
+        bending: f64,
+        torsional: f64,
+    },
 }
 
 impl DampingRule {
@@ -424,13 +425,23 @@ impl DampingRule {
                     torsional: retardation(torsional, w_torsion),
                 }
             }
-            ref c @ HingeDamping::Coefficients { .. } => DampingRule::Coefficients(c.clone()),
+            HingeDamping::Coefficients {
+                axial,
+                transverse,
+                bending,
+                torsional,
+            } => DampingRule::Coefficients {
+                axial,
+                transverse,
+                bending,
+                torsional,
+            },
         }
     }
 
     /// The hinge element inside a section: Table 2 stiffnesses and their
     /// dampers.
-    fn joint(&self, _section: &Section, segment: &Segment) -> Joint {
+    fn joint(&self, segment: &Segment) -> Joint {
         self.with_stiffness(
             segment.transverse_stiffness,
             segment.axial_stiffness,
@@ -442,9 +453,8 @@ impl DampingRule {
     /// The hinge across a section change: each stiffness is that of the
     /// two half-bodies in series, 2 k_a k_b / (k_a + k_b) for body
     /// stiffnesses k = EA / l etc. (a half-body is twice as stiff).
-    fn junction(&self, above: (&Section, &Segment), below: (&Section, &Segment)) -> Joint {
+    fn junction(&self, a: &Segment, b: &Segment) -> Joint {
         let series = |a: f64, b: f64| 2.0 * a * b / (a + b);
-        let (a, b) = (above.1, below.1);
         self.with_stiffness(
             series(a.transverse_stiffness, b.transverse_stiffness),
             series(a.axial_stiffness, b.axial_stiffness),
@@ -460,13 +470,12 @@ impl DampingRule {
                 lateral,
                 torsional,
             } => (axial * k_a, lateral * k_t, lateral * k_b, torsional * k_tor),
-            DampingRule::Coefficients(HingeDamping::Coefficients {
+            DampingRule::Coefficients {
                 axial,
                 transverse,
                 bending,
                 torsional,
-            }) => (axial, transverse, bending, torsional),
-            DampingRule::Coefficients(HingeDamping::Ratio { .. }) => (0.0, 0.0, 0.0, 0.0),
+            } => (axial, transverse, bending, torsional),
         };
         Joint {
             k_transverse: k_t,

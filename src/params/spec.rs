@@ -269,19 +269,22 @@ impl Group {
     }
 }
 
+/// The scripted loads: `loads.names`, `loads.<name>.*`.
+pub const LOADS: Group = Group {
+    prefix: "loads",
+    fields: LOAD_FIELDS,
+    member: "a scripted load",
+};
+
+/// The string's sections: `string.sections.names`, `string.sections.<name>.*`.
+pub const SECTIONS: Group = Group {
+    prefix: "string.sections",
+    fields: SECTION_FIELDS,
+    member: "a string section",
+};
+
 /// The named groups of the schema.
-pub const GROUPS: &[Group] = &[
-    Group {
-        prefix: "loads",
-        fields: LOAD_FIELDS,
-        member: "a scripted load",
-    },
-    Group {
-        prefix: "string.sections",
-        fields: SECTION_FIELDS,
-        member: "a string section",
-    },
-];
+pub const GROUPS: &[Group] = &[LOADS, SECTIONS];
 
 /// The spec of a fixed key, if it is one.
 pub fn find(key: &str) -> Option<&'static Spec> {

@@ -48,7 +48,7 @@ impl Params {
 /// The string: one section from the `string.*` keys, or the sections of
 /// `string.sections`, with the length and body count they add up to.
 fn string(set: &ParamSet) -> Result<StringParams, ParamError> {
-    let names = members(set, &spec::GROUPS[1])?;
+    let names = members(set, &spec::SECTIONS)?;
     if names.is_empty() {
         return one_section(set);
     }
@@ -602,7 +602,7 @@ fn members(set: &ParamSet, group: &spec::Group) -> Result<Vec<String>, ParamErro
 /// The scripted loads named in `loads.names`.
 fn loads(set: &ParamSet, string: &StringParams) -> Result<Vec<ScriptedLoad>, ParamError> {
     let mut loads = Vec::new();
-    let names = members(set, &spec::GROUPS[0])?;
+    let names = members(set, &spec::LOADS)?;
     for name in &names {
         let k = |f: &str| format!("loads.{name}.{f}");
         let load = ScriptedLoad {
