@@ -110,10 +110,14 @@ def test_a_huge_step_request_is_refused_and_a_long_one_is_interruptible(ros, sta
     n = start_node(overrides=["node.start_paused:=true"])
     r = ros.call(StepSimulation, n.topic("step"), StepSimulation.Request(steps=4_000_000_000))
     assert not r.success and "at most" in r.message, r.message
+    clocks = ros.collect(Clock, "/clock", matched=True)
     client = ros.node.create_client(StepSimulation, n.topic("step"))
     ros.spin_until(client.service_is_ready, 20.0, "step")
     long_step = client.call_async(StepSimulation.Request(steps=9_000_000))
-    ros.spin_for(1.0)
+    # The node is paused at t = 0, so sim time moving proves the step is
+    # running (a fixed sleep raced a loaded machine: the request could land
+    # after the resume below).
+    ros.spin_until(lambda: any(t(c.clock) > 0.0 for c in clocks), 20.0, "sim time moving under the step request")
     # While it runs, other services answer, and resuming interrupts it.
     t0 = time.monotonic()
     r = ros.call(SetBool, n.topic("pause"), SetBool.Request(data=False))
