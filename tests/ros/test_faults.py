@@ -133,9 +133,12 @@ def test_sigint_and_sigterm_stop_the_node_promptly(ros, start_node, overrides):
         ros.call(GetParameters, f"{n.namespace}/drillstring_sim/get_parameters",
                  GetParameters.Request(names=["string.segments"]))
         if "start_paused" in overrides[0]:
+            clocks = ros.collect(Clock, "/clock", matched=True)
             client = ros.node.create_client(StepSimulation, n.topic("step"))
+            ros.spin_until(client.service_is_ready, 20.0, "step")
             client.call_async(StepSimulation.Request(steps=9_000_000))
-            ros.spin_for(0.5)
+            # The signal must land while the long step is running.
+            ros.spin_until(lambda: any(t(c.clock) > 0.0 for c in clocks), 20.0, "sim time moving under the step")
         t0 = time.monotonic()
         n.proc.send_signal(sig)
         n.proc.wait(timeout=10)
