@@ -4,7 +4,8 @@
 
 use thiserror::Error;
 
-use crate::params::Params;
+use crate::params::{DriveController, Params};
+use crate::rig::DriveCommand;
 
 /// The VARD tool command.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -24,6 +25,8 @@ pub struct Inputs {
     /// Hook load (N), used when the top hangs on the hook.
     pub hook_load: f64,
     pub vard: VardCommand,
+    /// The top drive's controller and speed setpoint (with a top drive).
+    pub drive: DriveCommand,
 }
 
 impl Inputs {
@@ -36,6 +39,10 @@ impl Inputs {
                 enabled: p.vard.enabled,
                 amplitude: p.vard.amplitude,
                 frequency: p.vard.frequency,
+            },
+            drive: DriveCommand {
+                controller: p.top_drive.controller,
+                setpoint: p.top_drive.speed_setpoint,
             },
         }
     }
@@ -52,6 +59,10 @@ impl Inputs {
                 enabled: false,
                 amplitude: 0.0,
                 frequency: 0.0,
+            },
+            drive: DriveCommand {
+                controller: DriveController::Torque,
+                setpoint: 0.0,
             },
         }
     }

@@ -22,6 +22,7 @@ pub mod output;
 pub mod params;
 pub mod plot;
 pub mod realtime;
+pub mod rig;
 pub mod runner;
 pub mod sweep;
 pub mod topics;

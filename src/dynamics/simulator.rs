@@ -11,6 +11,7 @@ use super::state::State;
 use crate::inputs::Inputs;
 use crate::model::{Chain, LoadSetup, Model};
 use crate::params::Params;
+use crate::rig::DriveState;
 
 /// The drillstring simulator.
 #[derive(Debug, Clone)]
@@ -45,6 +46,11 @@ impl Simulator {
             )?;
         }
         set_spin(&model.chain, &mut state, params.initial.angular_velocity);
+        state.drive = DriveState::initial(
+            params.top_drive.controller,
+            params.initial.angular_velocity,
+            0.0,
+        );
         let inputs = Inputs::initial(params);
         let mut sim = Simulator {
             model,
@@ -146,13 +152,46 @@ impl Simulator {
     /// Evaluates the forces at the current state without stepping, so that
     /// the outputs describe the initial state too.
     fn refresh_outputs(&mut self) {
-        self.solver
-            .evaluate_at(&self.model, &self.inputs, &self.state);
+        let inputs = self.applied_inputs();
+        self.solver.evaluate_at(&self.model, &inputs, &self.state);
     }
 
-    /// Advances one fixed step (see [`StepSolver::step`]).
+    /// The inputs the string sees: with a top drive, its motor torque in
+    /// place of the surface torque input.
+    fn applied_inputs(&self) -> Inputs {
+        let mut inputs = self.inputs;
+        if self.model.top_drive.is_some() {
+            inputs.surface_torque = self.state.drive.torque;
+        }
+        inputs
+    }
+
+    /// Advances one fixed step (see [`StepSolver::step`]); with a top
+    /// drive, its controller and torque loop first set the torque held
+    /// over the step, from the quill speed and the string torque at the
+    /// step's start.
     pub fn step(&mut self) -> Result<(), StepError> {
-        self.solver.step(&self.model, &self.inputs, &mut self.state)
+        if let Some(td) = &self.model.top_drive {
+            let h = self.solver.settings().time_step;
+            let omega = self.state.bodies[0].omega.z;
+            let string_torque = self
+                .solver
+                .last_forces()
+                .hinge_torque
+                .first()
+                .copied()
+                .unwrap_or(0.0);
+            td.update(
+                &mut self.state.drive,
+                self.inputs.drive,
+                self.inputs.surface_torque,
+                omega,
+                string_torque,
+                h,
+            );
+        }
+        let inputs = self.applied_inputs();
+        self.solver.step(&self.model, &inputs, &mut self.state)
     }
 
     /// Steps until sim time reaches `t` (to the nearest step).

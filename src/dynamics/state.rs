@@ -7,6 +7,8 @@ use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 
 use super::predictor::DeltaHistory;
 use crate::model::Chain;
+use crate::params::DriveController;
+use crate::rig::DriveState;
 
 /// One rigid body's state.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -46,6 +48,8 @@ pub struct State {
     /// Contraction rate of the Newton iteration seen in recent steps, used
     /// to estimate the remaining error after the first correction.
     pub newton_rate: f64,
+    /// The top drive's controller and torque loop (unused without one).
+    pub drive: DriveState,
 }
 
 impl State {
@@ -76,6 +80,7 @@ impl State {
             history_w: vec![DeltaHistory::default(); n],
             last_step: 1.0,
             newton_rate: 1.0,
+            drive: DriveState::initial(DriveController::Torque, spin, 0.0),
         }
     }
 

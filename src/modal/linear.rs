@@ -79,9 +79,12 @@ impl OperatingPoint {
         let full = Model::new(&p);
         // Friction-type bit torques are regularised about zero speed; the
         // linearisation is about a steady state, so they only add damping.
+        // A top drive's inertia stays on the top body; its speed loop is
+        // left open (the modes of the string on a free drive).
         let model = Model {
             setup: full.setup.quiet(),
             chain: full.chain,
+            top_drive: None,
         };
         let start = State::initial(&model.chain, 0.0);
         let h = p.simulation.time_step;

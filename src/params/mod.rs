@@ -184,6 +184,68 @@ pub struct Top {
     pub max_hook_load: f64,
 }
 
+/// What sets the top drive's motor torque.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum DriveController {
+    /// The surface torque input (the prototype is the speed loop).
+    Torque,
+    /// A stiff speed loop (the conventional drive).
+    StiffPi,
+    /// A PI tuned to the string (SoftSpeed / SoftTorque).
+    SoftSpeed,
+    /// Impedance matching (Z-Torque).
+    ZTorque,
+}
+
+impl DriveController {
+    /// Every controller with its parameter / message name.
+    pub const NAMES: [(&'static str, DriveController); 4] = [
+        ("torque", DriveController::Torque),
+        ("stiff_pi", DriveController::StiffPi),
+        ("soft_speed", DriveController::SoftSpeed),
+        ("z_torque", DriveController::ZTorque),
+    ];
+
+    pub fn name(self) -> &'static str {
+        Self::NAMES
+            .iter()
+            .find(|(_, c)| *c == self)
+            .map_or("torque", |(n, _)| n)
+    }
+
+    pub fn from_name(name: &str) -> Option<DriveController> {
+        Self::NAMES
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|(_, c)| *c)
+    }
+}
+
+/// The top drive: inertia, torque loop and speed controllers (`top_drive.*`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct TopDriveParams {
+    pub enabled: bool,
+    pub motor_inertia: f64,
+    pub gear_ratio: f64,
+    pub quill_inertia: f64,
+    pub torque_time_constant: f64,
+    pub controller: DriveController,
+    pub speed_setpoint: f64,
+    pub max_speed: f64,
+    pub max_acceleration: f64,
+    pub stiff_bandwidth: f64,
+    pub stick_slip_frequency: f64,
+    pub soft_speed_damping: f64,
+    pub z_torque_time_constant: f64,
+}
+
+impl TopDriveParams {
+    /// The drive's inertia at the quill (kg m^2).
+    pub fn inertia(&self) -> f64 {
+        self.motor_inertia * self.gear_ratio * self.gear_ratio + self.quill_inertia
+    }
+}
+
 /// Bottom of the string (the bit).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Bit {
@@ -322,6 +384,7 @@ pub struct Params {
     pub gravity: f64,
     pub mud: Mud,
     pub top: Top,
+    pub top_drive: TopDriveParams,
     pub bit: Bit,
     pub rock: Rock,
     pub stabilizers: Stabilizers,

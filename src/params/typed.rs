@@ -18,6 +18,7 @@ impl Params {
         };
         let mud = mud(set)?;
         let top = top(set)?;
+        let top_drive = top_drive(set, &top)?;
         let bit = bit(set, &string)?;
         let rock = rock(set)?;
         let stabilizers = stabilizers(set, &string)?;
@@ -33,6 +34,7 @@ impl Params {
             gravity,
             mud,
             top,
+            top_drive,
             bit,
             rock,
             stabilizers,
@@ -356,6 +358,50 @@ fn mud(set: &ParamSet) -> Result<Mud, ParamError> {
         torsional_drag: set.f64("mud.torsional_drag"),
     };
     Ok(mud)
+}
+
+/// The top drive, which needs a driven top.
+fn top_drive(set: &ParamSet, top: &Top) -> Result<TopDriveParams, ParamError> {
+    let td = TopDriveParams {
+        enabled: set.bool("top_drive.enabled"),
+        motor_inertia: set.f64("top_drive.motor_inertia"),
+        gear_ratio: set.f64("top_drive.gear_ratio"),
+        quill_inertia: set.f64("top_drive.quill_inertia"),
+        torque_time_constant: set.f64("top_drive.torque_time_constant"),
+        controller: set.choice("top_drive.controller", &DriveController::NAMES),
+        speed_setpoint: set.f64("top_drive.speed_setpoint"),
+        max_speed: set.f64("top_drive.max_speed"),
+        max_acceleration: set.f64("top_drive.max_acceleration"),
+        stiff_bandwidth: set.f64("top_drive.stiff_bandwidth"),
+        stick_slip_frequency: set.f64("top_drive.stick_slip_frequency"),
+        soft_speed_damping: set.f64("top_drive.soft_speed_damping"),
+        z_torque_time_constant: set.f64("top_drive.z_torque_time_constant"),
+    };
+    if td.enabled && top.torsional != TopTorsional::Driven {
+        return Err(ParamError::Invalid {
+            key: "top_drive.enabled".into(),
+            value: "true".into(),
+            reason: "needs top.torsional = driven (the drive turns the top of the string)".into(),
+        });
+    }
+    if td.speed_setpoint.abs() > td.max_speed {
+        return Err(invalid(
+            "top_drive.speed_setpoint",
+            td.speed_setpoint,
+            format!(
+                "exceeds the rated top_drive.max_speed = {:?} rad/s",
+                td.max_speed
+            ),
+        ));
+    }
+    if td.enabled && td.inertia() <= 0.0 {
+        return Err(invalid(
+            "top_drive.quill_inertia",
+            td.quill_inertia,
+            "with top_drive.motor_inertia = 0 must be positive: a drive without inertia cannot be integrated with its speed loop".to_string(),
+        ));
+    }
+    Ok(td)
 }
 
 /// The top's conditions, inputs and rated limits.

@@ -1,0 +1,213 @@
+//! The top drive: its inertia at the quill (added to the top body), the
+//! motor's torque loop (a first-order lag behind the command, limited to the
+//! rated torque) and the speed controllers that set the command, sampled
+//! once per simulation step with the torque held over the step, as a
+//! drive's digital speed loop is.
+//!
+//! Controllers (quill side; Omega the quill speed, T_s the string torque
+//! at the top, J the drive's inertia, zeta the pipe's torsional impedance,
+//! omega_s the stick-slip frequency):
+//! - `stiff_pi`: T = P e + I int e, e = Omega_ref - Omega, with
+//!   P = J omega_b, I = J omega_b^2 / 4: the conventional stiff drive,
+//!   which reflects torsional waves back down the string.
+//! - `soft_speed` (Kyllingstad & Nessjøen 2009, SPE/IADC 119660): the same
+//!   PI with I = J omega_s^2, which cancels the drive's inertia at omega_s,
+//!   and P = d zeta, so at omega_s the drive is a damper of impedance
+//!   d zeta (d = 1 absorbs the wave).
+//! - `z_torque` (impedance matching; Dwars 2015, SPE/IADC 173045): the
+//!   stiff loop tracks Omega_ref = Omega_set - (T_s - mean T_s) / zeta, so
+//!   the top behaves as an endless pipe above the string (no reflection);
+//!   the slow mean of T_s holds the mean speed at the setpoint.
+//!
+//! Every controller ramps its setpoint at the rated acceleration, stops
+//! integrating while the command is at the torque limit (anti-windup), and
+//! takes over without a jump in torque when switched to at run time.
+
+use crate::model::Chain;
+use crate::params::{DriveController, TopDriveParams};
+
+use super::design;
+
+/// Gains of a PI speed controller (N m s/rad and N m/rad).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PiGains {
+    pub p: f64,
+    pub i: f64,
+}
+
+/// The top drive, resolved once from the parameters and the string.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TopDrive {
+    /// Inertia at the quill (kg m^2), motor reflected through the gear.
+    pub inertia: f64,
+    pub gear_ratio: f64,
+    /// Torque loop lag (s) and the rated torque at the quill (N m).
+    pub torque_time_constant: f64,
+    pub max_torque: f64,
+    pub max_speed: f64,
+    pub max_acceleration: f64,
+    /// Torsional impedance of the pipe at the top (N m s/rad).
+    pub impedance: f64,
+    /// The stick-slip frequency the soft controller is tuned at (rad/s).
+    pub stick_slip_frequency: f64,
+    pub stiff: PiGains,
+    pub soft: PiGains,
+    /// Time constant of z_torque's mean string torque (s).
+    pub z_torque_time_constant: f64,
+}
+
+/// What the rig asks of the drive (latched with the other inputs).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DriveCommand {
+    pub controller: DriveController,
+    /// Quill speed setpoint (rad/s).
+    pub setpoint: f64,
+}
+
+/// The drive's own state: part of the simulator's state, so that a
+/// snapshot or a reset replays it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DriveState {
+    /// Torque the motor delivers at the quill (N m) and its command.
+    pub torque: f64,
+    pub command: f64,
+    /// The PI's integral term (N m).
+    pub integral: f64,
+    /// The setpoint after the ramp limit (rad/s).
+    pub setpoint: f64,
+    /// z_torque's slow mean of the string torque (N m).
+    pub torque_mean: f64,
+    /// The controller of the last step (a change is a switch).
+    pub controller: DriveController,
+    /// Whether the command was at the torque limit in the last step.
+    pub saturated: bool,
+}
+
+impl DriveState {
+    /// At rest or spinning at `omega` with no torque, under `controller`.
+    pub fn initial(controller: DriveController, omega: f64, torque: f64) -> DriveState {
+        DriveState {
+            torque,
+            command: torque,
+            integral: torque,
+            setpoint: omega,
+            torque_mean: 0.0,
+            controller,
+            saturated: false,
+        }
+    }
+}
+
+impl TopDrive {
+    /// The drive for `p` on `chain` (the chain without the drive's inertia).
+    pub fn new(p: &TopDriveParams, max_torque: f64, chain: &Chain) -> TopDrive {
+        let j = p.inertia();
+        let zeta = design::torsional_impedance(chain);
+        let omega_s = if p.stick_slip_frequency > 0.0 {
+            p.stick_slip_frequency
+        } else {
+            design::clamped_free_torsional_frequency(chain)
+        };
+        let wb = p.stiff_bandwidth;
+        let z_tau = if p.z_torque_time_constant > 0.0 {
+            p.z_torque_time_constant
+        } else {
+            2.0 * std::f64::consts::PI / omega_s
+        };
+        TopDrive {
+            inertia: j,
+            gear_ratio: p.gear_ratio,
+            torque_time_constant: p.torque_time_constant,
+            max_torque,
+            max_speed: p.max_speed,
+            max_acceleration: p.max_acceleration,
+            impedance: zeta,
+            stick_slip_frequency: omega_s,
+            stiff: PiGains {
+                p: j * wb,
+                i: j * wb * wb / 4.0,
+            },
+            soft: PiGains {
+                p: p.soft_speed_damping * zeta,
+                i: j * omega_s * omega_s,
+            },
+            z_torque_time_constant: z_tau,
+        }
+    }
+
+    /// The reflection coefficient of torsional waves at the top for a PI
+    /// drive of gains `g` at frequency `w`: (zeta - Z) / (zeta + Z), Z the
+    /// drive's impedance P + I / (i w) + i w J (0: absorbed; modulus 1:
+    /// all reflected). Returned as its modulus.
+    pub fn reflection(&self, g: PiGains, w: f64) -> f64 {
+        let (re, im) = (g.p, w * self.inertia - g.i / w);
+        let z = self.impedance;
+        (((z - re).powi(2) + im * im) / ((z + re).powi(2) + im * im)).sqrt()
+    }
+
+    /// One step of the drive: from the command, the quill speed `omega` and
+    /// the string torque at the top `string_torque` at the step's start,
+    /// the torque the motor holds over the step of length `h` (N m, at the
+    /// quill). `torque_input` is the surface torque input, the command of
+    /// the `torque` controller.
+    pub fn update(
+        &self,
+        st: &mut DriveState,
+        cmd: DriveCommand,
+        torque_input: f64,
+        omega: f64,
+        string_torque: f64,
+        h: f64,
+    ) -> f64 {
+        let switched = cmd.controller != st.controller;
+        st.controller = cmd.controller;
+        if cmd.controller == DriveController::Torque {
+            // The speed loop is outside; the ramp follows the quill so that
+            // a switch to a speed controller starts from the speed it finds.
+            st.setpoint = omega;
+        } else {
+            let step = self.max_acceleration * h;
+            st.setpoint += (cmd.setpoint - st.setpoint).clamp(-step, step);
+        }
+        if switched || cmd.controller != DriveController::ZTorque {
+            st.torque_mean = string_torque;
+        }
+        let gains = match cmd.controller {
+            DriveController::SoftSpeed => self.soft,
+            _ => self.stiff,
+        };
+        let raw = match cmd.controller {
+            DriveController::Torque => torque_input,
+            c => {
+                let reference = if c == DriveController::ZTorque {
+                    let a = 1.0 - (-h / self.z_torque_time_constant).exp();
+                    st.torque_mean += a * (string_torque - st.torque_mean);
+                    st.setpoint - (string_torque - st.torque_mean) / self.impedance
+                } else {
+                    st.setpoint
+                };
+                let e = reference - omega;
+                if switched {
+                    // Bumpless: the integral takes the command over.
+                    st.integral = st.command - gains.p * e;
+                }
+                let unsaturated = gains.p * e + st.integral + gains.i * e * h;
+                // Integrate only while that does not push further into the limit.
+                if unsaturated.abs() <= self.max_torque || unsaturated.signum() != e.signum() {
+                    st.integral += gains.i * e * h;
+                }
+                gains.p * e + st.integral
+            }
+        };
+        let command = raw.clamp(-self.max_torque, self.max_torque);
+        st.saturated = command != raw;
+        st.command = command;
+        let a = if self.torque_time_constant > 0.0 {
+            1.0 - (-h / self.torque_time_constant).exp()
+        } else {
+            1.0
+        };
+        st.torque += a * (command - st.torque);
+        st.torque
+    }
+}

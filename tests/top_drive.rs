@@ -1,0 +1,250 @@
+//! The top drive and its speed controllers: gains from their design rules,
+//! the torque loop's lag and limit, the speed loop holding its setpoint, and
+//! on the stick-slip scenario the stiff loop in full stick-slip at the
+//! string's clamped-free torsional period while impedance matching,
+//! switched on at run time, stops it.
+
+mod common;
+
+use common::{rel, scenario, upward_crossings};
+use drillstring_sim::inputs::Inputs;
+use drillstring_sim::params::DriveController;
+use drillstring_sim::rig::kpi::{BitSample, KpiWindow};
+use drillstring_sim::rig::DriveCommand;
+use drillstring_sim::Simulator;
+use std::f64::consts::PI;
+
+const SETPOINT: f64 = 2.0 * PI; // 60 rpm
+
+fn top_speed(sim: &Simulator) -> f64 {
+    sim.state().bodies[0].omega.z
+}
+
+fn bit_speed(sim: &Simulator) -> f64 {
+    sim.state().bodies.last().map_or(f64::NAN, |b| b.omega.z)
+}
+
+fn switch(sim: &mut Simulator, controller: DriveController, setpoint: f64) {
+    let inputs = Inputs {
+        drive: DriveCommand {
+            controller,
+            setpoint,
+        },
+        ..*sim.inputs()
+    };
+    sim.set_inputs(inputs);
+}
+
+/// Runs to `t` and returns (time, bit speed) every 10 steps.
+fn run_to(sim: &mut Simulator, t: f64) -> Vec<(f64, f64)> {
+    let mut out = Vec::new();
+    let h = sim.time_step();
+    while sim.state().time < t - h / 2.0 {
+        sim.step().expect("step");
+        if sim.state().steps % 10 == 0 {
+            out.push((sim.state().time, bit_speed(sim)));
+        }
+    }
+    out
+}
+
+fn stick_slip_index(samples: &[(f64, f64)], t0: f64, t1: f64) -> f64 {
+    let mut w = KpiWindow::new(t1 - t0, 0.108);
+    for &(time, omega) in samples.iter().filter(|(t, _)| *t >= t0 && *t <= t1) {
+        w.push(BitSample {
+            time,
+            omega,
+            wob: 0.0,
+            tob: 0.0,
+            rop: 0.0,
+            on_bottom: true,
+        });
+    }
+    w.kpis().stick_slip_index
+}
+
+#[test]
+fn gains_follow_the_design_rules() {
+    let p = scenario("stick_slip", &[]);
+    let sim = Simulator::new(&p).expect("simulator");
+    let td = sim.model().top_drive.clone().expect("a top drive");
+    // Inertia at the quill: the motor's through the gear, plus the quill's.
+    let j = 30.0 * 9.0 * 9.0 + 70.0;
+    assert!(rel(td.inertia, j) < 1e-12);
+    // The pipe's torsional impedance J_p sqrt(G rho), rho from the adjusted
+    // 29 kg/m over the tube's area (tool joints included), G = E / 2(1 + nu).
+    let (od, id): (f64, f64) = (0.127, 0.1086);
+    let area = PI / 4.0 * (od * od - id * id);
+    let jp = PI / 32.0 * (od.powi(4) - id.powi(4));
+    let g = 210.0e9 / (2.0 * 1.3);
+    let zeta = jp * (g * 29.0 / area).sqrt();
+    assert!(rel(td.impedance, zeta) < 1e-9, "{} vs {zeta}", td.impedance);
+    // stiff_pi: P = J w_b, I = J w_b^2 / 4 at w_b = 10 rad/s.
+    assert!(rel(td.stiff.p, j * 10.0) < 1e-12 && rel(td.stiff.i, j * 25.0) < 1e-12);
+    // soft_speed: P = zeta, I = J w_s^2: the drive absorbs the wave at w_s
+    // (reflection 0) where the stiff one reflects nearly all of it.
+    let ws = td.stick_slip_frequency;
+    assert!(rel(td.soft.p, zeta) < 1e-9);
+    assert!(rel(td.soft.i, j * ws * ws) < 1e-12);
+    assert!(td.reflection(td.soft, ws) < 1e-12);
+    assert!(td.reflection(td.stiff, ws) > 0.99);
+    // z_torque's mean torque follows over one stick-slip period.
+    assert!(rel(td.z_torque_time_constant, 2.0 * PI / ws) < 1e-12);
+}
+
+#[test]
+fn the_torque_loop_is_a_first_order_lag_and_the_rated_torque_is_never_exceeded() {
+    let tau = 0.05;
+    let p = scenario(
+        "default",
+        &[
+            "top_drive.enabled=true",
+            "top_drive.controller=torque",
+            &format!("top_drive.torque_time_constant={tau}"),
+            "top.surface_torque=10000.0",
+        ],
+    );
+    let mut sim = Simulator::new(&p).expect("simulator");
+    let h = sim.time_step();
+    for k in 1..=200u32 {
+        sim.step().expect("step");
+        // The lag discretised exactly for a command held over each step.
+        let want = 10000.0 * (1.0 - (-(k as f64) * h / tau).exp());
+        let got = sim.last_forces().surface_torque;
+        assert!(rel(got, want) < 1e-9, "step {k}: {got} vs {want}");
+    }
+    // A speed loop asked for far more than the rated torque gives (no drag:
+    // 5000 N m on about 2580 kg m^2 reach 20 rad/s in about 10 s): held at
+    // the limit, and the integral does not wind up, so the speed settles
+    // without overshooting far once the limit lets go.
+    let p = scenario(
+        "default",
+        &[
+            "top_drive.enabled=true",
+            "top_drive.controller=stiff_pi",
+            "top_drive.speed_setpoint=20.0",
+            "top_drive.max_acceleration=100.0",
+            "top.max_surface_torque=5000.0",
+            "mud.torsional_drag=0.0",
+        ],
+    );
+    let mut sim = Simulator::new(&p).expect("simulator");
+    let mut saturated_steps = 0;
+    let mut peak: f64 = 0.0;
+    for _ in 0..20_000 {
+        sim.step().expect("step");
+        let t = sim.last_forces().surface_torque;
+        assert!(t.abs() <= 5000.0 * (1.0 + 1e-12), "{t}");
+        saturated_steps += u32::from(sim.state().drive.saturated);
+        peak = peak.max(top_speed(&sim));
+    }
+    assert!(saturated_steps > 1000, "{saturated_steps}");
+    assert!(peak < 20.0 * 1.02, "overshoot to {peak}");
+    assert!(rel(top_speed(&sim), 20.0) < 1e-3, "{}", top_speed(&sim));
+}
+
+#[test]
+fn the_speed_loop_holds_its_setpoint_in_steady_rotation() {
+    // The thesis collar with 50 N m s/rad per metre of torsional drag: the
+    // drive must give c L w at the setpoint.
+    let p = scenario(
+        "default",
+        &[
+            "top_drive.enabled=true",
+            &format!("top_drive.speed_setpoint={SETPOINT}"),
+            "mud.torsional_drag=50.0",
+        ],
+    );
+    let mut sim = Simulator::new(&p).expect("simulator");
+    run_to(&mut sim, 15.0);
+    let mut worst: f64 = 0.0;
+    while sim.state().time < 20.0 {
+        sim.step().expect("step");
+        worst = worst.max(rel(top_speed(&sim), SETPOINT));
+    }
+    assert!(worst < 0.01, "top speed off its setpoint by {worst}");
+    let drag = 50.0 * 60.0 * SETPOINT;
+    let torque = sim.last_forces().surface_torque;
+    assert!(rel(torque, drag) < 0.01, "{torque} vs {drag}");
+}
+
+#[test]
+fn the_stiff_loop_sticks_and_slips_and_impedance_matching_stops_it() {
+    let p = scenario("stick_slip", &[]);
+    let mut sim = Simulator::new(&p).expect("simulator");
+    let ws = sim
+        .model()
+        .top_drive
+        .as_ref()
+        .map_or(0.0, |t| t.stick_slip_frequency);
+    let mut start = run_to(&mut sim, 20.0);
+    let branch = |controller: Option<DriveController>, until: f64| {
+        let mut s = sim.clone();
+        if let Some(c) = controller {
+            let before = s.state().drive.command;
+            switch(&mut s, c, SETPOINT);
+            s.step().expect("step");
+            // Bumpless: the new controller takes over the command.
+            let jump = (s.state().drive.command - before).abs();
+            assert!(
+                jump < 0.02 * before.abs(),
+                "{c:?}: jump {jump} from {before}"
+            );
+        }
+        run_to(&mut s, until)
+    };
+    let (stiff, z, soft) = std::thread::scope(|scope| {
+        let stiff = scope.spawn(|| branch(None, 40.0));
+        let z = scope.spawn(|| branch(Some(DriveController::ZTorque), 60.0));
+        let soft = branch(Some(DriveController::SoftSpeed), 60.0);
+        (stiff.join().expect("stiff"), z.join().expect("z"), soft)
+    });
+    start.extend(stiff);
+    // Full stick-slip under the stiff drive: the bit nearly stops and
+    // spins to twice the setpoint, index above 1 over three periods.
+    let stiff_index = stick_slip_index(&start, 20.0, 40.0);
+    assert!(stiff_index > 1.0, "stiff: {stiff_index}");
+    // At the clamped-free mode's period (the bit's sticks are short, its
+    // creep at the regularisation speed keeps it turning): within 3 %.
+    let (t, w): (Vec<f64>, Vec<f64>) = start
+        .iter()
+        .filter(|(t, _)| *t >= 20.0)
+        .map(|&(t, w)| (t, w - SETPOINT))
+        .unzip();
+    let c = upward_crossings(&t, &w);
+    let period = (c[c.len() - 1] - c[0]) / (c.len() - 1) as f64;
+    assert!(
+        rel(period, 2.0 * PI / ws) < 0.03,
+        "period {period} vs {}",
+        2.0 * PI / ws
+    );
+    // Switched to z_torque at 20 s: steady within 20 s, at the setpoint.
+    let z_index = stick_slip_index(&z, 40.0, 60.0);
+    assert!(z_index < 0.3, "z_torque: {z_index}");
+    let z_mean = z
+        .iter()
+        .filter(|(t, _)| *t >= 40.0)
+        .map(|s| s.1)
+        .sum::<f64>()
+        / z.iter().filter(|(t, _)| *t >= 40.0).count() as f64;
+    assert!(
+        rel(z_mean, SETPOINT) < 0.02,
+        "z_torque mean bit speed {z_mean}"
+    );
+    // soft_speed at its published tuning (P = zeta) does not stop this
+    // stick-slip once it is established (docs/rig.md); reported, and it
+    // must at least stay a working speed loop: the mean bit speed at the
+    // setpoint.
+    let soft_index = stick_slip_index(&soft, 40.0, 60.0);
+    let soft_mean = soft
+        .iter()
+        .filter(|(t, _)| *t >= 40.0)
+        .map(|s| s.1)
+        .sum::<f64>()
+        / soft.iter().filter(|(t, _)| *t >= 40.0).count() as f64;
+    eprintln!("stick-slip index 20-40 s stiff {stiff_index:.3}; 40-60 s after the switch at 20 s: z_torque {z_index:.3}, soft_speed {soft_index:.3}; period {period:.3} s vs mode {:.3} s", 2.0 * PI / ws);
+    assert!(
+        rel(soft_mean, SETPOINT) < 0.1,
+        "soft_speed mean bit speed {soft_mean}"
+    );
+}
