@@ -11,9 +11,11 @@ find_package(builtin_interfaces REQUIRED)
 
 rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/BitState.msg"
+  "msg/DrillingKpis.msg"
   "msg/HookLoad.msg"
   "msg/SpanLateral.msg"
   "msg/SpanLateralDisplacement.msg"
+  "msg/SpeedSetpoint.msg"
   "msg/StabilizerReaction.msg"
   "msg/StabilizerReactions.msg"
   "msg/SurfaceState.msg"

@@ -4,8 +4,9 @@
 # sim time. A refactor that must not change the physics or the recorded
 # bytes keeps every line the same: run it with the old and the new binary
 # and diff, or against the record taken before the core reshape (issue 9;
-# its bag lines re-recorded when bags began to carry RIHS01 type hashes,
-# the CSV lines unchanged):
+# its bag lines re-recorded when bags began to carry RIHS01 type hashes
+# and again when they gained the drilling_kpis and speed_setpoint
+# channels, the CSV lines unchanged):
 #   scripts/output_hashes.sh | diff - tests/output_hashes.txt
 # A change meant to change the physics re-records that file in its commit.
 # Usage: scripts/output_hashes.sh [BINARY]

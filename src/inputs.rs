@@ -85,6 +85,8 @@ pub struct InputLimits {
     pub max_hook_load: f64,
     pub max_vard_amplitude: f64,
     pub max_vard_frequency: f64,
+    /// The rated quill speed, if there is a top drive to take a setpoint.
+    pub max_speed: Option<f64>,
 }
 
 impl InputLimits {
@@ -94,6 +96,7 @@ impl InputLimits {
             max_hook_load: p.top.max_hook_load,
             max_vard_amplitude: p.vard.max_amplitude,
             max_vard_frequency: p.vard.max_frequency,
+            max_speed: p.top_drive.enabled.then_some(p.top_drive.max_speed),
         }
     }
 
@@ -106,6 +109,36 @@ impl InputLimits {
             self.max_surface_torque,
             "N m",
         )
+    }
+
+    /// Checks a speed setpoint (rad/s) and the controller it names (empty:
+    /// keep the current one).
+    pub fn speed_setpoint(
+        &self,
+        prefix: &str,
+        speed: f64,
+        controller: &str,
+    ) -> Result<(), InputError> {
+        let Some(max) = self.max_speed else {
+            return Err(InputError {
+                field: format!("{prefix}.speed"),
+                value: format!("{speed:?}"),
+                allowed: "no setpoint: this run has no top drive (top_drive.enabled = false); the surface_torque topic drives the top".into(),
+            });
+        };
+        within(&format!("{prefix}.speed"), speed, -max, max, "rad/s")?;
+        if !controller.is_empty() && DriveController::from_name(controller).is_none() {
+            let names: Vec<&str> = DriveController::NAMES.iter().map(|(n, _)| *n).collect();
+            return Err(InputError {
+                field: format!("{prefix}.controller"),
+                value: format!("{controller:?}"),
+                allowed: format!(
+                    "one of {}, or empty to keep the current one",
+                    names.join(", ")
+                ),
+            });
+        }
+        Ok(())
     }
 
     /// Checks a hook load command (N): a cable pulls, it cannot push.

@@ -20,7 +20,7 @@ pub struct Schedule {
 }
 
 impl Schedule {
-    /// The surface torque, hook load and VARD messages of a bag, by type,
+    /// The surface torque, hook load, VARD and speed setpoint messages of a bag, by type,
     /// at their log times, in file order.
     pub fn from_bag(path: &Path) -> Result<Schedule, BagError> {
         let mut items = Vec::new();
@@ -29,6 +29,7 @@ impl Schedule {
                 msgs::SurfaceTorque::TYPE_NAME => AppliedInput::SurfaceTorque(m.decode()?),
                 msgs::HookLoad::TYPE_NAME => AppliedInput::HookLoad(m.decode()?),
                 msgs::VardCommand::TYPE_NAME => AppliedInput::Vard(m.decode()?),
+                msgs::SpeedSetpoint::TYPE_NAME => AppliedInput::SpeedSetpoint(m.decode()?),
                 _ => continue,
             };
             items.push((m.time_ns, input));

@@ -108,10 +108,9 @@ pub struct LoopConfig {
 }
 
 impl LoopConfig {
-    /// Steps between publications for rates in sim-time Hz.
-    pub fn new(h: f64, publish_rate: f64, clock_rate: f64, rtf: f64, paused: bool) -> LoopConfig {
+    pub fn new(publication: Publication, rtf: f64, paused: bool) -> LoopConfig {
         LoopConfig {
-            publication: Publication::from_rates(h, publish_rate, clock_rate),
+            publication,
             real_time_factor: rtf,
             start_paused: paused,
         }
@@ -518,7 +517,11 @@ mod tests {
         let status = Arc::new(Mutex::new(LoopStatus::new(0.0)));
         let (out_tx, out_rx) = mpsc::sync_channel(10_000);
         let (cmd_tx, cmd_rx) = mpsc::channel();
-        let config = LoopConfig::new(p.simulation.time_step, 100.0, 100.0, 0.0, false);
+        let config = LoopConfig::new(
+            Publication::from_rates(p.simulation.time_step, 100.0, 100.0, 20.0),
+            0.0,
+            false,
+        );
         let lp = PhysicsLoop::new(sim, "hole", config, out_tx, status.clone());
         let thread = std::thread::spawn(move || lp.run(cmd_rx));
         // Bounded wait for the loop to notice.
@@ -569,7 +572,7 @@ mod tests {
         let status = Arc::new(Mutex::new(LoopStatus::new(2.0)));
         let (out_tx, out_rx) = mpsc::sync_channel(1_000_000);
         let (cmd_tx, cmd_rx) = mpsc::channel();
-        let config = LoopConfig::new(h, 10.0, 1.0 / h, 2.0, false);
+        let config = LoopConfig::new(Publication::from_rates(h, 10.0, 1.0 / h, 20.0), 2.0, false);
         let clock = ManualClock::default();
         let lp = PhysicsLoop::with_clock(
             sim,

@@ -10,10 +10,13 @@ use crate::inputs::{Inputs, VardCommand};
 use crate::msgs::convert::{stamp, MessageBuilder};
 use crate::msgs::rosgraph_msgs::Clock;
 use crate::msgs::{
-    BitState, HookLoad as HookLoadMsg, SpanLateralDisplacement, StabilizerReactions, SurfaceState,
+    BitState, DrillingKpis, HookLoad as HookLoadMsg, SpanLateralDisplacement,
+    SpeedSetpoint as SpeedSetpointMsg, StabilizerReactions, SurfaceState,
     SurfaceTorque as SurfaceTorqueMsg, VardCommand as VardCommandMsg,
 };
 use crate::output::Sample;
+use crate::params::DriveController;
+use crate::rig::kpi::{BitSample, KpiWindow};
 
 /// A published output, stamped with sim time, or an input as it was applied
 /// (for the recorder: replaying these at their times reproduces a run).
@@ -23,6 +26,7 @@ pub enum Output {
     Spans(SpanLateralDisplacement),
     Stabilizers(StabilizerReactions),
     Surface(SurfaceState),
+    Kpis(DrillingKpis),
     Clock(Clock),
     /// An input taking effect from the step that starts at `time` (s).
     Input {
@@ -37,6 +41,7 @@ pub enum AppliedInput {
     SurfaceTorque(SurfaceTorqueMsg),
     HookLoad(HookLoadMsg),
     Vard(VardCommandMsg),
+    SpeedSetpoint(SpeedSetpointMsg),
 }
 
 impl AppliedInput {
@@ -52,24 +57,34 @@ impl AppliedInput {
                     frequency: m.frequency,
                 }
             }
+            AppliedInput::SpeedSetpoint(m) => {
+                inputs.drive.setpoint = m.speed;
+                // Checked on the way in; an unknown name keeps the current one.
+                if let Some(c) = DriveController::from_name(&m.controller) {
+                    inputs.drive.controller = c;
+                }
+            }
         }
     }
 }
 
 /// When outputs are due: the state every `publish_every` steps, /clock every
-/// `clock_every` steps, both also at the start and after a reset.
+/// `clock_every` steps, both also at the start and after a reset; the
+/// drilling KPIs with the state, over the last `kpi_window` s of it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Publication {
     pub publish_every: u64,
     pub clock_every: u64,
+    pub kpi_window: f64,
 }
 
 impl Publication {
     /// The schedule for rates in sim-time Hz at time step `h`.
-    pub fn from_rates(h: f64, publish_rate: f64, clock_rate: f64) -> Publication {
+    pub fn from_rates(h: f64, publish_rate: f64, clock_rate: f64, kpi_window: f64) -> Publication {
         Publication {
             publish_every: steps_per_period(publish_rate, h),
             clock_every: steps_per_period(clock_rate, h),
+            kpi_window,
         }
     }
 
@@ -77,6 +92,7 @@ impl Publication {
     pub const NEVER: Publication = Publication {
         publish_every: u64::MAX,
         clock_every: u64::MAX,
+        kpi_window: 0.0,
     };
 }
 
@@ -100,6 +116,7 @@ pub struct Runner {
     builder: MessageBuilder,
     publication: Publication,
     inputs: Inputs,
+    kpis: KpiWindow,
 }
 
 impl Runner {
@@ -107,11 +124,13 @@ impl Runner {
         let first = Sample::capture(&sim);
         let builder = MessageBuilder::new(sim.chain(), frame_id, first.bit_height);
         let inputs = *sim.inputs();
+        let kpis = KpiWindow::new(publication.kpi_window, sim.setup().bit_radius);
         Runner {
             sim,
             builder,
             publication,
             inputs,
+            kpis,
         }
     }
 
@@ -163,18 +182,34 @@ impl Runner {
     pub fn reset(&mut self) -> Result<(), StepError> {
         let r = self.sim.reset();
         self.inputs = *self.sim.inputs();
+        self.kpis.clear();
         r
     }
 
-    fn publish_state(&self, emit: &mut impl FnMut(Output)) -> Result<Sample, RunError> {
+    fn publish_state(&mut self, emit: &mut impl FnMut(Output)) -> Result<Sample, RunError> {
         let s = Sample::capture(&self.sim);
         if !s.is_finite() {
             return Err(RunError::NonFinite(s.time));
         }
-        emit(Output::BitState(self.builder.bit_state(&s)));
+        let bit = self.builder.bit_state(&s);
+        self.kpis.push(BitSample {
+            time: s.time,
+            omega: bit.angular_velocity,
+            wob: bit.wob,
+            tob: bit.tob,
+            rop: bit.rop,
+            on_bottom: bit.wob > 0.0,
+        });
+        let drive = self.sim.model().top_drive.as_ref().map(|_| {
+            let d = &self.sim.state().drive;
+            (d.controller, d.setpoint)
+        });
+        let kpis = self.builder.kpis(s.time, &self.kpis.kpis(), drive);
+        emit(Output::BitState(bit));
         emit(Output::Spans(self.builder.spans(&s)));
         emit(Output::Stabilizers(self.builder.stabilizers(&s)));
         emit(Output::Surface(self.builder.surface(&s)));
+        emit(Output::Kpis(kpis));
         Ok(s)
     }
 

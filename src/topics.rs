@@ -73,6 +73,7 @@ pub const STABILIZERS: Topic = publish(
     OUTPUT_DEPTH,
 );
 pub const SURFACE: Topic = publish("surface_state", msgs::SurfaceState::TYPE_NAME, OUTPUT_DEPTH);
+pub const KPIS: Topic = publish("drilling_kpis", msgs::DrillingKpis::TYPE_NAME, OUTPUT_DEPTH);
 pub const CLOCK: Topic = publish("/clock", msgs::rosgraph_msgs::Clock::TYPE_NAME, 1);
 pub const DIAGNOSTICS: Topic = publish(
     "/diagnostics",
@@ -82,18 +83,21 @@ pub const DIAGNOSTICS: Topic = publish(
 pub const SURFACE_TORQUE: Topic = subscribe("surface_torque", msgs::SurfaceTorque::TYPE_NAME);
 pub const HOOK_LOAD: Topic = subscribe("hook_load", msgs::HookLoad::TYPE_NAME);
 pub const VARD_COMMAND: Topic = subscribe("vard_command", msgs::VardCommand::TYPE_NAME);
+pub const SPEED_SETPOINT: Topic = subscribe("speed_setpoint", msgs::SpeedSetpoint::TYPE_NAME);
 
 /// Every topic of the node.
-pub const ALL: [Topic; 9] = [
+pub const ALL: [Topic; 11] = [
     BIT_STATE,
     SPANS,
     STABILIZERS,
     SURFACE,
+    KPIS,
     CLOCK,
     DIAGNOSTICS,
     SURFACE_TORQUE,
     HOOK_LOAD,
     VARD_COMMAND,
+    SPEED_SETPOINT,
 ];
 
 /// A topic name resolved in `namespace` (absolute names stay as they are),

@@ -33,6 +33,7 @@ fn run_to_bag(dir: &Path, schedule: &Schedule) {
         Publication {
             publish_every: 10,
             clock_every: 10,
+            kpi_window: 20.0,
         },
         "hole",
         |o| {

@@ -171,6 +171,8 @@ fn every_message_type_matches_rosidl() {
     check_own!(SurfaceTorque);
     check_own!(HookLoad);
     check_own!(VardCommand);
+    check_own!(SpeedSetpoint);
+    check_own!(DrillingKpis);
     check_own!(StepSimulationRequest);
     check_own!(StepSimulationResponse);
 }
@@ -234,6 +236,8 @@ fn type_hashes_equal_rosidls() {
         msgs::SurfaceTorque::TYPE_NAME,
         msgs::HookLoad::TYPE_NAME,
         msgs::VardCommand::TYPE_NAME,
+        msgs::SpeedSetpoint::TYPE_NAME,
+        msgs::DrillingKpis::TYPE_NAME,
     ];
     for t in types {
         let ours = msgs::type_hash::rihs01(t).unwrap_or_else(|| panic!("no description of {t}"));

@@ -25,9 +25,11 @@ pub struct Topics {
     pub spans: String,
     pub stabilizers: String,
     pub surface: String,
+    pub kpis: String,
     pub surface_torque: String,
     pub hook_load: String,
     pub vard_command: String,
+    pub speed_setpoint: String,
     pub clock: String,
     pub diagnostics: String,
     /// Every topic's full name and the history depth the node offers on it
@@ -45,9 +47,11 @@ impl Topics {
             spans: full(table::SPANS.name),
             stabilizers: full(table::STABILIZERS.name),
             surface: full(table::SURFACE.name),
+            kpis: full(table::KPIS.name),
             surface_torque: full(table::SURFACE_TORQUE.name),
             hook_load: full(table::HOOK_LOAD.name),
             vard_command: full(table::VARD_COMMAND.name),
+            speed_setpoint: full(table::SPEED_SETPOINT.name),
             clock: full(table::CLOCK.name),
             diagnostics: full(table::DIAGNOSTICS.name),
             offered: table::ALL
@@ -107,6 +111,7 @@ pub fn output_record(o: &Output, t: &Topics) -> Result<RecordItem, BagError> {
             m,
         ),
         Output::Surface(m) => item(&t.surface, table::SURFACE.type_name, ns(&m.header.stamp), m),
+        Output::Kpis(m) => item(&t.kpis, table::KPIS.type_name, ns(&m.header.stamp), m),
         Output::Clock(m) => item(&t.clock, table::CLOCK.type_name, ns(&m.clock), m),
         Output::Input { time, input } => {
             let time_ns = ns(&msgs::convert::stamp(*time));
@@ -123,6 +128,12 @@ pub fn output_record(o: &Output, t: &Topics) -> Result<RecordItem, BagError> {
                 AppliedInput::Vard(m) => {
                     item(&t.vard_command, table::VARD_COMMAND.type_name, time_ns, m)
                 }
+                AppliedInput::SpeedSetpoint(m) => item(
+                    &t.speed_setpoint,
+                    table::SPEED_SETPOINT.type_name,
+                    time_ns,
+                    m,
+                ),
             }
         }
     }

@@ -44,8 +44,8 @@ enum Command {
         /// node.publish_rate).
         #[arg(long)]
         rate: Option<f64>,
-        /// Replay the inputs (surface torque, hook load, VARD commands) of a
-        /// recorded bag at the sim times they were applied.
+        /// Replay the inputs (surface torque, hook load, VARD commands, speed
+        /// setpoints) of a recorded bag at the sim times they were applied.
         #[arg(long)]
         inputs: Option<String>,
         /// Namespace of the topics in a written bag.
@@ -503,6 +503,7 @@ fn simulate(
     let publication = Publication {
         publish_every: every(rate.unwrap_or(params.node.publish_rate))?,
         clock_every: every(params.node.clock_rate)?,
+        kpi_window: params.node.kpi_window,
     };
     let sim = if bag_out {
         let dir = std::path::PathBuf::from(output.trim_end_matches(".mcap"));

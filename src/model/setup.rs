@@ -16,6 +16,8 @@ pub struct LoadSetup {
     pub bit_axial: BitAxial,
     pub bit_load: f64,
     pub bit_rock: Option<BitRock>,
+    /// Bit radius (m): its area is what MSE is per.
+    pub bit_radius: f64,
     pub thesis_torque: Option<ThesisTorque>,
     pub regularization_speed: f64,
     pub loads: Vec<AppliedLoad>,
@@ -30,6 +32,7 @@ impl LoadSetup {
             bit_axial: p.bit.axial,
             bit_load: p.bit.axial_load,
             bit_rock: (p.bit.axial == BitAxial::Rock).then(|| BitRock::new(&p.rock, p.bit.radius)),
+            bit_radius: p.bit.radius,
             thesis_torque: p.rock.thesis_torque.clone(),
             regularization_speed: p.rock.regularization_speed,
             loads: p

@@ -1,14 +1,16 @@
 //! From simulator samples to the published messages: bit state, lateral
 //! displacement per span between supports, stabilizer reactions, surface
-//! state, all stamped with sim time.
+//! state and the drilling KPIs, all stamped with sim time.
 
 use super::std_msgs::{Header, Time};
 use super::{
-    BitState, SpanLateral, SpanLateralDisplacement, StabilizerReaction, StabilizerReactions,
-    SurfaceState,
+    BitState, DrillingKpis, SpanLateral, SpanLateralDisplacement, StabilizerReaction,
+    StabilizerReactions, SurfaceState,
 };
 use crate::model::Chain;
 use crate::output::Sample;
+use crate::params::DriveController;
+use crate::rig::Kpis;
 
 /// Converts samples of one simulator into messages.
 #[derive(Debug, Clone, PartialEq)]
@@ -126,6 +128,30 @@ impl MessageBuilder {
                     in_contact: st.in_contact,
                 })
                 .collect(),
+        }
+    }
+
+    /// The KPIs of the window ending at sim time `time`, with the top
+    /// drive's controller and ramped setpoint if there is a drive.
+    pub fn kpis(&self, time: f64, k: &Kpis, drive: Option<(DriveController, f64)>) -> DrillingKpis {
+        let (controller, speed_setpoint) = match drive {
+            Some((c, w)) => (c.name().to_string(), w),
+            None => ("none".to_string(), 0.0),
+        };
+        DrillingKpis {
+            header: Header {
+                stamp: stamp(time),
+                frame_id: self.frame_id.clone(),
+            },
+            window: k.window,
+            stick_slip_index: k.stick_slip_index,
+            bit_rpm_mean: crate::units::rpm(k.omega_mean),
+            bit_rpm_min: crate::units::rpm(k.omega_min),
+            bit_rpm_max: crate::units::rpm(k.omega_max),
+            mse: k.mse,
+            bit_bounces: k.bit_bounces,
+            controller,
+            speed_setpoint,
         }
     }
 

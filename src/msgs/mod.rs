@@ -172,6 +172,8 @@ pub fn definition(type_name: &str) -> Option<&'static str> {
         SurfaceTorque::TYPE_NAME => SurfaceTorque::DEFINITION,
         HookLoad::TYPE_NAME => HookLoad::DEFINITION,
         VardCommand::TYPE_NAME => VardCommand::DEFINITION,
+        SpeedSetpoint::TYPE_NAME => SpeedSetpoint::DEFINITION,
+        DrillingKpis::TYPE_NAME => DrillingKpis::DEFINITION,
         _ => return None,
     })
 }

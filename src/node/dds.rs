@@ -23,7 +23,7 @@ use crate::msgs;
 use crate::params::qos::{QosOverride, Role};
 use crate::params::{ParamError, ParamSet, Params};
 use crate::realtime::{Command, LoopConfig, LoopStatus, PhysicsLoop};
-use crate::runner::Output;
+use crate::runner::{Output, Publication};
 use crate::topics;
 use crate::Simulator;
 
@@ -55,6 +55,8 @@ ros_message!(
     msgs::SurfaceTorque,
     msgs::HookLoad,
     msgs::VardCommand,
+    msgs::SpeedSetpoint,
+    msgs::DrillingKpis,
     msgs::StepSimulationRequest,
     msgs::StepSimulationResponse,
     msgs::rosgraph_msgs::Clock,
@@ -163,9 +165,12 @@ async fn serve(
     let status = Arc::new(Mutex::new(LoopStatus::new(params.node.real_time_factor)));
     let (out_tx, out_rx) = mpsc::sync_channel::<Output>(256);
     let config = LoopConfig::new(
-        params.simulation.time_step,
-        params.node.publish_rate,
-        params.node.clock_rate,
+        Publication::from_rates(
+            params.simulation.time_step,
+            params.node.publish_rate,
+            params.node.clock_rate,
+            params.node.kpi_window,
+        ),
         params.node.real_time_factor,
         params.node.start_paused,
     );

@@ -15,6 +15,7 @@ pub struct Rejections {
     pub surface_torque: AtomicU64,
     pub hook_load: AtomicU64,
     pub vard_command: AtomicU64,
+    pub speed_setpoint: AtomicU64,
     /// Samples (on any input topic) that did not decode as their type;
     /// also counted in their topic's counter.
     pub undecodable: AtomicU64,
@@ -26,6 +27,7 @@ impl Rejections {
         self.surface_torque.load(Ordering::Relaxed)
             + self.hook_load.load(Ordering::Relaxed)
             + self.vard_command.load(Ordering::Relaxed)
+            + self.speed_setpoint.load(Ordering::Relaxed)
     }
 }
 
@@ -102,6 +104,7 @@ pub fn diagnostic_array(
         ("rejected_surface_torque", &rejected.surface_torque),
         ("rejected_hook_load", &rejected.hook_load),
         ("rejected_vard_command", &rejected.vard_command),
+        ("rejected_speed_setpoint", &rejected.speed_setpoint),
         ("undecodable_inputs", &rejected.undecodable),
         ("accepted_inputs", &rejected.accepted),
     ];

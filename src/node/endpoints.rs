@@ -106,6 +106,7 @@ pub struct Publishers {
     spans: ros2_client::Publisher<msgs::SpanLateralDisplacement>,
     stabilizers: ros2_client::Publisher<msgs::StabilizerReactions>,
     surface: ros2_client::Publisher<msgs::SurfaceState>,
+    kpis: ros2_client::Publisher<msgs::DrillingKpis>,
     clock: ros2_client::Publisher<msgs::rosgraph_msgs::Clock>,
 }
 
@@ -116,6 +117,7 @@ impl Publishers {
             spans: f.publisher(topics::SPANS)?,
             stabilizers: f.publisher(topics::STABILIZERS)?,
             surface: f.publisher(topics::SURFACE)?,
+            kpis: f.publisher(topics::KPIS)?,
             clock: f.publisher(topics::CLOCK)?,
         })
     }
@@ -129,6 +131,7 @@ impl Publishers {
             Output::Spans(m) => self.spans.publish(m).map_err(drop),
             Output::Stabilizers(m) => self.stabilizers.publish(m).map_err(drop),
             Output::Surface(m) => self.surface.publish(m).map_err(drop),
+            Output::Kpis(m) => self.kpis.publish(m).map_err(drop),
             Output::Clock(m) => self.clock.publish(m).map_err(drop),
             Output::Input { .. } => Ok(()),
         };
@@ -140,6 +143,7 @@ pub struct Subscriptions {
     pub surface_torque: ros2_client::Subscription<msgs::SurfaceTorque>,
     pub hook_load: ros2_client::Subscription<msgs::HookLoad>,
     pub vard: ros2_client::Subscription<msgs::VardCommand>,
+    pub speed_setpoint: ros2_client::Subscription<msgs::SpeedSetpoint>,
 }
 
 impl Subscriptions {
@@ -148,6 +152,7 @@ impl Subscriptions {
             surface_torque: f.subscription(topics::SURFACE_TORQUE)?,
             hook_load: f.subscription(topics::HOOK_LOAD)?,
             vard: f.subscription(topics::VARD_COMMAND)?,
+            speed_setpoint: f.subscription(topics::SPEED_SETPOINT)?,
         })
     }
 }

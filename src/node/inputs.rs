@@ -64,6 +64,17 @@ pub fn spawn_forwarders(
             Ok(AppliedInput::Vard(m))
         },
     );
+    forward(
+        subs.speed_setpoint,
+        tx.clone(),
+        rejected.clone(),
+        |r| &r.speed_setpoint,
+        warner(topics::SPEED_SETPOINT.name),
+        move |m: msgs::SpeedSetpoint| {
+            limits.speed_setpoint(topics::SPEED_SETPOINT.name, m.speed, &m.controller)?;
+            Ok(AppliedInput::SpeedSetpoint(m))
+        },
+    );
 }
 
 /// A rosout warning for one topic, at most one per [`WARN_PERIOD`] (the

@@ -366,6 +366,7 @@ pub struct Numerics {
 pub struct NodeParams {
     pub publish_rate: f64,
     pub clock_rate: f64,
+    pub kpi_window: f64,
     pub diagnostics_rate: f64,
     pub real_time_factor: f64,
     pub start_paused: bool,

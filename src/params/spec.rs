@@ -213,6 +213,7 @@ pub const SPECS: &[Spec] = &[
     spec("node.clock_rate", Kind::Float { min: 0.0, max: 1.0e5, min_open: true, max_open: false }, D::Float(100.0), "Hz (sim time)", "Rate of /clock."),
     spec("node.diagnostics_rate", Kind::Float { min: 0.0, max: 1.0e3, min_open: true, max_open: false }, D::Float(1.0), "Hz (wall time)", "Rate of /diagnostics."),
     spec("node.real_time_factor", nonneg(1.0e6), D::Float(1.0), "-", "Sim seconds per wall second: 1 paces to the wall clock, 0 runs as fast as possible; a positive value must be at least 1e-6 (one sim second per 11.6 wall days). Can be changed while running."),
+    spec("node.kpi_window", Kind::Float { min: 0.0, max: 1.0e4, min_open: true, max_open: false }, D::Float(20.0), "s (sim time)", "Sliding window of the drilling_kpis topic (stick-slip index, MSE, bit bounces), over the bit's published samples; longer than a stick-slip period (seconds on a long string)."),
     spec("node.start_paused", Kind::Bool, D::Bool(false), "-", "Start paused (step with the step service)."),
     spec("node.frame_id", Kind::Choice(&["hole"]), D::Str("hole"), "-", "frame_id in the headers: the inertial hole frame, Z up along the hole axis."),
     spec("node.record", Kind::Bool, D::Bool(false), "-", "Record every input and output into a rosbag2 MCAP bag."),

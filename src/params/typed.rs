@@ -708,6 +708,7 @@ fn node(set: &ParamSet) -> Result<NodeParams, ParamError> {
     let node = NodeParams {
         publish_rate: set.f64("node.publish_rate"),
         clock_rate: set.f64("node.clock_rate"),
+        kpi_window: set.f64("node.kpi_window"),
         diagnostics_rate: set.f64("node.diagnostics_rate"),
         real_time_factor: check_real_time_factor(set.f64("node.real_time_factor"))?,
         start_paused: set.bool("node.start_paused"),

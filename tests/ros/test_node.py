@@ -78,6 +78,8 @@ def test_node_and_topics_are_in_the_ros_graph_with_their_types(ros, start_node):
         n.topic("surface_torque"): "drillstring_sim/msg/SurfaceTorque",
         n.topic("hook_load"): "drillstring_sim/msg/HookLoad",
         n.topic("vard_command"): "drillstring_sim/msg/VardCommand",
+        n.topic("speed_setpoint"): "drillstring_sim/msg/SpeedSetpoint",
+        n.topic("drilling_kpis"): "drillstring_sim/msg/DrillingKpis",
         "/clock": "rosgraph_msgs/msg/Clock",
         "/diagnostics": "diagnostic_msgs/msg/DiagnosticArray",
     }

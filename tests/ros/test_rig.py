@@ -1,0 +1,96 @@
+"""The rig around the string over DDS: the top drive's speed_setpoint
+topic (setpoint, run-time controller switch, bad setpoints refused with
+the field named) and the drilling_kpis topic (its stick-slip index is its
+definition applied to the bit_state samples; on the stick-slip scenario it
+reads full stick-slip under the stiff drive and steady rotation after a
+switch to impedance matching)."""
+
+import math
+
+import numpy as np
+
+from diagnostic_msgs.msg import DiagnosticArray
+from drillstring_sim.msg import BitState, DrillingKpis, SpeedSetpoint, SurfaceState
+from drillstring_sim.srv import StepSimulation
+from rcl_interfaces.msg import Log
+
+from test_node import diag_value, publisher, t
+
+SETPOINT = 2 * math.pi  # 60 rpm
+
+
+def step(ros, n, steps):
+    r = ros.call(StepSimulation, n.topic("step"), StepSimulation.Request(steps=steps), timeout=120.0)
+    assert r.success, r.message
+    return r.sim_time
+
+
+def test_the_speed_setpoint_drives_the_top_drive_and_bad_setpoints_are_refused(ros, start_node):
+    n = start_node(overrides=["node.start_paused:=true", "top_drive.enabled:=true"])
+    diags = ros.collect(DiagnosticArray, "/diagnostics")
+    logs = ros.collect(Log, "/rosout")
+    surface = ros.collect(SurfaceState, n.topic("surface_state"), matched=True)
+    kpis = ros.collect(DrillingKpis, n.topic("drilling_kpis"), matched=True)
+    pub = publisher(ros, SpeedSetpoint, n.topic("speed_setpoint"))
+    for bad in [SpeedSetpoint(speed=1.0e3), SpeedSetpoint(speed=float("nan")),
+                SpeedSetpoint(speed=1.0, controller="pid")]:
+        pub.publish(bad)
+    ros.spin_until(lambda: diag_value(diags, "rejected_speed_setpoint") == "3", 20.0, "3 rejections counted")
+    ros.spin_until(lambda: sum(1 for m in logs if m.level == 30) >= 3, 20.0, "3 rosout warnings")
+    text = "\n".join(m.msg for m in logs if m.level == 30)
+    for needle in ["speed_setpoint.speed = 1000.0", "[-25.0, 25.0] rad/s", "speed_setpoint.speed = NaN",
+                   'speed_setpoint.controller = "pid"', "stiff_pi, soft_speed, z_torque"]:
+        assert needle in text, (needle, text)
+    # A good setpoint: ramped at 2 rad/s^2, then held by the stiff loop
+    # against the mud's drag (c L w = 240 N m s/rad x w).
+    pub.publish(SpeedSetpoint(speed=5.0))
+    ros.spin_until(lambda: diag_value(diags, "accepted_inputs") == "1", 20.0, "the setpoint taken")
+    step(ros, n, 8000)
+    ros.spin_until(lambda: surface and t(surface[-1].header.stamp) >= 8.0 - 1e-9, 20.0, "8 s of surface state")
+    late = [m for m in surface if t(m.header.stamp) >= 6.0]
+    assert all(abs(m.rotation_speed / 5.0 - 1) < 0.01 for m in late), [m.rotation_speed for m in late[:5]]
+    assert abs(late[-1].applied_torque / (240.0 * 5.0) - 1) < 0.02, late[-1].applied_torque
+    ros.spin_until(lambda: kpis and t(kpis[-1].header.stamp) >= 8.0 - 1e-9, 20.0, "the KPIs")
+    assert kpis[-1].controller == "stiff_pi" and kpis[-1].speed_setpoint == 5.0
+    # Switched at run time by the same topic, and recorded as such.
+    pub.publish(SpeedSetpoint(speed=5.0, controller="z_torque"))
+    ros.spin_until(lambda: diag_value(diags, "accepted_inputs") == "2", 20.0, "the switch taken")
+    step(ros, n, 10)
+    ros.spin_until(lambda: kpis[-1].controller == "z_torque", 20.0, "the KPIs naming z_torque")
+
+
+def test_without_a_top_drive_a_setpoint_is_refused_saying_so(ros, start_node):
+    n = start_node()
+    logs = ros.collect(Log, "/rosout")
+    pub = publisher(ros, SpeedSetpoint, n.topic("speed_setpoint"))
+    pub.publish(SpeedSetpoint(speed=1.0))
+    ros.spin_until(lambda: any("top_drive.enabled = false" in m.msg for m in logs), 20.0, "the refusal")
+    kpis = ros.collect(DrillingKpis, n.topic("drilling_kpis"))
+    ros.spin_until(lambda: kpis, 20.0, "the KPIs")
+    assert kpis[-1].controller == "none"
+
+
+def test_the_stick_slip_index_reads_stick_slip_and_its_cure(ros, start_node):
+    n = start_node("params/stick_slip.yaml", ["node.start_paused:=true", "node.publish_rate:=20.0"])
+    bits = ros.collect(BitState, n.topic("bit_state"), matched=True)
+    kpis = ros.collect(DrillingKpis, n.topic("drilling_kpis"), matched=True)
+    assert step(ros, n, 40000) == 40.0
+    ros.spin_until(lambda: kpis and t(kpis[-1].header.stamp) >= 40.0 - 1e-9, 60.0, "40 s of KPIs")
+    k = kpis[-1]
+    # The definition on the bit's own published samples of the window
+    # (20 s, the default node.kpi_window): the same numbers.
+    rpm = np.array([b.rpm for b in bits if 20.0 - 1e-9 <= t(b.header.stamp) <= 40.0 + 1e-9])
+    assert len(rpm) == 401, len(rpm)
+    assert abs(k.window - 20.0) < 1e-9
+    assert math.isclose(k.stick_slip_index, (rpm.max() - rpm.min()) / (2 * rpm.mean()), rel_tol=1e-9)
+    assert math.isclose(k.bit_rpm_mean, rpm.mean(), rel_tol=1e-9)
+    # Full stick-slip under the stiff drive.
+    assert k.stick_slip_index > 1.0 and k.controller == "stiff_pi", k
+    # Impedance matching switched on at run time: steady within 20 s.
+    pub = publisher(ros, SpeedSetpoint, n.topic("speed_setpoint"))
+    pub.publish(SpeedSetpoint(speed=SETPOINT, controller="z_torque"))
+    ros.spin_until(lambda: step(ros, n, 1) and kpis[-1].controller == "z_torque", 20.0, "the switch")
+    step(ros, n, 40000)
+    ros.spin_until(lambda: t(kpis[-1].header.stamp) >= 80.0, 60.0, "80 s of KPIs")
+    assert kpis[-1].stick_slip_index < 0.3, kpis[-1]
+    assert abs(kpis[-1].bit_rpm_mean / 60.0 - 1) < 0.02, kpis[-1]
