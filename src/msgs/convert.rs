@@ -163,6 +163,7 @@ impl MessageBuilder {
             rotation_speed_rpm: crate::units::rpm(top.omega),
             applied_torque: s.surface_torque,
             hook_load: s.hook_load,
+            string_torque: s.hinge_torque.first().copied().unwrap_or(0.0),
             top_axial_position: s.top_height,
             top_axial_velocity: s.top_velocity,
         }

@@ -6,6 +6,8 @@ reads full stick-slip under the stiff drive and steady rotation after a
 switch to impedance matching)."""
 
 import math
+import subprocess
+import sys
 
 import numpy as np
 
@@ -14,6 +16,7 @@ from drillstring_sim.msg import BitState, DrillingKpis, SpeedSetpoint, SurfaceSt
 from drillstring_sim.srv import StepSimulation
 from rcl_interfaces.msg import Log
 
+from conftest import ROOT
 from test_node import diag_value, publisher, t
 
 SETPOINT = 2 * math.pi  # 60 rpm
@@ -94,3 +97,29 @@ def test_the_stick_slip_index_reads_stick_slip_and_its_cure(ros, start_node):
     ros.spin_until(lambda: t(kpis[-1].header.stamp) >= 80.0, 60.0, "80 s of KPIs")
     assert kpis[-1].stick_slip_index < 0.3, kpis[-1]
     assert abs(kpis[-1].bit_rpm_mean / 60.0 - 1) < 0.02, kpis[-1]
+
+
+def test_the_example_impedance_damper_stops_the_stick_slip(ros, start_node):
+    """examples/impedance_damper.py, run as a user would (its own process),
+    against the stick-slip scenario paced at 4x real time: the node's own
+    KPI reads full stick-slip under the stiff drive, then steady rotation
+    once the damper writes the setpoints."""
+    n = start_node("params/stick_slip.yaml", ["node.real_time_factor:=4.0", "top_drive.max_acceleration:=20.0"])
+    kpis = ros.collect(DrillingKpis, n.topic("drilling_kpis"), matched=True)
+    ros.spin_until(lambda: kpis and t(kpis[-1].header.stamp) >= 40.0, 60.0, "40 s of stick-slip")
+    assert kpis[-1].stick_slip_index > 1.0, kpis[-1]
+    start = t(kpis[-1].header.stamp)
+    damper = subprocess.Popen([sys.executable, str(ROOT / "examples/impedance_damper.py"),
+                               "--namespace", n.namespace, "--duration", "120"],
+                              stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        ros.spin_until(lambda: kpis[-1].controller == "stiff_pi" and kpis[-1].speed_setpoint != SETPOINT,
+                       30.0, "the damper's first setpoint")
+        # Seen: 0.21 30 s after the start, 0.02 after 40 s, 0.001 after 50 s.
+        ros.spin_until(lambda: t(kpis[-1].header.stamp) >= start + 50.0, 60.0, "50 s under the damper")
+        assert damper.poll() is None, damper.stderr.read()
+        assert kpis[-1].stick_slip_index < 0.3, kpis[-1]
+        assert abs(kpis[-1].bit_rpm_mean / 60.0 - 1) < 0.05, kpis[-1]
+    finally:
+        damper.terminate()
+        damper.wait(timeout=10)
