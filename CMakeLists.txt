@@ -14,6 +14,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/DrillingKpis.msg"
   "msg/HookLoad.msg"
   "msg/SpanLateral.msg"
+  "msg/SensorReading.msg"
   "msg/SpanLateralDisplacement.msg"
   "msg/SpeedSetpoint.msg"
   "msg/StabilizerReaction.msg"

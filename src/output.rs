@@ -6,6 +6,7 @@
 use std::fmt::Write as _;
 
 use crate::dynamics::Simulator;
+use crate::rig::sensors::SurfaceTruth;
 
 /// One body at a sample time.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -62,6 +63,27 @@ pub struct Sample {
     pub top_velocity: f64,
 }
 
+impl SurfaceTruth {
+    /// What the surface sensors would read without lag or noise: the
+    /// torque applied at the top (or a held top's anchor torque), the
+    /// quill speed, the hook load and the height of the top hinge.
+    pub fn capture(sim: &Simulator) -> SurfaceTruth {
+        let eval = sim.last_forces();
+        let top = &sim.state().bodies[0];
+        let (top_arm, _) = sim.chain().bodies[0].hinge_arms();
+        SurfaceTruth {
+            torque: if sim.setup().top_driven {
+                eval.surface_torque
+            } else {
+                eval.top_anchor_torque
+            },
+            speed: top.omega.z,
+            hook_load: eval.top_axial_force,
+            block_position: top.position.z + (top.orientation * top_arm).z,
+        }
+    }
+}
+
 impl Sample {
     /// Captures the simulator's current state (forces from its last step).
     pub fn capture(sim: &Simulator) -> Sample {
@@ -109,11 +131,7 @@ impl Sample {
             crate::params::BitAxial::Held => eval.bottom_axial_force,
             crate::params::BitAxial::Free => 0.0,
         };
-        let surface_torque = if setup.top_driven {
-            eval.surface_torque
-        } else {
-            eval.top_anchor_torque
-        };
+        let truth = SurfaceTruth::capture(sim);
         Sample {
             time: state.time,
             bodies,
@@ -122,13 +140,13 @@ impl Sample {
             wob,
             tob: eval.tob(),
             rop: eval.bit.rop,
-            surface_torque,
-            hook_load: eval.top_axial_force,
+            surface_torque: truth.torque,
+            hook_load: truth.hook_load,
             stabilizers,
             bit_height: bit.position.z + bot_arm_w.z,
             bit_velocity: bit.velocity.z + bit_w.cross(&bot_arm_w).z,
             hole_depth: -state.hole_bottom,
-            top_height: top.position.z + top_arm_w.z,
+            top_height: truth.block_position,
             top_velocity: top.velocity.z + top_w.cross(&top_arm_w).z,
         }
     }

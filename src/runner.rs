@@ -10,13 +10,14 @@ use crate::inputs::{Inputs, VardCommand};
 use crate::msgs::convert::{stamp, MessageBuilder};
 use crate::msgs::rosgraph_msgs::Clock;
 use crate::msgs::{
-    BitState, DrillingKpis, HookLoad as HookLoadMsg, SpanLateralDisplacement,
+    BitState, DrillingKpis, HookLoad as HookLoadMsg, SensorReading, SpanLateralDisplacement,
     SpeedSetpoint as SpeedSetpointMsg, StabilizerReactions, SurfaceState,
     SurfaceTorque as SurfaceTorqueMsg, VardCommand as VardCommandMsg,
 };
 use crate::output::Sample;
-use crate::params::DriveController;
+use crate::params::{DriveController, Params, Sensors};
 use crate::rig::kpi::{BitSample, KpiWindow};
+use crate::rig::sensors::{SurfaceSensors, SurfaceTruth};
 
 /// A published output, stamped with sim time, or an input as it was applied
 /// (for the recorder: replaying these at their times reproduces a run).
@@ -27,6 +28,11 @@ pub enum Output {
     Stabilizers(StabilizerReactions),
     Surface(SurfaceState),
     Kpis(DrillingKpis),
+    /// A surface sensor's reading; `channel` indexes `Sensors::NAMES`.
+    Sensor {
+        channel: usize,
+        reading: SensorReading,
+    },
     Clock(Clock),
     /// An input taking effect from the step that starts at `time` (s).
     Input {
@@ -70,21 +76,38 @@ impl AppliedInput {
 
 /// When outputs are due: the state every `publish_every` steps, /clock every
 /// `clock_every` steps, both also at the start and after a reset; the
-/// drilling KPIs with the state, over the last `kpi_window` s of it.
+/// drilling KPIs with the state, over the last `kpi_window` s of it; the
+/// surface sensors, if any, each at its own rate.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Publication {
     pub publish_every: u64,
     pub clock_every: u64,
     pub kpi_window: f64,
+    pub sensors: Option<Sensors>,
 }
 
 impl Publication {
+    /// The schedule a parameter set asks for (`node.*` rates, the KPI
+    /// window, `sensors.*`).
+    pub fn of(p: &Params) -> Publication {
+        Publication {
+            sensors: p.sensors.enabled.then_some(p.sensors),
+            ..Publication::from_rates(
+                p.simulation.time_step,
+                p.node.publish_rate,
+                p.node.clock_rate,
+                p.node.kpi_window,
+            )
+        }
+    }
+
     /// The schedule for rates in sim-time Hz at time step `h`.
     pub fn from_rates(h: f64, publish_rate: f64, clock_rate: f64, kpi_window: f64) -> Publication {
         Publication {
             publish_every: steps_per_period(publish_rate, h),
             clock_every: steps_per_period(clock_rate, h),
             kpi_window,
+            sensors: None,
         }
     }
 
@@ -93,6 +116,7 @@ impl Publication {
         publish_every: u64::MAX,
         clock_every: u64::MAX,
         kpi_window: 0.0,
+        sensors: None,
     };
 }
 
@@ -117,6 +141,7 @@ pub struct Runner {
     publication: Publication,
     inputs: Inputs,
     kpis: KpiWindow,
+    sensors: Option<SurfaceSensors>,
 }
 
 impl Runner {
@@ -125,12 +150,16 @@ impl Runner {
         let builder = MessageBuilder::new(sim.chain(), frame_id, first.bit_height);
         let inputs = *sim.inputs();
         let kpis = KpiWindow::new(publication.kpi_window, sim.setup().bit_radius);
+        let sensors = publication
+            .sensors
+            .map(|s| SurfaceSensors::new(&s.channels, sim.time_step(), s.seed));
         Runner {
             sim,
             builder,
             publication,
             inputs,
             kpis,
+            sensors,
         }
     }
 
@@ -154,6 +183,7 @@ impl Runner {
     /// Emits the state and /clock of now (the start, or after a reset);
     /// returns the sample the state was built from.
     pub fn publish_now(&mut self, emit: &mut impl FnMut(Output)) -> Result<Sample, RunError> {
+        self.read_sensors(emit);
         let s = self.publish_state(emit)?;
         self.publish_clock(emit);
         Ok(s)
@@ -166,6 +196,7 @@ impl Runner {
             self.sim.set_inputs(self.inputs);
         }
         self.sim.step()?;
+        self.read_sensors(emit);
         let k = self.sim.state().steps;
         let published = if k % self.publication.publish_every == 0 {
             Some(self.publish_state(emit)?)
@@ -183,7 +214,42 @@ impl Runner {
         let r = self.sim.reset();
         self.inputs = *self.sim.inputs();
         self.kpis.clear();
+        if let Some(s) = &mut self.sensors {
+            s.reset();
+        }
         r
+    }
+
+    /// Feeds the surface sensors the state at the end of this step and
+    /// emits the readings due. A non-finite truth is not fed (the state
+    /// check after it ends the run).
+    fn read_sensors(&mut self, emit: &mut impl FnMut(Output)) {
+        let Some(sensors) = &mut self.sensors else {
+            return;
+        };
+        let truth = SurfaceTruth::capture(&self.sim);
+        if ![
+            truth.torque,
+            truth.speed,
+            truth.hook_load,
+            truth.block_position,
+        ]
+        .iter()
+        .all(|x| x.is_finite())
+        {
+            return;
+        }
+        let state = self.sim.state();
+        let r = sensors.update(state.steps, state.time, truth);
+        let readings = [r.torque, r.speed, r.hook_load, r.block_position];
+        for (channel, reading) in readings.iter().enumerate() {
+            if let Some(reading) = reading {
+                emit(Output::Sensor {
+                    channel,
+                    reading: self.builder.sensor(reading),
+                });
+            }
+        }
     }
 
     fn publish_state(&mut self, emit: &mut impl FnMut(Output)) -> Result<Sample, RunError> {

@@ -74,6 +74,29 @@ pub const STABILIZERS: Topic = publish(
 );
 pub const SURFACE: Topic = publish("surface_state", msgs::SurfaceState::TYPE_NAME, OUTPUT_DEPTH);
 pub const KPIS: Topic = publish("drilling_kpis", msgs::DrillingKpis::TYPE_NAME, OUTPUT_DEPTH);
+/// The surface sensors, in the order of `params::Sensors::NAMES`.
+pub const SENSORS: [Topic; 4] = [
+    publish(
+        "sensors/torque",
+        msgs::SensorReading::TYPE_NAME,
+        OUTPUT_DEPTH,
+    ),
+    publish(
+        "sensors/speed",
+        msgs::SensorReading::TYPE_NAME,
+        OUTPUT_DEPTH,
+    ),
+    publish(
+        "sensors/hook_load",
+        msgs::SensorReading::TYPE_NAME,
+        OUTPUT_DEPTH,
+    ),
+    publish(
+        "sensors/block_position",
+        msgs::SensorReading::TYPE_NAME,
+        OUTPUT_DEPTH,
+    ),
+];
 pub const CLOCK: Topic = publish("/clock", msgs::rosgraph_msgs::Clock::TYPE_NAME, 1);
 pub const DIAGNOSTICS: Topic = publish(
     "/diagnostics",
@@ -86,12 +109,16 @@ pub const VARD_COMMAND: Topic = subscribe("vard_command", msgs::VardCommand::TYP
 pub const SPEED_SETPOINT: Topic = subscribe("speed_setpoint", msgs::SpeedSetpoint::TYPE_NAME);
 
 /// Every topic of the node.
-pub const ALL: [Topic; 11] = [
+pub const ALL: [Topic; 15] = [
     BIT_STATE,
     SPANS,
     STABILIZERS,
     SURFACE,
     KPIS,
+    SENSORS[0],
+    SENSORS[1],
+    SENSORS[2],
+    SENSORS[3],
     CLOCK,
     DIAGNOSTICS,
     SURFACE_TORQUE,

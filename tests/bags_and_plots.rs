@@ -33,7 +33,7 @@ fn run_to_bag(dir: &Path, schedule: &Schedule) {
         Publication {
             publish_every: 10,
             clock_every: 10,
-            kpi_window: 20.0,
+            ..Publication::of(&p)
         },
         "hole",
         |o| {
@@ -151,7 +151,8 @@ fn figures_are_drawn_from_a_csv_and_from_a_bag() {
         text += "\n";
     }
     std::fs::write(&csv, text).unwrap();
-    for (input, expect) in [(bag.clone(), 7usize), (csv.clone(), 8)] {
+    // A bag adds the KPI figure; a CSV adds the hinge forces.
+    for (input, expect) in [(bag.clone(), 8usize), (csv.clone(), 8)] {
         let out = tmp("figs");
         let data = drillstring_sim::plot::PlotData::read(&input).unwrap();
         let files = drillstring_sim::plot::draw_all(&data, &out).unwrap();

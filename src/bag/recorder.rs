@@ -26,6 +26,8 @@ pub struct Topics {
     pub stabilizers: String,
     pub surface: String,
     pub kpis: String,
+    /// The surface sensors, in the order of `Sensors::NAMES`.
+    pub sensors: Vec<String>,
     pub surface_torque: String,
     pub hook_load: String,
     pub vard_command: String,
@@ -48,6 +50,7 @@ impl Topics {
             stabilizers: full(table::STABILIZERS.name),
             surface: full(table::SURFACE.name),
             kpis: full(table::KPIS.name),
+            sensors: table::SENSORS.iter().map(|t| full(t.name)).collect(),
             surface_torque: full(table::SURFACE_TORQUE.name),
             hook_load: full(table::HOOK_LOAD.name),
             vard_command: full(table::VARD_COMMAND.name),
@@ -112,6 +115,12 @@ pub fn output_record(o: &Output, t: &Topics) -> Result<RecordItem, BagError> {
         ),
         Output::Surface(m) => item(&t.surface, table::SURFACE.type_name, ns(&m.header.stamp), m),
         Output::Kpis(m) => item(&t.kpis, table::KPIS.type_name, ns(&m.header.stamp), m),
+        Output::Sensor { channel, reading } => item(
+            t.sensors.get(*channel).map_or("", String::as_str),
+            table::SENSORS[0].type_name,
+            ns(&reading.header.stamp),
+            reading,
+        ),
         Output::Clock(m) => item(&t.clock, table::CLOCK.type_name, ns(&m.clock), m),
         Output::Input { time, input } => {
             let time_ns = ns(&msgs::convert::stamp(*time));

@@ -503,7 +503,7 @@ fn simulate(
     let publication = Publication {
         publish_every: every(rate.unwrap_or(params.node.publish_rate))?,
         clock_every: every(params.node.clock_rate)?,
-        kpi_window: params.node.kpi_window,
+        ..Publication::of(&params)
     };
     let sim = if bag_out {
         let dir = std::path::PathBuf::from(output.trim_end_matches(".mcap"));

@@ -1,15 +1,17 @@
 //! From simulator samples to the published messages: bit state, lateral
 //! displacement per span between supports, stabilizer reactions, surface
-//! state and the drilling KPIs, all stamped with sim time.
+//! state, the drilling KPIs and the sensor readings, all stamped with sim
+//! time.
 
 use super::std_msgs::{Header, Time};
 use super::{
-    BitState, DrillingKpis, SpanLateral, SpanLateralDisplacement, StabilizerReaction,
-    StabilizerReactions, SurfaceState,
+    BitState, DrillingKpis, SensorReading, SpanLateral, SpanLateralDisplacement,
+    StabilizerReaction, StabilizerReactions, SurfaceState,
 };
 use crate::model::Chain;
 use crate::output::Sample;
 use crate::params::DriveController;
+use crate::rig::sensors::Reading;
 use crate::rig::Kpis;
 
 /// Converts samples of one simulator into messages.
@@ -152,6 +154,19 @@ impl MessageBuilder {
             bit_bounces: k.bit_bounces,
             controller,
             speed_setpoint,
+        }
+    }
+
+    /// A surface sensor's reading.
+    pub fn sensor(&self, r: &Reading) -> SensorReading {
+        SensorReading {
+            header: Header {
+                stamp: stamp(r.time),
+                frame_id: self.frame_id.clone(),
+            },
+            value: r.value,
+            variance: r.variance,
+            true_value: r.true_value,
         }
     }
 

@@ -174,6 +174,7 @@ pub fn definition(type_name: &str) -> Option<&'static str> {
         VardCommand::TYPE_NAME => VardCommand::DEFINITION,
         SpeedSetpoint::TYPE_NAME => SpeedSetpoint::DEFINITION,
         DrillingKpis::TYPE_NAME => DrillingKpis::DEFINITION,
+        SensorReading::TYPE_NAME => SensorReading::DEFINITION,
         _ => return None,
     })
 }

@@ -57,6 +57,7 @@ ros_message!(
     msgs::VardCommand,
     msgs::SpeedSetpoint,
     msgs::DrillingKpis,
+    msgs::SensorReading,
     msgs::StepSimulationRequest,
     msgs::StepSimulationResponse,
     msgs::rosgraph_msgs::Clock,
@@ -165,12 +166,7 @@ async fn serve(
     let status = Arc::new(Mutex::new(LoopStatus::new(params.node.real_time_factor)));
     let (out_tx, out_rx) = mpsc::sync_channel::<Output>(256);
     let config = LoopConfig::new(
-        Publication::from_rates(
-            params.simulation.time_step,
-            params.node.publish_rate,
-            params.node.clock_rate,
-            params.node.kpi_window,
-        ),
+        Publication::of(&params),
         params.node.real_time_factor,
         params.node.start_paused,
     );

@@ -20,12 +20,12 @@ use crate::topics::{self, fully_qualified, Direction, Topic};
 /// and remappings.
 pub fn name(args: &NodeArgs, relative: &str) -> Result<Name, NodeError> {
     let n = args.remap(relative);
-    let parsed = if n.starts_with('/') {
-        Name::parse(&n)
-    } else if args.namespace == "/" {
-        Name::new("/", &n)
+    // A relative name may have its own namespace part (`sensors/torque`):
+    // parsed, that stays relative to the node's namespace.
+    let parsed = if args.namespace == "/" && !n.starts_with('/') {
+        Name::parse(&format!("/{n}"))
     } else {
-        Name::new("", &n)
+        Name::parse(&n)
     };
     parsed.map_err(|e| NodeError::Environment(format!("name `{n}`: {e:?}")))
 }
@@ -107,6 +107,7 @@ pub struct Publishers {
     stabilizers: ros2_client::Publisher<msgs::StabilizerReactions>,
     surface: ros2_client::Publisher<msgs::SurfaceState>,
     kpis: ros2_client::Publisher<msgs::DrillingKpis>,
+    sensors: Vec<ros2_client::Publisher<msgs::SensorReading>>,
     clock: ros2_client::Publisher<msgs::rosgraph_msgs::Clock>,
 }
 
@@ -118,6 +119,10 @@ impl Publishers {
             stabilizers: f.publisher(topics::STABILIZERS)?,
             surface: f.publisher(topics::SURFACE)?,
             kpis: f.publisher(topics::KPIS)?,
+            sensors: topics::SENSORS
+                .iter()
+                .map(|t| f.publisher(*t))
+                .collect::<Result<_, _>>()?,
             clock: f.publisher(topics::CLOCK)?,
         })
     }
@@ -132,6 +137,10 @@ impl Publishers {
             Output::Stabilizers(m) => self.stabilizers.publish(m).map_err(drop),
             Output::Surface(m) => self.surface.publish(m).map_err(drop),
             Output::Kpis(m) => self.kpis.publish(m).map_err(drop),
+            Output::Sensor { channel, reading } => match self.sensors.get(channel) {
+                Some(p) => p.publish(reading).map_err(drop),
+                None => Ok(()),
+            },
             Output::Clock(m) => self.clock.publish(m).map_err(drop),
             Output::Input { .. } => Ok(()),
         };

@@ -246,6 +246,29 @@ impl TopDriveParams {
     }
 }
 
+/// One surface sensor (`sensors.<name>.*`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SensorParams {
+    pub rate: f64,
+    pub time_constant: f64,
+    pub resolution: f64,
+    pub noise: f64,
+    pub dropout: f64,
+}
+
+/// The surface sensors: torque, speed, hook load, block position.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sensors {
+    pub enabled: bool,
+    pub seed: u64,
+    /// In the order of [`Sensors::NAMES`].
+    pub channels: [SensorParams; 4],
+}
+
+impl Sensors {
+    pub const NAMES: [&'static str; 4] = ["torque", "speed", "hook_load", "block_position"];
+}
+
 /// Bottom of the string (the bit).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Bit {
@@ -386,6 +409,7 @@ pub struct Params {
     pub mud: Mud,
     pub top: Top,
     pub top_drive: TopDriveParams,
+    pub sensors: Sensors,
     pub bit: Bit,
     pub rock: Rock,
     pub stabilizers: Stabilizers,

@@ -19,6 +19,7 @@ impl Params {
         let mud = mud(set)?;
         let top = top(set)?;
         let top_drive = top_drive(set, &top)?;
+        let sensors = sensors(set);
         let bit = bit(set, &string)?;
         let rock = rock(set)?;
         let stabilizers = stabilizers(set, &string)?;
@@ -35,6 +36,7 @@ impl Params {
             mud,
             top,
             top_drive,
+            sensors,
             bit,
             rock,
             stabilizers,
@@ -358,6 +360,22 @@ fn mud(set: &ParamSet) -> Result<Mud, ParamError> {
         torsional_drag: set.f64("mud.torsional_drag"),
     };
     Ok(mud)
+}
+
+/// The surface sensors (every key checked by the schema alone).
+fn sensors(set: &ParamSet) -> Sensors {
+    let channel = |name: &str| SensorParams {
+        rate: set.f64(&format!("sensors.{name}.rate")),
+        time_constant: set.f64(&format!("sensors.{name}.time_constant")),
+        resolution: set.f64(&format!("sensors.{name}.resolution")),
+        noise: set.f64(&format!("sensors.{name}.noise")),
+        dropout: set.f64(&format!("sensors.{name}.dropout")),
+    };
+    Sensors {
+        enabled: set.bool("sensors.enabled"),
+        seed: set.i64("sensors.seed").max(0) as u64,
+        channels: Sensors::NAMES.map(channel),
+    }
 }
 
 /// The top drive, which needs a driven top.

@@ -54,6 +54,11 @@ pub struct PlotData {
     /// Axial force in each hinge over time (N, compression +): `[hinge][time]`.
     /// From a CSV only (bags do not carry it).
     pub hinge_axial_force: Vec<Vec<f64>>,
+    /// The node's drilling KPIs (from a bag only): their stamps (s), the
+    /// stick-slip index and MSE (Pa).
+    pub kpi_time: Vec<f64>,
+    pub stick_slip_index: Vec<f64>,
+    pub mse: Vec<f64>,
 }
 
 const RPM: f64 = 60.0 / (2.0 * std::f64::consts::PI);
@@ -182,6 +187,12 @@ impl PlotData {
                 }
                 msgs::StabilizerReactions::TYPE_NAME => {
                     stabs.insert(m.time_ns, m.decode()?);
+                }
+                msgs::DrillingKpis::TYPE_NAME => {
+                    let k: msgs::DrillingKpis = m.decode()?;
+                    d.kpi_time.push(m.time_ns as f64 * 1e-9);
+                    d.stick_slip_index.push(k.stick_slip_index);
+                    d.mse.push(k.mse);
                 }
                 _ => {}
             }

@@ -226,6 +226,30 @@ pub fn draw_all(d: &PlotData, dir: &Path) -> Result<Vec<PathBuf>, PlotError> {
     })?;
     out.push(p);
 
+    if !d.kpi_time.is_empty() {
+        let p = dir.join("kpis.png");
+        figure(&p, |a| {
+            let panels = a.split_evenly((2, 1));
+            let kt = &d.kpi_time;
+            lines(
+                &panels[0],
+                "Stick-slip index over the KPI window",
+                "time (s)",
+                "(max - min) / (2 mean) of bit rpm",
+                &[("stick-slip index", kt, &d.stick_slip_index)],
+            )?;
+            let mse: Vec<f64> = d.mse.iter().map(|m| m / 1e6).collect();
+            lines(
+                &panels[1],
+                "Mechanical specific energy (Teale)",
+                "time (s)",
+                "MSE (MPa)",
+                &[("MSE", kt, &mse)],
+            )
+        })?;
+        out.push(p);
+    }
+
     let p = dir.join("bit_axial.png");
     figure(&p, |a| {
         let z: Vec<f64> = d.bit_axial.iter().map(|z| z * 1e3).collect();

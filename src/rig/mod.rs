@@ -4,6 +4,7 @@
 
 pub mod design;
 pub mod kpi;
+pub mod sensors;
 pub mod top_drive;
 
 pub use kpi::{KpiWindow, Kpis};

@@ -10,11 +10,13 @@ import subprocess
 import sys
 
 import numpy as np
+import pytest
 
 from diagnostic_msgs.msg import DiagnosticArray
-from drillstring_sim.msg import BitState, DrillingKpis, SpeedSetpoint, SurfaceState
+from drillstring_sim.msg import BitState, DrillingKpis, SensorReading, SpeedSetpoint, SurfaceState
 from drillstring_sim.srv import StepSimulation
 from rcl_interfaces.msg import Log
+from std_srvs.srv import Trigger
 
 from conftest import ROOT
 from test_node import diag_value, publisher, t
@@ -123,3 +125,53 @@ def test_the_example_impedance_damper_stops_the_stick_slip(ros, start_node):
     finally:
         damper.terminate()
         damper.wait(timeout=10)
+
+
+def test_the_surface_sensors_have_their_rates_lags_noise_and_dropouts(ros, start_node):
+    """The top drive holds 5 rad/s, so the true speed, torque and hook load
+    are steady: what a reading adds to its true value is its noise
+    (quantised). Rates, resolution, noise and dropout come from the params
+    given here."""
+    n = start_node(overrides=["node.start_paused:=true", "top_drive.enabled:=true",
+                              "top_drive.speed_setpoint:=5.0", "initial.angular_velocity:=5.0",
+                              "sensors.speed.noise:=0.02", "sensors.speed.resolution:=0.001",
+                              "sensors.torque.rate:=50.0", "sensors.hook_load.dropout:=0.5",
+                              "sensors.seed:=42"])
+    topics = {k: ros.collect(SensorReading, n.topic(f"sensors/{k}"), matched=True)
+              for k in ["torque", "speed", "hook_load", "block_position"]}
+    # In bursts of 0.5 s (50 speed readings, within the history depth of
+    # 100), each waited for: a burst deeper than the history would
+    # outrun a slow reliable reader, as with any KeepLast publisher.
+    for k in range(60):
+        step(ros, n, 500)
+        done = 0.5 * (k + 1) - 1e-9
+        ros.spin_until(lambda: all(topics[c] and t(topics[c][-1].header.stamp) >= done for c in ["speed", "torque"]),
+                       20.0, f"the readings to {done:.1f} s")
+    speed, torque, hook = topics["speed"], topics["torque"], topics["hook_load"]
+    # Rates on the step grid: speed 100 Hz (default), torque 50 Hz (set).
+    assert np.allclose(np.diff([t(m.header.stamp) for m in speed]), 0.01, atol=1e-9)
+    assert np.allclose(np.diff([t(m.header.stamp) for m in torque]), 0.02, atol=1e-9)
+    # Speed: noise of 0.02 rad/s on a steady true value, on a 0.001 grid.
+    late = [m for m in speed if t(m.header.stamp) >= 5.0]
+    err = np.array([m.value - m.true_value for m in late])
+    assert all(abs(m.value / 0.001 - round(m.value / 0.001)) < 1e-6 for m in late)
+    # 2500 samples: the sd's standard error is 1.4 %; quantisation adds
+    # 0.001^2 / 12 to the variance (0.02 %).
+    assert abs(err.std() / 0.02 - 1) < 0.05, err.std()
+    assert abs(err.mean()) < 4 * 0.02 / math.sqrt(len(err)), err.mean()
+    assert late[-1].variance == pytest.approx(0.02 ** 2)
+    # Hook load at 10 Hz with half the samples lost: 301 due in 30 s.
+    kept = len(hook)
+    assert abs(kept - 150.5) < 4 * math.sqrt(301 * 0.25), kept
+    # A reset starts the same readings again (seeded, bit for bit).
+    first = [(m.header.stamp.sec, m.header.stamp.nanosec, m.value) for m in speed if t(m.header.stamp) <= 2.0]
+    count = len(speed)
+    assert ros.call(Trigger, n.topic("reset"), Trigger.Request()).success
+    for k in range(4):
+        step(ros, n, 500)
+        done = 0.5 * (k + 1) - 1e-9
+        ros.spin_until(lambda: len(speed) > count and t(speed[-1].header.stamp) >= done, 20.0,
+                       f"the readings to {done:.1f} s after the reset")
+    # (The first run's reading at 0 s was sent before this reader matched.)
+    again = {(m.header.stamp.sec, m.header.stamp.nanosec): m.value for m in speed[count:]}
+    assert len(first) >= 199 and all(again.get((s, ns)) == v for s, ns, v in first), first[:3]

@@ -1,0 +1,214 @@
+//! The rig's surface sensors: each samples its true signal at its own rate
+//! through a first-order lag, adds seeded Gaussian noise, quantises to its
+//! resolution and may drop a sample. Every channel has its own random
+//! stream, seeded from the run's seed and the channel, and draws the same
+//! numbers whether a sample is dropped or not, so a run and its replay
+//! give the same readings bit for bit.
+
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rand_distr::StandardNormal;
+
+use crate::params::SensorParams;
+
+/// One reading of a sensor.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Reading {
+    /// Sim time it was taken (s).
+    pub time: f64,
+    /// What the sensor reports.
+    pub value: f64,
+    /// The true value at that instant.
+    pub true_value: f64,
+    /// Variance of its noise.
+    pub variance: f64,
+}
+
+/// One sensor channel and its state.
+#[derive(Debug, Clone)]
+pub struct Sensor {
+    config: SensorParams,
+    /// Steps between samples, and the lag's factor per step.
+    every: u64,
+    lag: f64,
+    seed: u64,
+    filtered: Option<f64>,
+    rng: ChaCha8Rng,
+}
+
+impl Sensor {
+    /// A sensor sampled at `config.rate` on the step grid of `h`, its
+    /// stream seeded from `seed`.
+    pub fn new(config: SensorParams, h: f64, seed: u64) -> Sensor {
+        let lag = if config.time_constant > 0.0 {
+            1.0 - (-h / config.time_constant).exp()
+        } else {
+            1.0
+        };
+        Sensor {
+            every: crate::runner::steps_per_period(config.rate, h),
+            lag,
+            seed,
+            filtered: None,
+            rng: ChaCha8Rng::seed_from_u64(seed),
+            config,
+        }
+    }
+
+    /// Back to the start: no history, the stream from its seed.
+    pub fn reset(&mut self) {
+        self.filtered = None;
+        self.rng = ChaCha8Rng::seed_from_u64(self.seed);
+    }
+
+    /// Takes the true value at the end of step `step` (time `time`) and
+    /// returns the reading if one is due and not dropped.
+    pub fn update(&mut self, step: u64, time: f64, truth: f64) -> Option<Reading> {
+        let f = match self.filtered {
+            Some(f) => f + self.lag * (truth - f),
+            None => truth,
+        };
+        self.filtered = Some(f);
+        if step % self.every != 0 {
+            return None;
+        }
+        let noise: f64 = self.rng.sample(StandardNormal);
+        let dropped = self.rng.random::<f64>() < self.config.dropout;
+        let mut value = f + self.config.noise * noise;
+        if self.config.resolution > 0.0 {
+            value = (value / self.config.resolution).round() * self.config.resolution;
+        }
+        (!dropped).then_some(Reading {
+            time,
+            value,
+            true_value: truth,
+            variance: self.config.noise * self.config.noise,
+        })
+    }
+}
+
+/// What the surface sensors measure, true values.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SurfaceTruth {
+    /// Motor torque at the quill (N m).
+    pub torque: f64,
+    /// Quill speed (rad/s).
+    pub speed: f64,
+    /// Hook load (N).
+    pub hook_load: f64,
+    /// Height of the top of the string, the block (m).
+    pub block_position: f64,
+}
+
+/// The four surface sensors.
+#[derive(Debug, Clone)]
+pub struct SurfaceSensors {
+    pub torque: Sensor,
+    pub speed: Sensor,
+    pub hook_load: Sensor,
+    pub block_position: Sensor,
+}
+
+/// The readings due at one step.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct SurfaceReadings {
+    pub torque: Option<Reading>,
+    pub speed: Option<Reading>,
+    pub hook_load: Option<Reading>,
+    pub block_position: Option<Reading>,
+}
+
+impl SurfaceSensors {
+    /// The sensors of `p` (torque, speed, hook load, block position, in
+    /// that order of `p`) on the step grid of `h`, seeded from `seed`.
+    pub fn new(p: &[SensorParams; 4], h: f64, seed: u64) -> SurfaceSensors {
+        // Distinct, well-spread seeds per channel (splitmix64's increment).
+        let s = |k: u64| seed.wrapping_add(k.wrapping_mul(0x9E37_79B9_7F4A_7C15));
+        SurfaceSensors {
+            torque: Sensor::new(p[0], h, s(1)),
+            speed: Sensor::new(p[1], h, s(2)),
+            hook_load: Sensor::new(p[2], h, s(3)),
+            block_position: Sensor::new(p[3], h, s(4)),
+        }
+    }
+
+    pub fn reset(&mut self) {
+        self.torque.reset();
+        self.speed.reset();
+        self.hook_load.reset();
+        self.block_position.reset();
+    }
+
+    /// Feeds the true values at the end of step `step`.
+    pub fn update(&mut self, step: u64, time: f64, t: SurfaceTruth) -> SurfaceReadings {
+        SurfaceReadings {
+            torque: self.torque.update(step, time, t.torque),
+            speed: self.speed.update(step, time, t.speed),
+            hook_load: self.hook_load.update(step, time, t.hook_load),
+            block_position: self.block_position.update(step, time, t.block_position),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sensor(rate: f64, tau: f64, resolution: f64, noise: f64, dropout: f64) -> Sensor {
+        let p = SensorParams {
+            rate,
+            time_constant: tau,
+            resolution,
+            noise,
+            dropout,
+        };
+        Sensor::new(p, 1e-3, 7)
+    }
+
+    #[test]
+    fn the_lag_is_first_order_and_the_rate_is_kept() {
+        let mut s = sensor(100.0, 0.05, 0.0, 0.0, 0.0);
+        s.update(0, 0.0, 0.0);
+        let mut got = Vec::new();
+        for k in 1..=1000u64 {
+            if let Some(r) = s.update(k, k as f64 * 1e-3, 1.0) {
+                got.push(r);
+            }
+        }
+        assert_eq!(got.len(), 100);
+        for r in &got {
+            let want = 1.0 - (-r.time / 0.05).exp();
+            assert!((r.value - want).abs() < 1e-12, "{} {}", r.time, r.value);
+            assert_eq!(r.true_value, 1.0);
+        }
+    }
+
+    #[test]
+    fn noise_has_its_variance_quantisation_its_step_and_dropouts_their_share() {
+        let n = 40_000u64;
+        let mut s = sensor(1000.0, 0.0, 0.0, 2.0, 0.0);
+        let x: Vec<f64> = (0..n)
+            .filter_map(|k| s.update(k, 0.0, 5.0))
+            .map(|r| r.value)
+            .collect();
+        let mean = x.iter().sum::<f64>() / n as f64;
+        let var = x.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1) as f64;
+        // Standard errors over 40 000 samples: mean 0.01, variance 4 x 0.7 %.
+        assert!((mean - 5.0).abs() < 0.04, "{mean}");
+        assert!((var / 4.0 - 1.0).abs() < 0.03, "{var}");
+        let mut q = sensor(1000.0, 0.0, 0.5, 2.0, 0.0);
+        assert!((0..1000)
+            .filter_map(|k| q.update(k, 0.0, 5.0))
+            .all(|r| (r.value / 0.5).fract() == 0.0));
+        let mut d = sensor(1000.0, 0.0, 0.0, 0.0, 0.2);
+        let kept = (0..n).filter(|&k| d.update(k, 0.0, 1.0).is_some()).count() as f64;
+        // Binomial: sd sqrt(n p (1 - p)) = 80 of 32 000 kept.
+        assert!((kept / n as f64 - 0.8).abs() < 0.01, "{kept}");
+        // The same seed gives the same readings; a reset starts them again.
+        let mut a = sensor(1000.0, 0.01, 0.0, 1.0, 0.1);
+        let first: Vec<_> = (0..500).map(|k| a.update(k, 0.0, 3.0)).collect();
+        a.reset();
+        let again: Vec<_> = (0..500).map(|k| a.update(k, 0.0, 3.0)).collect();
+        assert_eq!(first, again);
+    }
+}
