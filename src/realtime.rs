@@ -10,6 +10,8 @@ use std::time::{Duration, Instant};
 
 use crate::dynamics::Simulator;
 use crate::output::Sample;
+use crate::params::DriveController;
+use crate::rig::Kpis;
 use crate::runner::{AppliedInput, Output, Publication, RunError, Runner};
 
 /// The wall clock the loop paces sim time against: the system's monotonic
@@ -97,6 +99,9 @@ pub struct LoopStatus {
     /// Outputs dropped because the publishing side was behind.
     pub dropped_outputs: u64,
     pub last: Option<Sample>,
+    /// The drilling KPIs of the window and the top drive's controller.
+    pub kpis: Kpis,
+    pub drive_controller: Option<DriveController>,
 }
 
 /// Rates and pacing of the loop.
@@ -476,6 +481,8 @@ impl PhysicsLoop {
             s.unconverged_steps = stats.unconverged_steps;
             s.substepped_steps = stats.substepped_steps;
             s.dropped_outputs = self.sink.dropped;
+            s.kpis = self.runner.kpis();
+            s.drive_controller = sim.model().top_drive.as_ref().map(|_| st.drive.controller);
         }
         self.window = (now, st.time, stats.steps);
     }
@@ -495,6 +502,8 @@ impl LoopStatus {
             substepped_steps: 0,
             dropped_outputs: 0,
             last: None,
+            kpis: Kpis::default(),
+            drive_controller: None,
         }
     }
 }

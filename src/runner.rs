@@ -16,7 +16,7 @@ use crate::msgs::{
 };
 use crate::output::Sample;
 use crate::params::{DriveController, Params, Sensors};
-use crate::rig::kpi::{BitSample, KpiWindow};
+use crate::rig::kpi::{BitSample, KpiWindow, Kpis};
 use crate::rig::sensors::{SurfaceSensors, SurfaceTruth};
 
 /// A published output, stamped with sim time, or an input as it was applied
@@ -165,6 +165,11 @@ impl Runner {
 
     pub fn sim(&self) -> &Simulator {
         &self.sim
+    }
+
+    /// The drilling KPIs of the window so far.
+    pub fn kpis(&self) -> Kpis {
+        self.kpis.kpis()
     }
 
     pub fn into_sim(self) -> Simulator {

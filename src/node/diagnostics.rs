@@ -98,6 +98,24 @@ pub fn diagnostic_array(
         kv("unconverged_steps", status.unconverged_steps.to_string()),
         kv("substepped_steps", status.substepped_steps.to_string()),
         kv("dropped_outputs", status.dropped_outputs.to_string()),
+        // The drilling KPIs of node.kpi_window (docs/rig.md).
+        kv(
+            "stick_slip_index",
+            format!("{:.4}", status.kpis.stick_slip_index),
+        ),
+        kv(
+            "bit_rpm_mean",
+            format!("{:.3}", crate::units::rpm(status.kpis.omega_mean)),
+        ),
+        kv("mse_mpa", format!("{:.3}", status.kpis.mse / 1e6)),
+        kv("bit_bounces", status.kpis.bit_bounces.to_string()),
+        kv(
+            "top_drive_controller",
+            status
+                .drive_controller
+                .map_or("none", |c| c.name())
+                .to_string(),
+        ),
         kv("rejected_inputs", rejected.total().to_string()),
     ];
     let counters = [

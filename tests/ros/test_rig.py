@@ -77,6 +77,7 @@ def test_without_a_top_drive_a_setpoint_is_refused_saying_so(ros, start_node):
 
 def test_the_stick_slip_index_reads_stick_slip_and_its_cure(ros, start_node):
     n = start_node("params/stick_slip.yaml", ["node.start_paused:=true", "node.publish_rate:=20.0"])
+    diags = ros.collect(DiagnosticArray, "/diagnostics")
     bits = ros.collect(BitState, n.topic("bit_state"), matched=True)
     kpis = ros.collect(DrillingKpis, n.topic("drilling_kpis"), matched=True)
     assert step(ros, n, 40000) == 40.0
@@ -89,8 +90,11 @@ def test_the_stick_slip_index_reads_stick_slip_and_its_cure(ros, start_node):
     assert abs(k.window - 20.0) < 1e-9
     assert math.isclose(k.stick_slip_index, (rpm.max() - rpm.min()) / (2 * rpm.mean()), rel_tol=1e-9)
     assert math.isclose(k.bit_rpm_mean, rpm.mean(), rel_tol=1e-9)
-    # Full stick-slip under the stiff drive.
+    # Full stick-slip under the stiff drive; /diagnostics says so too.
     assert k.stick_slip_index > 1.0 and k.controller == "stiff_pi", k
+    ros.spin_until(lambda: diag_value(diags, "sim_time") == "40.000000", 20.0, "diagnostics at 40 s")
+    assert float(diag_value(diags, "stick_slip_index")) == pytest.approx(k.stick_slip_index, abs=1e-4)
+    assert diag_value(diags, "top_drive_controller") == "stiff_pi"
     # Impedance matching switched on at run time: steady within 20 s.
     pub = publisher(ros, SpeedSetpoint, n.topic("speed_setpoint"))
     pub.publish(SpeedSetpoint(speed=SETPOINT, controller="z_torque"))
