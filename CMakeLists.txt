@@ -11,6 +11,7 @@ find_package(builtin_interfaces REQUIRED)
 
 rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/BitState.msg"
+  "msg/DownholeSample.msg"
   "msg/DrillingKpis.msg"
   "msg/HookLoad.msg"
   "msg/SpanLateral.msg"

@@ -10,12 +10,13 @@ use crate::inputs::{Inputs, VardCommand};
 use crate::msgs::convert::{stamp, MessageBuilder};
 use crate::msgs::rosgraph_msgs::Clock;
 use crate::msgs::{
-    BitState, DrillingKpis, HookLoad as HookLoadMsg, SensorReading, SpanLateralDisplacement,
-    SpeedSetpoint as SpeedSetpointMsg, StabilizerReactions, SurfaceState,
-    SurfaceTorque as SurfaceTorqueMsg, VardCommand as VardCommandMsg,
+    BitState, DownholeSample as DownholeSampleMsg, DrillingKpis, HookLoad as HookLoadMsg,
+    SensorReading, SpanLateralDisplacement, SpeedSetpoint as SpeedSetpointMsg, StabilizerReactions,
+    SurfaceState, SurfaceTorque as SurfaceTorqueMsg, VardCommand as VardCommandMsg,
 };
 use crate::output::Sample;
-use crate::params::{DriveController, Params, Sensors};
+use crate::params::{Downhole, DriveController, Params, Sensors};
+use crate::rig::downhole::DownholeSub;
 use crate::rig::kpi::{BitSample, KpiWindow, Kpis};
 use crate::rig::sensors::{SurfaceSensors, SurfaceTruth};
 
@@ -32,6 +33,13 @@ pub enum Output {
     Sensor {
         channel: usize,
         reading: SensorReading,
+    },
+    /// A downhole sample: at high rate, or arriving through telemetry at
+    /// sim time `time` (the header keeps the time it was taken).
+    Downhole {
+        telemetry: bool,
+        time: f64,
+        sample: DownholeSampleMsg,
     },
     Clock(Clock),
     /// An input taking effect from the step that starts at `time` (s).
@@ -84,6 +92,7 @@ pub struct Publication {
     pub clock_every: u64,
     pub kpi_window: f64,
     pub sensors: Option<Sensors>,
+    pub downhole: Option<Downhole>,
 }
 
 impl Publication {
@@ -92,6 +101,7 @@ impl Publication {
     pub fn of(p: &Params) -> Publication {
         Publication {
             sensors: p.sensors.enabled.then_some(p.sensors),
+            downhole: p.downhole.enabled.then_some(p.downhole),
             ..Publication::from_rates(
                 p.simulation.time_step,
                 p.node.publish_rate,
@@ -108,6 +118,7 @@ impl Publication {
             clock_every: steps_per_period(clock_rate, h),
             kpi_window,
             sensors: None,
+            downhole: None,
         }
     }
 
@@ -117,6 +128,7 @@ impl Publication {
         clock_every: u64::MAX,
         kpi_window: 0.0,
         sensors: None,
+        downhole: None,
     };
 }
 
@@ -142,6 +154,7 @@ pub struct Runner {
     inputs: Inputs,
     kpis: KpiWindow,
     sensors: Option<SurfaceSensors>,
+    downhole: Option<DownholeSub>,
 }
 
 impl Runner {
@@ -153,6 +166,9 @@ impl Runner {
         let sensors = publication
             .sensors
             .map(|s| SurfaceSensors::new(&s.channels, sim.time_step(), s.seed));
+        let downhole = publication
+            .downhole
+            .map(|d| DownholeSub::new(&d, &sim, sim.setup().gravity));
         Runner {
             sim,
             builder,
@@ -160,6 +176,7 @@ impl Runner {
             inputs,
             kpis,
             sensors,
+            downhole,
         }
     }
 
@@ -222,6 +239,9 @@ impl Runner {
         if let Some(s) = &mut self.sensors {
             s.reset();
         }
+        if let Some(d) = &mut self.downhole {
+            d.reset();
+        }
         r
     }
 
@@ -229,6 +249,18 @@ impl Runner {
     /// emits the readings due. A non-finite truth is not fed (the state
     /// check after it ends the run).
     fn read_sensors(&mut self, emit: &mut impl FnMut(Output)) {
+        if let Some(d) = &mut self.downhole {
+            let out = d.update(&self.sim);
+            for (telemetry, s) in [(false, out.sample), (true, out.telemetry)] {
+                if let Some(s) = s.filter(|s| s.acceleration.iter().all(|x| x.is_finite())) {
+                    emit(Output::Downhole {
+                        telemetry,
+                        time: self.sim.state().time,
+                        sample: self.builder.downhole(&s),
+                    });
+                }
+            }
+        }
         let Some(sensors) = &mut self.sensors else {
             return;
         };

@@ -74,6 +74,16 @@ pub const STABILIZERS: Topic = publish(
 );
 pub const SURFACE: Topic = publish("surface_state", msgs::SurfaceState::TYPE_NAME, OUTPUT_DEPTH);
 pub const KPIS: Topic = publish("drilling_kpis", msgs::DrillingKpis::TYPE_NAME, OUTPUT_DEPTH);
+pub const DOWNHOLE: Topic = publish(
+    "downhole/high_rate",
+    msgs::DownholeSample::TYPE_NAME,
+    OUTPUT_DEPTH,
+);
+pub const TELEMETRY: Topic = publish(
+    "downhole/telemetry",
+    msgs::DownholeSample::TYPE_NAME,
+    OUTPUT_DEPTH,
+);
 /// The surface sensors, in the order of `params::Sensors::NAMES`.
 pub const SENSORS: [Topic; 4] = [
     publish(
@@ -109,7 +119,7 @@ pub const VARD_COMMAND: Topic = subscribe("vard_command", msgs::VardCommand::TYP
 pub const SPEED_SETPOINT: Topic = subscribe("speed_setpoint", msgs::SpeedSetpoint::TYPE_NAME);
 
 /// Every topic of the node.
-pub const ALL: [Topic; 15] = [
+pub const ALL: [Topic; 17] = [
     BIT_STATE,
     SPANS,
     STABILIZERS,
@@ -119,6 +129,8 @@ pub const ALL: [Topic; 15] = [
     SENSORS[1],
     SENSORS[2],
     SENSORS[3],
+    DOWNHOLE,
+    TELEMETRY,
     CLOCK,
     DIAGNOSTICS,
     SURFACE_TORQUE,

@@ -174,6 +174,7 @@ fn every_message_type_matches_rosidl() {
     check_own!(SpeedSetpoint);
     check_own!(DrillingKpis);
     check_own!(SensorReading);
+    check_own!(DownholeSample);
     check_own!(StepSimulationRequest);
     check_own!(StepSimulationResponse);
 }
@@ -240,6 +241,7 @@ fn type_hashes_equal_rosidls() {
         msgs::SpeedSetpoint::TYPE_NAME,
         msgs::DrillingKpis::TYPE_NAME,
         msgs::SensorReading::TYPE_NAME,
+        msgs::DownholeSample::TYPE_NAME,
     ];
     for t in types {
         let ours = msgs::type_hash::rihs01(t).unwrap_or_else(|| panic!("no description of {t}"));

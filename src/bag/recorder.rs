@@ -28,6 +28,8 @@ pub struct Topics {
     pub kpis: String,
     /// The surface sensors, in the order of `Sensors::NAMES`.
     pub sensors: Vec<String>,
+    pub downhole: String,
+    pub telemetry: String,
     pub surface_torque: String,
     pub hook_load: String,
     pub vard_command: String,
@@ -51,6 +53,8 @@ impl Topics {
             surface: full(table::SURFACE.name),
             kpis: full(table::KPIS.name),
             sensors: table::SENSORS.iter().map(|t| full(t.name)).collect(),
+            downhole: full(table::DOWNHOLE.name),
+            telemetry: full(table::TELEMETRY.name),
             surface_torque: full(table::SURFACE_TORQUE.name),
             hook_load: full(table::HOOK_LOAD.name),
             vard_command: full(table::VARD_COMMAND.name),
@@ -115,6 +119,22 @@ pub fn output_record(o: &Output, t: &Topics) -> Result<RecordItem, BagError> {
         ),
         Output::Surface(m) => item(&t.surface, table::SURFACE.type_name, ns(&m.header.stamp), m),
         Output::Kpis(m) => item(&t.kpis, table::KPIS.type_name, ns(&m.header.stamp), m),
+        Output::Downhole {
+            telemetry,
+            time,
+            sample,
+        } => item(
+            if *telemetry {
+                &t.telemetry
+            } else {
+                &t.downhole
+            },
+            table::DOWNHOLE.type_name,
+            // Logged when it arrives (a telemetry sample's header keeps the
+            // time it was taken).
+            ns(&msgs::convert::stamp(*time)),
+            sample,
+        ),
         Output::Sensor { channel, reading } => item(
             t.sensors.get(*channel).map_or("", String::as_str),
             table::SENSORS[0].type_name,

@@ -5,7 +5,7 @@
 
 use super::std_msgs::{Header, Time};
 use super::{
-    BitState, DrillingKpis, SensorReading, SpanLateral, SpanLateralDisplacement,
+    BitState, DownholeSample, DrillingKpis, SensorReading, SpanLateral, SpanLateralDisplacement,
     StabilizerReaction, StabilizerReactions, SurfaceState,
 };
 use crate::model::Chain;
@@ -154,6 +154,24 @@ impl MessageBuilder {
             bit_bounces: k.bit_bounces,
             controller,
             speed_setpoint,
+        }
+    }
+
+    /// A downhole sample.
+    pub fn downhole(&self, s: &crate::rig::downhole::DownholeSample) -> DownholeSample {
+        DownholeSample {
+            header: Header {
+                stamp: stamp(s.time),
+                frame_id: self.frame_id.clone(),
+            },
+            depth: s.depth,
+            acceleration_x: s.acceleration.x,
+            acceleration_y: s.acceleration.y,
+            acceleration_z: s.acceleration.z,
+            rpm: crate::units::rpm(s.omega),
+            bending_moment: s.bending_moment,
+            wob: s.compression,
+            tob: s.torque,
         }
     }
 

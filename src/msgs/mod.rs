@@ -175,6 +175,7 @@ pub fn definition(type_name: &str) -> Option<&'static str> {
         SpeedSetpoint::TYPE_NAME => SpeedSetpoint::DEFINITION,
         DrillingKpis::TYPE_NAME => DrillingKpis::DEFINITION,
         SensorReading::TYPE_NAME => SensorReading::DEFINITION,
+        DownholeSample::TYPE_NAME => DownholeSample::DEFINITION,
         _ => return None,
     })
 }

@@ -58,6 +58,7 @@ ros_message!(
     msgs::SpeedSetpoint,
     msgs::DrillingKpis,
     msgs::SensorReading,
+    msgs::DownholeSample,
     msgs::StepSimulationRequest,
     msgs::StepSimulationResponse,
     msgs::rosgraph_msgs::Clock,

@@ -108,6 +108,8 @@ pub struct Publishers {
     surface: ros2_client::Publisher<msgs::SurfaceState>,
     kpis: ros2_client::Publisher<msgs::DrillingKpis>,
     sensors: Vec<ros2_client::Publisher<msgs::SensorReading>>,
+    downhole: ros2_client::Publisher<msgs::DownholeSample>,
+    telemetry: ros2_client::Publisher<msgs::DownholeSample>,
     clock: ros2_client::Publisher<msgs::rosgraph_msgs::Clock>,
 }
 
@@ -123,6 +125,8 @@ impl Publishers {
                 .iter()
                 .map(|t| f.publisher(*t))
                 .collect::<Result<_, _>>()?,
+            downhole: f.publisher(topics::DOWNHOLE)?,
+            telemetry: f.publisher(topics::TELEMETRY)?,
             clock: f.publisher(topics::CLOCK)?,
         })
     }
@@ -137,6 +141,14 @@ impl Publishers {
             Output::Stabilizers(m) => self.stabilizers.publish(m).map_err(drop),
             Output::Surface(m) => self.surface.publish(m).map_err(drop),
             Output::Kpis(m) => self.kpis.publish(m).map_err(drop),
+            Output::Downhole {
+                telemetry, sample, ..
+            } => if telemetry {
+                self.telemetry.publish(sample)
+            } else {
+                self.downhole.publish(sample)
+            }
+            .map_err(drop),
             Output::Sensor { channel, reading } => match self.sensors.get(channel) {
                 Some(p) => p.publish(reading).map_err(drop),
                 None => Ok(()),

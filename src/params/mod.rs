@@ -269,6 +269,16 @@ impl Sensors {
     pub const NAMES: [&'static str; 4] = ["torque", "speed", "hook_load", "block_position"];
 }
 
+/// The downhole sensor sub and its telemetry (`downhole.*`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Downhole {
+    pub enabled: bool,
+    pub distance_above_bit: f64,
+    pub rate: f64,
+    pub telemetry_interval: f64,
+    pub telemetry_latency: f64,
+}
+
 /// Bottom of the string (the bit).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Bit {
@@ -410,6 +420,7 @@ pub struct Params {
     pub top: Top,
     pub top_drive: TopDriveParams,
     pub sensors: Sensors,
+    pub downhole: Downhole,
     pub bit: Bit,
     pub rock: Rock,
     pub stabilizers: Stabilizers,

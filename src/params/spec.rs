@@ -185,6 +185,12 @@ pub const SPECS: &[Spec] = &[
     spec("sensors.block_position.resolution", nonneg(1.0e9), D::Float(0.001), "m", "Block position: height of the top of the string (drawworks encoder): quantisation step (0: none)."),
     spec("sensors.block_position.noise", nonneg(1.0e9), D::Float(0.0005), "m", "Block position: height of the top of the string (drawworks encoder): standard deviation of its Gaussian noise."),
     spec("sensors.block_position.dropout", range(0.0, 1.0), D::Float(0.0), "-", "Block position: height of the top of the string (drawworks encoder): probability that a sample is lost (not published)."),
+    // --- downhole sensor sub (issue 13) ---
+    spec("downhole.enabled", Kind::Bool, D::Bool(true), "-", "Publish the downhole sensor sub's samples (downhole/high_rate) and the same through mud-pulse telemetry (downhole/telemetry)."),
+    spec("downhole.distance_above_bit", nonneg(1.0e5), D::Float(5.0), "m", "Where the sub is: this far above the bit (at most string.length)."),
+    spec("downhole.rate", Kind::Float { min: 0.0, max: 1.0e5, min_open: true, max_open: false }, D::Float(500.0), "Hz (sim time)", "Sample rate of downhole/high_rate, on the step grid: every round(1 / (rate time_step)) steps (500 Hz: every 2nd step at 1 ms)."),
+    spec("downhole.telemetry_interval", Kind::Float { min: 0.0, max: 1.0e5, min_open: true, max_open: false }, D::Float(12.0), "s", "Telemetry sends one sample every this much sim time (12 s: five a minute)."),
+    spec("downhole.telemetry_latency", nonneg(1.0e5), D::Float(5.0), "s", "A telemetry sample arrives at the surface this much sim time after it was taken."),
     // --- bit boundary ---
     spec("bit.axial", Kind::Choice(&["free", "held", "load", "rock"]), D::Str("free"), "-", "Bit axial condition: free, held (anchor spring), load (constant upward force bit.axial_load, e.g. a WOB), or rock (unilateral contact with the hole bottom and the Detournay bit-rock law)."),
     spec("bit.lateral", Kind::Choice(&["free", "pinned"]), D::Str("free"), "-", "Bit lateral condition: free or pinned to the hole axis."),

@@ -20,6 +20,7 @@ impl Params {
         let top = top(set)?;
         let top_drive = top_drive(set, &top)?;
         let sensors = sensors(set);
+        let downhole = downhole(set, &string)?;
         let bit = bit(set, &string)?;
         let rock = rock(set)?;
         let stabilizers = stabilizers(set, &string)?;
@@ -37,6 +38,7 @@ impl Params {
             top,
             top_drive,
             sensors,
+            downhole,
             bit,
             rock,
             stabilizers,
@@ -360,6 +362,28 @@ fn mud(set: &ParamSet) -> Result<Mud, ParamError> {
         torsional_drag: set.f64("mud.torsional_drag"),
     };
     Ok(mud)
+}
+
+/// The downhole sub, which must be on the string.
+fn downhole(set: &ParamSet, string: &StringParams) -> Result<Downhole, ParamError> {
+    let d = Downhole {
+        enabled: set.bool("downhole.enabled"),
+        distance_above_bit: set.f64("downhole.distance_above_bit"),
+        rate: set.f64("downhole.rate"),
+        telemetry_interval: set.f64("downhole.telemetry_interval"),
+        telemetry_latency: set.f64("downhole.telemetry_latency"),
+    };
+    if d.distance_above_bit > string.length {
+        return Err(invalid(
+            "downhole.distance_above_bit",
+            d.distance_above_bit,
+            format!(
+                "puts the sub above the top of the string (string.length = {:?} m)",
+                string.length
+            ),
+        ));
+    }
+    Ok(d)
 }
 
 /// The surface sensors (every key checked by the schema alone).

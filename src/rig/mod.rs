@@ -3,6 +3,7 @@
 //! and the drilling KPIs computed from what the string does.
 
 pub mod design;
+pub mod downhole;
 pub mod kpi;
 pub mod sensors;
 pub mod top_drive;

@@ -13,7 +13,8 @@ import numpy as np
 import pytest
 
 from diagnostic_msgs.msg import DiagnosticArray
-from drillstring_sim.msg import BitState, DrillingKpis, SensorReading, SpeedSetpoint, SurfaceState
+from drillstring_sim.msg import (BitState, DownholeSample, DrillingKpis, SensorReading, SpeedSetpoint,
+                                 SurfaceState)
 from drillstring_sim.srv import StepSimulation
 from rcl_interfaces.msg import Log
 from std_srvs.srv import Trigger
@@ -179,3 +180,28 @@ def test_the_surface_sensors_have_their_rates_lags_noise_and_dropouts(ros, start
     # (The first run's reading at 0 s was sent before this reader matched.)
     again = {(m.header.stamp.sec, m.header.stamp.nanosec): m.value for m in speed[count:]}
     assert len(first) >= 199 and all(again.get((s, ns)) == v for s, ns, v in first), first[:3]
+
+
+def test_the_downhole_sub_and_its_telemetry(ros, start_node):
+    """Telemetry carries one sample per interval, each published a latency
+    after it was taken (stamped when taken), equal to the high-rate
+    sample of that instant; at rest in a vertical hole the accelerometer
+    reads +g along the string."""
+    n = start_node(overrides=["node.start_paused:=true", "downhole.rate:=100.0",
+                              "downhole.telemetry_interval:=1.0", "downhole.telemetry_latency:=0.5",
+                              "top.surface_torque:=0.0"])
+    high = ros.collect(DownholeSample, n.topic("downhole/high_rate"), matched=True)
+    tele = ros.collect(DownholeSample, n.topic("downhole/telemetry"), matched=True)
+    for k in range(6):
+        step(ros, n, 500)
+        done = 0.5 * (k + 1) - 1e-9
+        ros.spin_until(lambda: high and t(high[-1].header.stamp) >= done, 20.0, f"downhole samples to {done:.1f} s")
+    # Taken at 0, 1, 2 s (arrived at 0.5, 1.5, 2.5 s); the one of 3 s is
+    # still on its way at 3 s.
+    ros.spin_until(lambda: len(tele) >= 3, 20.0, "three telemetry samples")
+    assert [t(m.header.stamp) for m in tele] == [0.0, 1.0, 2.0]
+    by_stamp = {t(m.header.stamp): m for m in high}
+    for m in tele[1:]:
+        assert m == by_stamp[t(m.header.stamp)]
+    assert high[-1].depth == 55.0
+    assert abs(high[-1].acceleration_z / 9.81 - 1) < 0.01, high[-1]
