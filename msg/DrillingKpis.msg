@@ -15,6 +15,12 @@ float64 bit_rpm_max
 float64 mse
 # Times the bit left the hole bottom within the window.
 uint32 bit_bounces
+# Whirl indicator: the bit centre's mean orbital speed about the hole axis
+# over its mean spin speed (+1 forward synchronous whirl, negative backward
+# whirl, 0 on the axis or not turning), and the RMS of its distance from
+# the axis (m).
+float64 whirl_ratio
+float64 lateral_rms
 # The top drive's controller (top_drive.controller or the last
 # speed_setpoint) and its ramped speed setpoint (rad/s); "none" and 0
 # without a top drive.

@@ -302,6 +302,8 @@ impl Runner {
             tob: bit.tob,
             rop: bit.rop,
             on_bottom: bit.wob > 0.0,
+            lateral_x: bit.lateral_x,
+            lateral_y: bit.lateral_y,
         });
         let drive = self.sim.model().top_drive.as_ref().map(|_| {
             let d = &self.sim.state().drive;

@@ -58,6 +58,8 @@ fn stick_slip_index(samples: &[(f64, f64)], t0: f64, t1: f64) -> f64 {
             tob: 0.0,
             rop: 0.0,
             on_bottom: true,
+            lateral_x: 0.0,
+            lateral_y: 0.0,
         });
     }
     w.kpis().stick_slip_index

@@ -152,6 +152,8 @@ impl MessageBuilder {
             bit_rpm_max: crate::units::rpm(k.omega_max),
             mse: k.mse,
             bit_bounces: k.bit_bounces,
+            whirl_ratio: k.whirl_ratio,
+            lateral_rms: k.lateral_rms,
             controller,
             speed_setpoint,
         }

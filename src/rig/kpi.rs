@@ -1,6 +1,8 @@
 //! Drilling KPIs over a sliding window of sim time, from the bit's samples:
-//! the stick-slip index, the mechanical specific energy (Teale 1965) and
-//! the count of bit bounces (the bit leaving the hole bottom).
+//! the stick-slip index, the mechanical specific energy (Teale 1965), the
+//! count of bit bounces (the bit leaving the hole bottom) and the whirl
+//! indicator (the bit centre's mean orbital speed about the hole axis over
+//! its spin speed, with the RMS of its distance from the axis).
 
 use std::collections::VecDeque;
 
@@ -17,6 +19,9 @@ pub struct BitSample {
     pub rop: f64,
     /// Whether the bit touches the hole bottom.
     pub on_bottom: bool,
+    /// Lateral position of the bit's centre from the hole axis (m).
+    pub lateral_x: f64,
+    pub lateral_y: f64,
 }
 
 /// The KPIs of one window.
@@ -37,6 +42,14 @@ pub struct Kpis {
     pub mse: f64,
     /// Times the bit left the hole bottom within the window.
     pub bit_bounces: u32,
+    /// Whirl ratio: the mean orbital speed of the bit's centre about the
+    /// hole axis (its polar angle unwrapped over the window) over the mean
+    /// spin speed. +1: forward synchronous whirl (an unbalance); negative:
+    /// backward whirl (rolling on the wall); 0 when the mean spin is not
+    /// positive or the bit sits on the axis.
+    pub whirl_ratio: f64,
+    /// RMS distance of the bit's centre from the hole axis (m).
+    pub lateral_rms: f64,
 }
 
 /// A sliding window of bit samples.
@@ -104,6 +117,23 @@ impl KpiWindow {
         } else {
             0.0
         };
+        // The orbit: polar-angle steps between samples, each taken the
+        // short way round (samples much faster than the orbit).
+        let mut swept = 0.0;
+        for (a, b) in self.samples.iter().zip(self.samples.iter().skip(1)) {
+            if a.lateral_x.hypot(a.lateral_y) > 0.0 && b.lateral_x.hypot(b.lateral_y) > 0.0 {
+                let d = b.lateral_y.atan2(b.lateral_x) - a.lateral_y.atan2(a.lateral_x);
+                swept += (d + std::f64::consts::PI).rem_euclid(2.0 * std::f64::consts::PI)
+                    - std::f64::consts::PI;
+            }
+        }
+        let span = last.time - first.time;
+        let whirl_ratio = if omega_mean > 0.0 && span > 0.0 {
+            swept / span / omega_mean
+        } else {
+            0.0
+        };
+        let lateral_rms = mean(|s| s.lateral_x * s.lateral_x + s.lateral_y * s.lateral_y).sqrt();
         let bit_bounces = self
             .samples
             .iter()
@@ -118,6 +148,8 @@ impl KpiWindow {
             omega_max,
             mse,
             bit_bounces,
+            whirl_ratio,
+            lateral_rms,
         }
     }
 }
@@ -134,6 +166,31 @@ mod tests {
             tob: 5.0e3,
             rop: 0.01,
             on_bottom,
+            lateral_x: 0.0,
+            lateral_y: 0.0,
+        }
+    }
+
+    #[test]
+    fn the_whirl_ratio_is_the_orbit_over_the_spin_with_its_direction() {
+        // Spin 10 rad/s; the centre orbits 2 mm off the axis at +10 rad/s
+        // (forward synchronous) or -30 rad/s (backward), sampled at 1 kHz.
+        for orbit in [10.0, -30.0] {
+            let mut w = KpiWindow::new(2.0, 0.1);
+            for k in 0..=2000 {
+                let t = k as f64 * 1e-3;
+                let mut s = sample(t, 10.0, true);
+                s.lateral_x = 0.002 * (orbit * t).cos();
+                s.lateral_y = 0.002 * (orbit * t).sin();
+                w.push(s);
+            }
+            let k = w.kpis();
+            assert!(
+                (k.whirl_ratio - orbit / 10.0).abs() < 1e-9,
+                "{}",
+                k.whirl_ratio
+            );
+            assert!((k.lateral_rms - 0.002).abs() < 1e-12);
         }
     }
 
