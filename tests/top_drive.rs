@@ -48,6 +48,16 @@ fn run_to(sim: &mut Simulator, t: f64) -> Vec<(f64, f64)> {
     out
 }
 
+/// Mean bit speed of the samples from `t0` on.
+fn mean_after(samples: &[(f64, f64)], t0: f64) -> f64 {
+    let late: Vec<f64> = samples
+        .iter()
+        .filter(|(t, _)| *t >= t0)
+        .map(|s| s.1)
+        .collect();
+    late.iter().sum::<f64>() / late.len() as f64
+}
+
 fn stick_slip_index(samples: &[(f64, f64)], t0: f64, t1: f64) -> f64 {
     let mut w = KpiWindow::new(t1 - t0, 0.108);
     for &(time, omega) in samples.iter().filter(|(t, _)| *t >= t0 && *t <= t1) {
@@ -223,12 +233,7 @@ fn the_stiff_loop_sticks_and_slips_and_impedance_matching_stops_it() {
     // Switched to z_torque at 20 s: steady within 20 s, at the setpoint.
     let z_index = stick_slip_index(&z, 40.0, 60.0);
     assert!(z_index < 0.3, "z_torque: {z_index}");
-    let z_mean = z
-        .iter()
-        .filter(|(t, _)| *t >= 40.0)
-        .map(|s| s.1)
-        .sum::<f64>()
-        / z.iter().filter(|(t, _)| *t >= 40.0).count() as f64;
+    let z_mean = mean_after(&z, 40.0);
     assert!(
         rel(z_mean, SETPOINT) < 0.02,
         "z_torque mean bit speed {z_mean}"
@@ -238,12 +243,7 @@ fn the_stiff_loop_sticks_and_slips_and_impedance_matching_stops_it() {
     // must at least stay a working speed loop: the mean bit speed at the
     // setpoint.
     let soft_index = stick_slip_index(&soft, 40.0, 60.0);
-    let soft_mean = soft
-        .iter()
-        .filter(|(t, _)| *t >= 40.0)
-        .map(|s| s.1)
-        .sum::<f64>()
-        / soft.iter().filter(|(t, _)| *t >= 40.0).count() as f64;
+    let soft_mean = mean_after(&soft, 40.0);
     eprintln!("stick-slip index 20-40 s stiff {stiff_index:.3}; 40-60 s after the switch at 20 s: z_torque {z_index:.3}, soft_speed {soft_index:.3}; period {period:.3} s vs mode {:.3} s", 2.0 * PI / ws);
     assert!(
         rel(soft_mean, SETPOINT) < 0.1,

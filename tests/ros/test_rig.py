@@ -99,9 +99,10 @@ def test_the_stick_slip_index_reads_stick_slip_and_its_cure(ros, start_node):
     # Impedance matching switched on at run time: steady within 20 s.
     pub = publisher(ros, SpeedSetpoint, n.topic("speed_setpoint"))
     pub.publish(SpeedSetpoint(speed=SETPOINT, controller="z_torque"))
-    ros.spin_until(lambda: step(ros, n, 1) and kpis[-1].controller == "z_torque", 20.0, "the switch")
+    ros.spin_until(lambda: diag_value(diags, "accepted_inputs") == "1", 20.0, "the switch taken")
     step(ros, n, 40000)
     ros.spin_until(lambda: t(kpis[-1].header.stamp) >= 80.0, 60.0, "80 s of KPIs")
+    assert kpis[-1].controller == "z_torque", kpis[-1]
     assert kpis[-1].stick_slip_index < 0.3, kpis[-1]
     assert abs(kpis[-1].bit_rpm_mean / 60.0 - 1) < 0.02, kpis[-1]
 
