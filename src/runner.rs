@@ -245,9 +245,9 @@ impl Runner {
         r
     }
 
-    /// Feeds the surface sensors the state at the end of this step and
-    /// emits the readings due. A non-finite truth is not fed (the state
-    /// check after it ends the run).
+    /// Feeds the downhole sub and the surface sensors the state at the end
+    /// of this step and emits the samples and readings due. A non-finite
+    /// truth is not fed (the state check after it ends the run).
     fn read_sensors(&mut self, emit: &mut impl FnMut(Output)) {
         if let Some(d) = &mut self.downhole {
             let out = d.update(&self.sim);
@@ -265,20 +265,11 @@ impl Runner {
             return;
         };
         let truth = SurfaceTruth::capture(&self.sim);
-        if ![
-            truth.torque,
-            truth.speed,
-            truth.hook_load,
-            truth.block_position,
-        ]
-        .iter()
-        .all(|x| x.is_finite())
-        {
+        if !truth.values().iter().all(|x| x.is_finite()) {
             return;
         }
         let state = self.sim.state();
-        let r = sensors.update(state.steps, state.time, truth);
-        let readings = [r.torque, r.speed, r.hook_load, r.block_position];
+        let readings = sensors.update(state.steps, state.time, truth);
         for (channel, reading) in readings.iter().enumerate() {
             if let Some(reading) = reading {
                 emit(Output::Sensor {

@@ -59,8 +59,13 @@ impl MessageBuilder {
     }
 
     fn header(&self, s: &Sample) -> Header {
+        self.header_at(s.time)
+    }
+
+    /// The header of every message: sim time `time`, the hole frame.
+    fn header_at(&self, time: f64) -> Header {
         Header {
-            stamp: stamp(s.time),
+            stamp: stamp(time),
             frame_id: self.frame_id.clone(),
         }
     }
@@ -141,10 +146,7 @@ impl MessageBuilder {
             None => ("none".to_string(), 0.0),
         };
         DrillingKpis {
-            header: Header {
-                stamp: stamp(time),
-                frame_id: self.frame_id.clone(),
-            },
+            header: self.header_at(time),
             window: k.window,
             stick_slip_index: k.stick_slip_index,
             bit_rpm_mean: crate::units::rpm(k.omega_mean),
@@ -162,10 +164,7 @@ impl MessageBuilder {
     /// A downhole sample.
     pub fn downhole(&self, s: &crate::rig::downhole::DownholeSample) -> DownholeSample {
         DownholeSample {
-            header: Header {
-                stamp: stamp(s.time),
-                frame_id: self.frame_id.clone(),
-            },
+            header: self.header_at(s.time),
             depth: s.depth,
             acceleration_x: s.acceleration.x,
             acceleration_y: s.acceleration.y,
@@ -180,10 +179,7 @@ impl MessageBuilder {
     /// A surface sensor's reading.
     pub fn sensor(&self, r: &Reading) -> SensorReading {
         SensorReading {
-            header: Header {
-                stamp: stamp(r.time),
-                frame_id: self.frame_id.clone(),
-            },
+            header: self.header_at(r.time),
             value: r.value,
             variance: r.variance,
             true_value: r.true_value,

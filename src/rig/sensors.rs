@@ -100,53 +100,42 @@ pub struct SurfaceTruth {
     pub block_position: f64,
 }
 
-/// The four surface sensors.
-#[derive(Debug, Clone)]
-pub struct SurfaceSensors {
-    pub torque: Sensor,
-    pub speed: Sensor,
-    pub hook_load: Sensor,
-    pub block_position: Sensor,
+impl SurfaceTruth {
+    /// The values in the order of `Sensors::NAMES`.
+    pub fn values(&self) -> [f64; 4] {
+        [self.torque, self.speed, self.hook_load, self.block_position]
+    }
 }
 
-/// The readings due at one step.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct SurfaceReadings {
-    pub torque: Option<Reading>,
-    pub speed: Option<Reading>,
-    pub hook_load: Option<Reading>,
-    pub block_position: Option<Reading>,
+/// The four surface sensors, in the order of `Sensors::NAMES`.
+#[derive(Debug, Clone)]
+pub struct SurfaceSensors {
+    channels: [Sensor; 4],
 }
 
 impl SurfaceSensors {
-    /// The sensors of `p` (torque, speed, hook load, block position, in
-    /// that order of `p`) on the step grid of `h`, seeded from `seed`.
+    /// The sensors of `p` (in the order of `Sensors::NAMES`) on the step
+    /// grid of `h`, seeded from `seed`.
     pub fn new(p: &[SensorParams; 4], h: f64, seed: u64) -> SurfaceSensors {
-        // Distinct, well-spread seeds per channel (splitmix64's increment).
-        let s = |k: u64| seed.wrapping_add(k.wrapping_mul(0x9E37_79B9_7F4A_7C15));
+        // Distinct, well-spread seeds per channel (splitmix64's increment),
+        // channel k from k + 1.
         SurfaceSensors {
-            torque: Sensor::new(p[0], h, s(1)),
-            speed: Sensor::new(p[1], h, s(2)),
-            hook_load: Sensor::new(p[2], h, s(3)),
-            block_position: Sensor::new(p[3], h, s(4)),
+            channels: std::array::from_fn(|k| {
+                let s = seed.wrapping_add((k as u64 + 1).wrapping_mul(0x9E37_79B9_7F4A_7C15));
+                Sensor::new(p[k], h, s)
+            }),
         }
     }
 
     pub fn reset(&mut self) {
-        self.torque.reset();
-        self.speed.reset();
-        self.hook_load.reset();
-        self.block_position.reset();
+        self.channels.iter_mut().for_each(Sensor::reset);
     }
 
-    /// Feeds the true values at the end of step `step`.
-    pub fn update(&mut self, step: u64, time: f64, t: SurfaceTruth) -> SurfaceReadings {
-        SurfaceReadings {
-            torque: self.torque.update(step, time, t.torque),
-            speed: self.speed.update(step, time, t.speed),
-            hook_load: self.hook_load.update(step, time, t.hook_load),
-            block_position: self.block_position.update(step, time, t.block_position),
-        }
+    /// Feeds the true values at the end of step `step`; the readings due,
+    /// per channel.
+    pub fn update(&mut self, step: u64, time: f64, t: SurfaceTruth) -> [Option<Reading>; 4] {
+        let values = t.values();
+        std::array::from_fn(|k| self.channels[k].update(step, time, values[k]))
     }
 }
 
