@@ -12,8 +12,10 @@ find_package(builtin_interfaces REQUIRED)
 rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/BitState.msg"
   "msg/DownholeSample.msg"
+  "msg/DrawworksCommand.msg"
   "msg/DrillingKpis.msg"
   "msg/HookLoad.msg"
+  "msg/Incident.msg"
   "msg/SpanLateral.msg"
   "msg/SensorReading.msg"
   "msg/SpanLateralDisplacement.msg"
@@ -23,6 +25,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/SurfaceState.msg"
   "msg/SurfaceTorque.msg"
   "msg/VardCommand.msg"
+  "srv/InjectIncident.srv"
   "srv/StepSimulation.srv"
   DEPENDENCIES std_msgs builtin_interfaces
 )

@@ -4,8 +4,8 @@
 
 use thiserror::Error;
 
-use crate::params::{DriveController, Params};
-use crate::rig::DriveCommand;
+use crate::params::{DriveController, HoistMode, Params};
+use crate::rig::{DriveCommand, HoistCommand};
 
 /// The VARD tool command.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -27,6 +27,8 @@ pub struct Inputs {
     pub vard: VardCommand,
     /// The top drive's controller and speed setpoint (with a top drive).
     pub drive: DriveCommand,
+    /// The drawworks' mode and setpoints (with a drawworks).
+    pub hoist: HoistCommand,
 }
 
 impl Inputs {
@@ -43,6 +45,12 @@ impl Inputs {
             drive: DriveCommand {
                 controller: p.top_drive.controller,
                 setpoint: p.top_drive.speed_setpoint,
+            },
+            hoist: HoistCommand {
+                mode: p.drawworks.mode,
+                velocity: p.drawworks.block_velocity,
+                wob: p.drawworks.wob_setpoint,
+                rop: p.drawworks.rop_limit,
             },
         }
     }
@@ -63,6 +71,12 @@ impl Inputs {
             drive: DriveCommand {
                 controller: DriveController::Torque,
                 setpoint: 0.0,
+            },
+            hoist: HoistCommand {
+                mode: HoistMode::Velocity,
+                velocity: 0.0,
+                wob: 0.0,
+                rop: 0.0,
             },
         }
     }
@@ -87,6 +101,17 @@ pub struct InputLimits {
     pub max_vard_frequency: f64,
     /// The rated quill speed, if there is a top drive to take a setpoint.
     pub max_speed: Option<f64>,
+    /// The rated block speed, WOB setpoint and ROP limit, if there is a
+    /// drawworks to take a command.
+    pub hoist: Option<HoistLimits>,
+}
+
+/// The drawworks' rated limits.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HoistLimits {
+    pub max_velocity: f64,
+    pub max_wob: f64,
+    pub max_rop: f64,
 }
 
 impl InputLimits {
@@ -97,6 +122,11 @@ impl InputLimits {
             max_vard_amplitude: p.vard.max_amplitude,
             max_vard_frequency: p.vard.max_frequency,
             max_speed: p.top_drive.enabled.then_some(p.top_drive.max_speed),
+            hoist: p.drawworks.enabled.then_some(HoistLimits {
+                max_velocity: p.drawworks.max_block_velocity,
+                max_wob: p.drawworks.max_wob,
+                max_rop: p.drawworks.max_rop,
+            }),
         }
     }
 
@@ -142,8 +172,54 @@ impl InputLimits {
     }
 
     /// Checks a hook load command (N): a cable pulls, it cannot push.
+    /// With a drawworks the line's tension is the hook load, and the
+    /// command is refused.
     pub fn hook_load(&self, field: &str, load: f64) -> Result<f64, InputError> {
+        if self.hoist.is_some() {
+            return Err(InputError {
+                field: field.to_string(),
+                value: format!("{load:?}"),
+                allowed: "no hook load: this run has a drawworks (drawworks.enabled = true), whose drill line carries the string; the drawworks_command topic moves the block".into(),
+            });
+        }
         within(field, load, 0.0, self.max_hook_load, "N")
+    }
+
+    /// Checks a drawworks command: the mode it names (empty: keep the
+    /// current one), the block velocity (m/s), the WOB setpoint (N) and
+    /// the ROP limit (m/s), each against its rated limit.
+    pub fn drawworks(
+        &self,
+        prefix: &str,
+        mode: &str,
+        velocity: f64,
+        wob: f64,
+        rop: f64,
+    ) -> Result<(), InputError> {
+        let Some(l) = self.hoist else {
+            return Err(InputError {
+                field: format!("{prefix}.mode"),
+                value: format!("{mode:?}"),
+                allowed: "no command: this run has no drawworks (drawworks.enabled = false); the hook_load topic sets the force at the top".into(),
+            });
+        };
+        if !mode.is_empty() && HoistMode::from_name(mode).is_none() {
+            return Err(InputError {
+                field: format!("{prefix}.mode"),
+                value: format!("{mode:?}"),
+                allowed: "one of velocity, auto_driller, or empty to keep the current one".into(),
+            });
+        }
+        within(
+            &format!("{prefix}.block_velocity"),
+            velocity,
+            -l.max_velocity,
+            l.max_velocity,
+            "m/s",
+        )?;
+        within(&format!("{prefix}.wob"), wob, 0.0, l.max_wob, "N")?;
+        within(&format!("{prefix}.rop"), rop, 0.0, l.max_rop, "m/s")?;
+        Ok(())
     }
 
     /// Checks a VARD command.

@@ -20,8 +20,10 @@ pub struct Schedule {
 }
 
 impl Schedule {
-    /// The surface torque, hook load, VARD and speed setpoint messages of a bag, by type,
-    /// at their log times, in file order.
+    /// The inputs of a bag, by type (surface torque, hook load, VARD,
+    /// speed setpoint, drawworks commands, and the injected incidents: the
+    /// scripted ones come from the parameters again), at their log times,
+    /// in file order.
     pub fn from_bag(path: &Path) -> Result<Schedule, BagError> {
         let mut items = Vec::new();
         for m in read_messages(path)? {
@@ -30,6 +32,14 @@ impl Schedule {
                 msgs::HookLoad::TYPE_NAME => AppliedInput::HookLoad(m.decode()?),
                 msgs::VardCommand::TYPE_NAME => AppliedInput::Vard(m.decode()?),
                 msgs::SpeedSetpoint::TYPE_NAME => AppliedInput::SpeedSetpoint(m.decode()?),
+                msgs::DrawworksCommand::TYPE_NAME => AppliedInput::Drawworks(m.decode()?),
+                msgs::Incident::TYPE_NAME => {
+                    let incident: msgs::Incident = m.decode()?;
+                    if incident.scripted {
+                        continue;
+                    }
+                    AppliedInput::Incident(incident)
+                }
                 _ => continue,
             };
             items.push((m.time_ns, input));

@@ -66,6 +66,8 @@ impl Clock for ManualClock {
 pub enum Command {
     /// A validated input, applied from the next step.
     Input(AppliedInput),
+    /// The same, answered with the sim time it acts from.
+    Acknowledged(AppliedInput, Sender<Result<f64, String>>),
     Reset(Sender<Result<f64, String>>),
     Pause(bool, Sender<Result<f64, String>>),
     Step(u32, Sender<Result<f64, String>>),
@@ -102,6 +104,8 @@ pub struct LoopStatus {
     /// The drilling KPIs of the window and the top drive's controller.
     pub kpis: Kpis,
     pub drive_controller: Option<DriveController>,
+    /// The drawworks' state, with one.
+    pub hoist: Option<crate::rig::HoistState>,
 }
 
 /// Rates and pacing of the loop.
@@ -316,6 +320,11 @@ impl PhysicsLoop {
                 let record = self.runner.latch(input);
                 self.sink.send(record);
             }
+            Command::Acknowledged(input, reply) => {
+                let record = self.runner.latch(input);
+                self.sink.send(record);
+                let _ = reply.send(Ok(self.runner.sim().state().time));
+            }
             Command::RealTimeFactor(r) => {
                 self.config.real_time_factor = r;
                 self.reanchor();
@@ -483,6 +492,7 @@ impl PhysicsLoop {
             s.dropped_outputs = self.sink.dropped;
             s.kpis = self.runner.kpis();
             s.drive_controller = sim.model().top_drive.as_ref().map(|_| st.drive.controller);
+            s.hoist = sim.model().drawworks.as_ref().map(|_| st.hoist);
         }
         self.window = (now, st.time, stats.steps);
     }
@@ -504,6 +514,7 @@ impl LoopStatus {
             last: None,
             kpis: Kpis::default(),
             drive_controller: None,
+            hoist: None,
         }
     }
 }

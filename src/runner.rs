@@ -6,17 +6,20 @@
 //! the node's message for message.
 
 use crate::dynamics::{Simulator, StepError};
+use crate::inputs::InputError;
 use crate::inputs::{Inputs, VardCommand};
 use crate::msgs::convert::{stamp, MessageBuilder};
 use crate::msgs::rosgraph_msgs::Clock;
 use crate::msgs::{
-    BitState, DownholeSample as DownholeSampleMsg, DrillingKpis, HookLoad as HookLoadMsg,
-    SensorReading, SpanLateralDisplacement, SpeedSetpoint as SpeedSetpointMsg, StabilizerReactions,
-    SurfaceState, SurfaceTorque as SurfaceTorqueMsg, VardCommand as VardCommandMsg,
+    BitState, DownholeSample as DownholeSampleMsg, DrawworksCommand as DrawworksCommandMsg,
+    DrillingKpis, HookLoad as HookLoadMsg, Incident as IncidentMsg, SensorReading,
+    SpanLateralDisplacement, SpeedSetpoint as SpeedSetpointMsg, StabilizerReactions, SurfaceState,
+    SurfaceTorque as SurfaceTorqueMsg, VardCommand as VardCommandMsg,
 };
 use crate::output::Sample;
-use crate::params::{Downhole, DriveController, Params, Sensors};
+use crate::params::{Downhole, DriveController, HoistMode, Params, ScriptedIncident, Sensors};
 use crate::rig::downhole::DownholeSub;
+use crate::rig::incidents::{Incident, IncidentFields};
 use crate::rig::kpi::{BitSample, KpiWindow, Kpis};
 use crate::rig::sensors::{SurfaceSensors, SurfaceTruth};
 
@@ -41,6 +44,8 @@ pub enum Output {
         time: f64,
         sample: DownholeSampleMsg,
     },
+    /// A scripted incident taking effect (injected ones are inputs).
+    Incident(IncidentMsg),
     Clock(Clock),
     /// An input taking effect from the step that starts at `time` (s).
     Input {
@@ -56,6 +61,27 @@ pub enum AppliedInput {
     HookLoad(HookLoadMsg),
     Vard(VardCommandMsg),
     SpeedSetpoint(SpeedSetpointMsg),
+    Drawworks(DrawworksCommandMsg),
+    /// An injected incident (validated; see [`incident_of`]).
+    Incident(IncidentMsg),
+}
+
+/// The incident a message describes, checked (fields named `prefix.*`)
+/// against a string of length `string_length`.
+pub fn incident_of(
+    prefix: &str,
+    m: &IncidentMsg,
+    string_length: f64,
+) -> Result<Incident, InputError> {
+    let fields = IncidentFields {
+        kind: &m.kind,
+        value: m.value,
+        depth: m.depth,
+        direction: m.direction,
+        sensor: &m.sensor,
+        failure: &m.failure,
+    };
+    Incident::parse(prefix, &fields, string_length)
 }
 
 impl AppliedInput {
@@ -78,6 +104,17 @@ impl AppliedInput {
                     inputs.drive.controller = c;
                 }
             }
+            AppliedInput::Drawworks(m) => {
+                inputs.hoist.velocity = m.block_velocity;
+                inputs.hoist.wob = m.wob;
+                inputs.hoist.rop = m.rop;
+                if let Some(mode) = HoistMode::from_name(&m.mode) {
+                    inputs.hoist.mode = mode;
+                }
+            }
+            // Not a latched input: the runner applies it to the simulator
+            // and the sensors.
+            AppliedInput::Incident(_) => {}
         }
     }
 }
@@ -155,6 +192,9 @@ pub struct Runner {
     kpis: KpiWindow,
     sensors: Option<SurfaceSensors>,
     downhole: Option<DownholeSub>,
+    /// Scripted incidents by time, and the next one due.
+    scripted: Vec<ScriptedIncident>,
+    next_scripted: usize,
 }
 
 impl Runner {
@@ -169,6 +209,9 @@ impl Runner {
         let downhole = publication
             .downhole
             .map(|d| DownholeSub::new(&d, &sim, sim.setup().gravity));
+        // Each applied before the step that starts at its time (rounded to
+        // the step grid).
+        let scripted = sim.setup().incidents.clone();
         Runner {
             sim,
             builder,
@@ -177,6 +220,8 @@ impl Runner {
             kpis,
             sensors,
             downhole,
+            scripted,
+            next_scripted: 0,
         }
     }
 
@@ -194,8 +239,18 @@ impl Runner {
     }
 
     /// Latches `input` for the next step and returns its record.
-    pub fn latch(&mut self, input: AppliedInput) -> Output {
+    pub fn latch(&mut self, mut input: AppliedInput) -> Output {
         input.apply(&mut self.inputs);
+        if let AppliedInput::Incident(m) = &mut input {
+            // Stamped with the time it acts from, marked as injected.
+            m.header = self.builder.header_at(self.sim.state().time);
+            m.scripted = false;
+            // Checked on the way in; one that no longer parses (an edited
+            // bag) is recorded but does nothing.
+            if let Ok(incident) = incident_of("incident", m, self.sim.chain().length()) {
+                self.apply_incident(&incident);
+            }
+        }
         Output::Input {
             time: self.sim.state().time,
             input,
@@ -214,6 +269,7 @@ impl Runner {
     /// One step with the latched inputs, then what is due at its end;
     /// returns the sample of the state published, if it was due.
     pub fn step(&mut self, emit: &mut impl FnMut(Output)) -> Result<Option<Sample>, RunError> {
+        self.scripted_incidents(emit);
         if *self.sim.inputs() != self.inputs {
             self.sim.set_inputs(self.inputs);
         }
@@ -242,7 +298,52 @@ impl Runner {
         if let Some(d) = &mut self.downhole {
             d.reset();
         }
+        self.next_scripted = 0;
         r
+    }
+
+    /// Applies an incident to the simulator or the sensors from now on.
+    fn apply_incident(&mut self, incident: &Incident) {
+        let time = self.sim.state().time;
+        match *incident {
+            Incident::SensorFailure { sensor, failure } => {
+                if let Some(s) = &mut self.sensors {
+                    s.fail(sensor, Some(failure), time);
+                }
+            }
+            Incident::SensorRepair { sensor } => {
+                if let Some(s) = &mut self.sensors {
+                    s.fail(sensor, None, time);
+                }
+            }
+            _ => self.sim.inject(incident),
+        }
+    }
+
+    /// Applies the scripted incidents due before the next step and
+    /// announces each.
+    fn scripted_incidents(&mut self, emit: &mut impl FnMut(Output)) {
+        let h = self.sim.time_step();
+        let steps = self.sim.state().steps;
+        while let Some(s) = self.scripted.get(self.next_scripted) {
+            if ((s.time / h).round() as u64) > steps {
+                break;
+            }
+            let incident = s.incident;
+            self.next_scripted += 1;
+            self.apply_incident(&incident);
+            let f = incident.fields();
+            emit(Output::Incident(IncidentMsg {
+                header: self.builder.header_at(self.sim.state().time),
+                kind: f.kind.into(),
+                value: f.value,
+                depth: f.depth,
+                direction: f.direction,
+                sensor: f.sensor.into(),
+                failure: f.failure.into(),
+                scripted: true,
+            }));
+        }
     }
 
     /// Feeds the downhole sub and the surface sensors the state at the end

@@ -107,6 +107,8 @@ pub const SENSORS: [Topic; 4] = [
         OUTPUT_DEPTH,
     ),
 ];
+/// Each incident as it takes effect (injected or scripted).
+pub const INCIDENTS: Topic = publish("incidents", msgs::Incident::TYPE_NAME, OUTPUT_DEPTH);
 pub const CLOCK: Topic = publish("/clock", msgs::rosgraph_msgs::Clock::TYPE_NAME, 1);
 pub const DIAGNOSTICS: Topic = publish(
     "/diagnostics",
@@ -117,9 +119,11 @@ pub const SURFACE_TORQUE: Topic = subscribe("surface_torque", msgs::SurfaceTorqu
 pub const HOOK_LOAD: Topic = subscribe("hook_load", msgs::HookLoad::TYPE_NAME);
 pub const VARD_COMMAND: Topic = subscribe("vard_command", msgs::VardCommand::TYPE_NAME);
 pub const SPEED_SETPOINT: Topic = subscribe("speed_setpoint", msgs::SpeedSetpoint::TYPE_NAME);
+pub const DRAWWORKS_COMMAND: Topic =
+    subscribe("drawworks_command", msgs::DrawworksCommand::TYPE_NAME);
 
 /// Every topic of the node.
-pub const ALL: [Topic; 17] = [
+pub const ALL: [Topic; 19] = [
     BIT_STATE,
     SPANS,
     STABILIZERS,
@@ -131,12 +135,14 @@ pub const ALL: [Topic; 17] = [
     SENSORS[3],
     DOWNHOLE,
     TELEMETRY,
+    INCIDENTS,
     CLOCK,
     DIAGNOSTICS,
     SURFACE_TORQUE,
     HOOK_LOAD,
     VARD_COMMAND,
     SPEED_SETPOINT,
+    DRAWWORKS_COMMAND,
 ];
 
 /// A topic name resolved in `namespace` (absolute names stay as they are),

@@ -175,8 +175,12 @@ fn every_message_type_matches_rosidl() {
     check_own!(DrillingKpis);
     check_own!(SensorReading);
     check_own!(DownholeSample);
+    check_own!(DrawworksCommand);
+    check_own!(Incident);
     check_own!(StepSimulationRequest);
     check_own!(StepSimulationResponse);
+    check_own!(InjectIncidentRequest);
+    check_own!(InjectIncidentResponse);
 }
 
 #[test]
@@ -242,6 +246,8 @@ fn type_hashes_equal_rosidls() {
         msgs::DrillingKpis::TYPE_NAME,
         msgs::SensorReading::TYPE_NAME,
         msgs::DownholeSample::TYPE_NAME,
+        msgs::DrawworksCommand::TYPE_NAME,
+        msgs::Incident::TYPE_NAME,
     ];
     for t in types {
         let ours = msgs::type_hash::rihs01(t).unwrap_or_else(|| panic!("no description of {t}"));

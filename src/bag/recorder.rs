@@ -34,6 +34,8 @@ pub struct Topics {
     pub hook_load: String,
     pub vard_command: String,
     pub speed_setpoint: String,
+    pub drawworks_command: String,
+    pub incidents: String,
     pub clock: String,
     pub diagnostics: String,
     /// Every topic's full name and the history depth the node offers on it
@@ -59,6 +61,8 @@ impl Topics {
             hook_load: full(table::HOOK_LOAD.name),
             vard_command: full(table::VARD_COMMAND.name),
             speed_setpoint: full(table::SPEED_SETPOINT.name),
+            drawworks_command: full(table::DRAWWORKS_COMMAND.name),
+            incidents: full(table::INCIDENTS.name),
             clock: full(table::CLOCK.name),
             diagnostics: full(table::DIAGNOSTICS.name),
             offered: table::ALL
@@ -141,6 +145,12 @@ pub fn output_record(o: &Output, t: &Topics) -> Result<RecordItem, BagError> {
             ns(&reading.header.stamp),
             reading,
         ),
+        Output::Incident(m) => item(
+            &t.incidents,
+            table::INCIDENTS.type_name,
+            ns(&m.header.stamp),
+            m,
+        ),
         Output::Clock(m) => item(&t.clock, table::CLOCK.type_name, ns(&m.clock), m),
         Output::Input { time, input } => {
             let time_ns = ns(&msgs::convert::stamp(*time));
@@ -163,6 +173,15 @@ pub fn output_record(o: &Output, t: &Topics) -> Result<RecordItem, BagError> {
                     time_ns,
                     m,
                 ),
+                AppliedInput::Drawworks(m) => item(
+                    &t.drawworks_command,
+                    table::DRAWWORKS_COMMAND.type_name,
+                    time_ns,
+                    m,
+                ),
+                AppliedInput::Incident(m) => {
+                    item(&t.incidents, table::INCIDENTS.type_name, time_ns, m)
+                }
             }
         }
     }

@@ -10,6 +10,7 @@ use crate::inputs::Inputs;
 use crate::loads::rock::{thesis_torque, BitRockState};
 use crate::model::{Chain, Joint, LoadSetup};
 use crate::params::BitAxial;
+use crate::rig::IncidentState;
 
 /// A configuration with velocities: where the forces are evaluated.
 #[derive(Debug, Clone, Copy)]
@@ -33,6 +34,27 @@ pub struct StepContext {
     pub hole_bottom: f64,
     /// Unwrapped rotation angle of the bit (rad) at the evaluation time.
     pub bit_angle: f64,
+    /// With a drawworks: the height of the drill line's drum end at the
+    /// evaluation time (m) and its velocity (m/s).
+    pub drum: Option<(f64, f64)>,
+    /// What incidents left in force (see `rig::incidents`).
+    pub incidents: IncidentState,
+}
+
+impl StepContext {
+    /// The context of a static solve or a linearisation: time 0, no
+    /// drawworks motion (the hook load is the input's), no incidents.
+    pub fn quiet(h: f64, hole_bottom: f64) -> StepContext {
+        StepContext {
+            t0: 0.0,
+            h,
+            vard_phase: 0.0,
+            hole_bottom,
+            bit_angle: 0.0,
+            drum: None,
+            incidents: IncidentState::default(),
+        }
+    }
 }
 
 /// Reaction of one stabilizer.
@@ -73,6 +95,8 @@ pub struct ForceEval {
     pub bottom_anchor_compression: f64,
     /// Torque applied at the top (N m).
     pub surface_torque: f64,
+    /// Elastic torque of a stuck bit's hold on the bit about its axis (N m).
+    pub stuck_torque: f64,
 }
 
 impl ForceEval {
@@ -94,6 +118,7 @@ impl ForceEval {
             top_anchor_compression: 0.0,
             bottom_anchor_compression: 0.0,
             surface_torque: 0.0,
+            stuck_torque: 0.0,
         }
     }
 
@@ -269,11 +294,12 @@ impl Forces {
         self.hinges(chain, cfg);
         self.anchors(chain, cfg);
         self.mud_pressure(chain);
-        self.rig_inputs(setup, inputs);
+        self.rig_inputs(setup, inputs, ctx, cfg);
         self.bit_loads(setup, ctx, cfg);
         self.vard(chain, inputs, ctx);
         self.scripted_loads(chain, setup, ctx);
         self.stabilizers(chain, cfg);
+        self.incidents(chain, ctx, cfg);
     }
 
     /// Starts every body's force and torque with its weight and mud drag.
@@ -357,11 +383,19 @@ impl Forces {
         }
     }
 
-    /// Rig inputs at the top: hook load and surface torque.
-    fn rig_inputs(&mut self, setup: &LoadSetup, inputs: &Inputs) {
+    /// Rig inputs at the top: hook load (the input, or with a drawworks
+    /// the drill line's tension at this configuration) and surface torque.
+    fn rig_inputs(&mut self, setup: &LoadSetup, inputs: &Inputs, ctx: &StepContext, cfg: &Config) {
         if setup.top_on_hook {
-            self.point_force(0, true, Vector3::new(0.0, 0.0, inputs.hook_load));
-            self.eval.top_axial_force += inputs.hook_load;
+            let hook = match (setup.drill_line, ctx.drum) {
+                (Some((k, c)), Some((drum, drum_rate))) => {
+                    let top = self.side(cfg, 0, true);
+                    (k * (drum - top.p.z) + c * (drum_rate - top.u.z)).max(0.0)
+                }
+                _ => inputs.hook_load,
+            };
+            self.point_force(0, true, Vector3::new(0.0, 0.0, hook));
+            self.eval.top_axial_force += hook;
         }
         self.eval.surface_torque = if setup.top_driven {
             inputs.surface_torque
@@ -385,7 +419,18 @@ impl Forces {
                 let arm = self.arm_bot[n - 1];
                 let z_bit = cfg.position[n - 1].z + arm.z;
                 let v_bit = cfg.velocity[n - 1].z + self.omega_world[n - 1].cross(&arm).z;
-                law.evaluate(z_bit, v_bit, bit_omega, ctx.hole_bottom, ctx.h)
+                let inc = &ctx.incidents;
+                if inc.rock_strength != 1.0 || inc.bit_friction != 1.0 {
+                    law.scaled(inc.rock_strength, inc.bit_friction).evaluate(
+                        z_bit,
+                        v_bit,
+                        bit_omega,
+                        ctx.hole_bottom,
+                        ctx.h,
+                    )
+                } else {
+                    law.evaluate(z_bit, v_bit, bit_omega, ctx.hole_bottom, ctx.h)
+                }
             }
             None => BitRockState::default(),
         };
@@ -433,6 +478,43 @@ impl Forces {
                     self.eval.torque[i] += arm.cross(&f);
                 }
             }
+        }
+    }
+
+    /// Incidents: a stuck bit held in rotation by a torsional spring to the
+    /// orientation it stuck at (the stiffness and damping of the hinge
+    /// above it, as if the rock were one more segment), and a lateral
+    /// impulse delivered as a force over the step at its body's centre.
+    fn incidents(&mut self, chain: &Chain, ctx: &StepContext, cfg: &Config) {
+        self.eval.stuck_torque = 0.0;
+        let n = chain.body_count();
+        if let (Some(stuck), Some(above)) = (ctx.incidents.stuck, chain.hinges.last()) {
+            let hold = Joint {
+                k_torsional: above.k_torsional,
+                c_torsional: above.c_torsional,
+                ..Joint::default()
+            };
+            let a = self.side(cfg, n - 1, false);
+            let b = Side {
+                p: a.p,
+                u: Vector3::zeros(),
+                n: stuck.orientation * Vector3::z(),
+                q: stuck.orientation,
+                w: Vector3::zeros(),
+            };
+            let out = joint(&hold, &a, &b);
+            self.eval.torque[n - 1] += out.t_a;
+            // What breaks a stuck bit free is the twist it holds, not the
+            // damper's share.
+            let spring = Joint {
+                c_torsional: 0.0,
+                ..hold
+            };
+            let elastic = joint(&spring, &a, &b).t_a;
+            self.eval.stuck_torque = (self.eval.rotation[n - 1].transpose() * elastic).z;
+        }
+        if let Some((i, f)) = ctx.incidents.impulse {
+            self.eval.force[i] += f;
         }
     }
 

@@ -11,7 +11,8 @@ use super::state::State;
 use crate::inputs::Inputs;
 use crate::model::{Chain, LoadSetup, Model};
 use crate::params::Params;
-use crate::rig::DriveState;
+use crate::rig::incidents::StuckBit;
+use crate::rig::{DriveState, HoistState, Incident};
 
 /// The drillstring simulator.
 #[derive(Debug, Clone)]
@@ -51,6 +52,15 @@ impl Simulator {
             params.initial.angular_velocity,
             0.0,
         );
+        if model.drawworks.is_some() {
+            // The line's drum end where it carries the initial hook load.
+            let (arm, _) = model.chain.bodies[0].hinge_arms();
+            let top = &state.bodies[0];
+            let hook = top.position.z + (top.orientation * arm).z;
+            let k = params.drawworks.line_stiffness;
+            state.hoist =
+                HoistState::initial(params.drawworks.mode, hook + params.top.hook_load / k);
+        }
         let inputs = Inputs::initial(params);
         let mut sim = Simulator {
             model,
@@ -61,6 +71,19 @@ impl Simulator {
             solver,
         };
         sim.refresh_outputs();
+        if let Some(dw) = &mut sim.model.drawworks {
+            if dw.tare == 0.0 {
+                // The hung weight: what the hook carries plus what the bit does.
+                let eval = sim.solver.last_forces();
+                let bit = eval.bit.wob
+                    + if sim.model.setup.bit_axial == crate::params::BitAxial::Load {
+                        sim.model.setup.bit_load
+                    } else {
+                        0.0
+                    };
+                dw.tare = eval.top_axial_force + bit;
+            }
+        }
         Ok(sim)
     }
 
@@ -190,8 +213,54 @@ impl Simulator {
                 h,
             );
         }
+        if let Some(dw) = &self.model.drawworks {
+            let h = self.solver.settings().time_step;
+            let hook = self.solver.last_forces().top_axial_force;
+            dw.update(&mut self.state.hoist, self.inputs.hoist, hook, h);
+        }
         let inputs = self.applied_inputs();
-        self.solver.step(&self.model, &inputs, &mut self.state)
+        self.solver.step(&self.model, &inputs, &mut self.state)?;
+        let h = self.solver.settings().time_step;
+        self.state.hoist.drum += self.state.hoist.velocity * h;
+        self.state.incidents.impulse = None;
+        if let Some(stuck) = self.state.incidents.stuck {
+            let torque = self.solver.last_forces().stuck_torque;
+            if stuck.holding_torque > 0.0 && torque.abs() > stuck.holding_torque {
+                self.state.incidents.stuck = None;
+            }
+        }
+        Ok(())
+    }
+
+    /// Applies an incident from the next step on (a sensor failure is the
+    /// sensors' business and changes nothing here).
+    pub fn inject(&mut self, incident: &Incident) {
+        let inc = &mut self.state.incidents;
+        let chain = &self.model.chain;
+        match *incident {
+            Incident::FormationChange { factor } => inc.rock_strength = factor,
+            Incident::FrictionChange { factor } => inc.bit_friction = factor,
+            Incident::StuckBit { holding_torque } => {
+                // Stuck where it is; already stuck, only the hold changes.
+                let bit = &self.state.bodies[chain.body_count() - 1];
+                let orientation = inc.stuck.map_or(bit.orientation, |s| s.orientation);
+                inc.stuck = Some(StuckBit {
+                    orientation,
+                    holding_torque,
+                });
+            }
+            Incident::FreeBit => inc.stuck = None,
+            Incident::LateralImpulse {
+                depth,
+                impulse,
+                direction,
+            } => {
+                let f = impulse / self.solver.settings().time_step;
+                let force = Vector3::new(f * direction.cos(), f * direction.sin(), 0.0);
+                inc.impulse = Some((chain.body_at(depth), force));
+            }
+            Incident::SensorFailure { .. } | Incident::SensorRepair { .. } => {}
+        }
     }
 
     /// Steps until sim time reaches `t` (to the nearest step).

@@ -229,6 +229,11 @@ impl StepSolver {
             vard_phase: state.vard_phase,
             hole_bottom: state.hole_bottom,
             bit_angle: state.spin_angle(n - 1),
+            drum: model
+                .drawworks
+                .as_ref()
+                .map(|_| (state.hoist.drum, state.hoist.velocity)),
+            incidents: state.incidents,
         };
         self.forces
             .evaluate(&model.chain, &model.setup, inputs, &ctx, &sc.config());
@@ -309,6 +314,13 @@ impl StepSolver {
             vard_phase: phase_mid,
             hole_bottom: state.hole_bottom,
             bit_angle: state.spin_angle(n - 1) + 0.5 * h * state.bodies[n - 1].omega.z,
+            // The drum moves at the step's velocity from the step's start
+            // (state.time; t0 is a sub-step's start).
+            drum: model.drawworks.as_ref().map(|_| {
+                let v = state.hoist.velocity;
+                (state.hoist.drum + v * (t0 + 0.5 * h - state.time), v)
+            }),
+            incidents: state.incidents,
         };
         self.predict(state, h);
         let it = self.iterate(model, inputs, state, &ctx, depth)?;
@@ -592,6 +604,8 @@ mod tests {
             vard_phase: 0.0,
             hole_bottom: state.hole_bottom,
             bit_angle: state.spin_angle(n - 1),
+            drum: None,
+            incidents: state.incidents,
         };
         for i in 0..n {
             solver.scratch.v1[i] = state.bodies[i].velocity + state.history_v[i].last();

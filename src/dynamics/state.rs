@@ -7,8 +7,8 @@ use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 
 use super::predictor::DeltaHistory;
 use crate::model::Chain;
-use crate::params::DriveController;
-use crate::rig::DriveState;
+use crate::params::{DriveController, HoistMode};
+use crate::rig::{DriveState, HoistState, IncidentState};
 
 /// One rigid body's state.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -50,6 +50,11 @@ pub struct State {
     pub newton_rate: f64,
     /// The top drive's controller and torque loop (unused without one).
     pub drive: DriveState,
+    /// The drawworks' drum and block velocity (unused without one).
+    pub hoist: HoistState,
+    /// What injected incidents left: rock and friction factors, a stuck
+    /// bit, an impulse for the next step.
+    pub incidents: IncidentState,
 }
 
 impl State {
@@ -81,6 +86,8 @@ impl State {
             last_step: 1.0,
             newton_rate: 1.0,
             drive: DriveState::initial(DriveController::Torque, spin, 0.0),
+            hoist: HoistState::initial(HoistMode::Velocity, 0.0),
+            incidents: IncidentState::default(),
         }
     }
 

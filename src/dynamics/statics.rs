@@ -74,13 +74,7 @@ pub fn equilibrium(
     let mut mixer = Anderson::new(weights, ANDERSON_DEPTH);
     anderson::pack(&mut x, |i| (pos[i], Vector3::zeros()));
     for _ in 0..MAX_ITERATIONS {
-        let ctx = StepContext {
-            t0: 0.0,
-            h,
-            vard_phase: 0.0,
-            hole_bottom: state.hole_bottom,
-            bit_angle: 0.0,
-        };
+        let ctx = StepContext::quiet(h, state.hole_bottom);
         let cfg = Config {
             position: &pos,
             velocity: &zeros,

@@ -68,6 +68,25 @@ impl BitRock {
         }
     }
 
+    /// The law with the rock's strength (intrinsic specific energy and
+    /// contact strength) and the wear flats' friction coefficients scaled
+    /// by the given factors (a formation change, a friction change).
+    pub fn scaled(&self, strength: f64, friction: f64) -> BitRock {
+        BitRock {
+            epsilon: self.epsilon * strength,
+            sigma: self.sigma * strength,
+            mu: self.mu * friction,
+            weakening: self.weakening.map(|(mu_d, w)| (mu_d * friction, w)),
+            ..self.clone()
+        }
+    }
+
+    /// d ROP / d WOB while cutting at bit speed `omega` (Detournay:
+    /// Omega / (2 pi zeta eps a); (m/s) / N).
+    pub fn drillability(&self, omega: f64) -> f64 {
+        omega.abs() / (2.0 * std::f64::consts::PI * self.zeta * self.epsilon * self.radius)
+    }
+
     /// Largest force the wear flats carry, sigma a l (N).
     pub fn friction_capacity(&self) -> f64 {
         self.sigma * self.radius * self.wearflat

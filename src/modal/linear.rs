@@ -85,6 +85,7 @@ impl OperatingPoint {
             setup: full.setup.quiet(),
             chain: full.chain,
             top_drive: None,
+            drawworks: None,
         };
         let start = State::initial(&model.chain, 0.0);
         let h = p.simulation.time_step;
@@ -128,13 +129,7 @@ impl OperatingPoint {
         ori: &[UnitQuaternion<f64>],
         omega_body: &[Vector3<f64>],
     ) {
-        let ctx = StepContext {
-            t0: 0.0,
-            h: self.h,
-            vard_phase: 0.0,
-            hole_bottom: self.reference.hole_bottom,
-            bit_angle: 0.0,
-        };
+        let ctx = StepContext::quiet(self.h, self.reference.hole_bottom);
         let cfg = Config {
             position: pos,
             velocity: vel,

@@ -10,15 +10,18 @@ pub use section::{Section, Segment};
 pub use setup::LoadSetup;
 
 use crate::params::Params;
-use crate::rig::TopDrive;
+use crate::rig::{Drawworks, TopDrive};
 
 /// The immutable model a run integrates: the chain, its fixed loads and
-/// the top drive, if there is one.
+/// the top drive and drawworks, if there are.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Model {
     pub chain: Chain,
     pub setup: LoadSetup,
     pub top_drive: Option<TopDrive>,
+    /// With `tare` from the parameters, or 0 until `Simulator::new` has
+    /// the initial state to take it from.
+    pub drawworks: Option<Drawworks>,
 }
 
 impl Model {
@@ -34,10 +37,25 @@ impl Model {
         if let Some(td) = &top_drive {
             chain.bodies[0].segment.polar_inertia += td.inertia;
         }
+        let drawworks = p.drawworks.enabled.then(|| {
+            let speed = if p.drawworks.auto_driller_design_speed > 0.0 {
+                p.drawworks.auto_driller_design_speed
+            } else if p.top_drive.enabled {
+                p.top_drive.speed_setpoint
+            } else {
+                p.initial.angular_velocity
+            };
+            let drillability = setup
+                .bit_rock
+                .as_ref()
+                .map_or(0.0, |r| r.drillability(speed));
+            Drawworks::new(&p.drawworks, &chain, p.drawworks.tare, drillability)
+        });
         Model {
             chain,
             setup,
             top_drive,
+            drawworks,
         }
     }
 }

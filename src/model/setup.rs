@@ -1,11 +1,12 @@
 //! The fixed loads of a run, resolved once from the parameters: gravity,
 //! the top's and the bit's load conditions, the bit-rock law, the thesis's
-//! resistant torque and the scripted loads with the bodies they act on.
+//! resistant torque, the scripted loads with the bodies they act on, the
+//! drill line and the scripted incidents.
 
 use super::Chain;
 use crate::loads::rock::BitRock;
 use crate::loads::scripted::AppliedLoad;
-use crate::params::{BitAxial, Params, ThesisTorque, TopAxial, TopTorsional};
+use crate::params::{BitAxial, Params, ScriptedIncident, ThesisTorque, TopAxial, TopTorsional};
 
 /// The fixed load configuration, resolved once from the parameters.
 #[derive(Debug, Clone, PartialEq)]
@@ -21,6 +22,11 @@ pub struct LoadSetup {
     pub thesis_torque: Option<ThesisTorque>,
     pub regularization_speed: f64,
     pub loads: Vec<AppliedLoad>,
+    /// The drill line's stiffness (N/m) and damping (N s/m), with a
+    /// drawworks: the hook load is then its tension.
+    pub drill_line: Option<(f64, f64)>,
+    /// The scripted incidents, by time (the runner applies them).
+    pub incidents: Vec<ScriptedIncident>,
 }
 
 impl LoadSetup {
@@ -47,6 +53,11 @@ impl LoadSetup {
                     }
                 })
                 .collect(),
+            drill_line: p
+                .drawworks
+                .enabled
+                .then_some((p.drawworks.line_stiffness, p.drawworks.line_damping)),
+            incidents: p.incidents.clone(),
         }
     }
 
@@ -56,6 +67,7 @@ impl LoadSetup {
         LoadSetup {
             thesis_torque: None,
             loads: Vec::new(),
+            incidents: Vec::new(),
             ..self.clone()
         }
     }

@@ -63,7 +63,7 @@ impl MessageBuilder {
     }
 
     /// The header of every message: sim time `time`, the hole frame.
-    fn header_at(&self, time: f64) -> Header {
+    pub fn header_at(&self, time: f64) -> Header {
         Header {
             stamp: stamp(time),
             frame_id: self.frame_id.clone(),

@@ -176,6 +176,8 @@ pub fn definition(type_name: &str) -> Option<&'static str> {
         DrillingKpis::TYPE_NAME => DrillingKpis::DEFINITION,
         SensorReading::TYPE_NAME => SensorReading::DEFINITION,
         DownholeSample::TYPE_NAME => DownholeSample::DEFINITION,
+        DrawworksCommand::TYPE_NAME => DrawworksCommand::DEFINITION,
+        Incident::TYPE_NAME => Incident::DEFINITION,
         _ => return None,
     })
 }

@@ -59,8 +59,12 @@ ros_message!(
     msgs::DrillingKpis,
     msgs::SensorReading,
     msgs::DownholeSample,
+    msgs::DrawworksCommand,
+    msgs::Incident,
     msgs::StepSimulationRequest,
     msgs::StepSimulationResponse,
+    msgs::InjectIncidentRequest,
+    msgs::InjectIncidentResponse,
     msgs::rosgraph_msgs::Clock,
     msgs::diagnostic_msgs::DiagnosticArray,
     msgs::std_srvs::TriggerRequest,
@@ -203,7 +207,7 @@ async fn serve(
         InputLimits::new(&params),
         log_handle,
     );
-    super::services::spawn(servers, &cmd_tx);
+    super::services::spawn(servers, &cmd_tx, params.string.length);
     let record = recorder.as_ref().map(|r| r.sender());
     spawn_diagnostics(&args, &params, &status, &rejected, pub_diag, record, topics);
     if args.status {

@@ -16,6 +16,7 @@ pub struct Rejections {
     pub hook_load: AtomicU64,
     pub vard_command: AtomicU64,
     pub speed_setpoint: AtomicU64,
+    pub drawworks_command: AtomicU64,
     /// Samples (on any input topic) that did not decode as their type;
     /// also counted in their topic's counter.
     pub undecodable: AtomicU64,
@@ -28,6 +29,7 @@ impl Rejections {
             + self.hook_load.load(Ordering::Relaxed)
             + self.vard_command.load(Ordering::Relaxed)
             + self.speed_setpoint.load(Ordering::Relaxed)
+            + self.drawworks_command.load(Ordering::Relaxed)
     }
 }
 
@@ -116,6 +118,24 @@ pub fn diagnostic_array(
                 .map_or("none", |c| c.name())
                 .to_string(),
         ),
+        kv(
+            "drawworks_mode",
+            status.hoist.map_or("none", |h| h.mode.name()).to_string(),
+        ),
+        // The auto-driller's surface WOB (tare - hook load) and the block's
+        // velocity over the last step.
+        kv(
+            "surface_wob_kn",
+            status
+                .hoist
+                .map_or("none".to_string(), |h| format!("{:.3}", h.wob / 1e3)),
+        ),
+        kv(
+            "block_velocity",
+            status
+                .hoist
+                .map_or("none".to_string(), |h| format!("{:.6}", h.velocity)),
+        ),
         kv("rejected_inputs", rejected.total().to_string()),
     ];
     let counters = [
@@ -123,6 +143,7 @@ pub fn diagnostic_array(
         ("rejected_hook_load", &rejected.hook_load),
         ("rejected_vard_command", &rejected.vard_command),
         ("rejected_speed_setpoint", &rejected.speed_setpoint),
+        ("rejected_drawworks_command", &rejected.drawworks_command),
         ("undecodable_inputs", &rejected.undecodable),
         ("accepted_inputs", &rejected.accepted),
     ];

@@ -13,7 +13,7 @@ use super::dds::{dds, NodeError};
 use super::qos;
 use crate::msgs;
 use crate::params::qos::{QosOverride, Role};
-use crate::runner::Output;
+use crate::runner::{AppliedInput, Output};
 use crate::topics::{self, fully_qualified, Direction, Topic};
 
 /// A topic or service name of the node, resolved against its namespace
@@ -110,6 +110,7 @@ pub struct Publishers {
     sensors: Vec<ros2_client::Publisher<msgs::SensorReading>>,
     downhole: ros2_client::Publisher<msgs::DownholeSample>,
     telemetry: ros2_client::Publisher<msgs::DownholeSample>,
+    incidents: ros2_client::Publisher<msgs::Incident>,
     clock: ros2_client::Publisher<msgs::rosgraph_msgs::Clock>,
 }
 
@@ -127,6 +128,7 @@ impl Publishers {
                 .collect::<Result<_, _>>()?,
             downhole: f.publisher(topics::DOWNHOLE)?,
             telemetry: f.publisher(topics::TELEMETRY)?,
+            incidents: f.publisher(topics::INCIDENTS)?,
             clock: f.publisher(topics::CLOCK)?,
         })
     }
@@ -154,6 +156,12 @@ impl Publishers {
                 None => Ok(()),
             },
             Output::Clock(m) => self.clock.publish(m).map_err(drop),
+            // Every incident is announced: scripted, or injected (an input).
+            Output::Incident(m)
+            | Output::Input {
+                input: AppliedInput::Incident(m),
+                ..
+            } => self.incidents.publish(m).map_err(drop),
             Output::Input { .. } => Ok(()),
         };
     }
@@ -165,6 +173,7 @@ pub struct Subscriptions {
     pub hook_load: ros2_client::Subscription<msgs::HookLoad>,
     pub vard: ros2_client::Subscription<msgs::VardCommand>,
     pub speed_setpoint: ros2_client::Subscription<msgs::SpeedSetpoint>,
+    pub drawworks: ros2_client::Subscription<msgs::DrawworksCommand>,
 }
 
 impl Subscriptions {
@@ -174,15 +183,18 @@ impl Subscriptions {
             hook_load: f.subscription(topics::HOOK_LOAD)?,
             vard: f.subscription(topics::VARD_COMMAND)?,
             speed_setpoint: f.subscription(topics::SPEED_SETPOINT)?,
+            drawworks: f.subscription(topics::DRAWWORKS_COMMAND)?,
         })
     }
 }
 
-/// The reset, pause and step servers.
+/// The reset, pause, step and inject_incident servers.
 pub struct Servers {
     pub reset: ros2_client::Server<msgs::std_srvs::TriggerRequest, msgs::std_srvs::TriggerResponse>,
     pub pause: ros2_client::Server<msgs::std_srvs::SetBoolRequest, msgs::std_srvs::SetBoolResponse>,
     pub step: ros2_client::Server<msgs::StepSimulationRequest, msgs::StepSimulationResponse>,
+    pub inject_incident:
+        ros2_client::Server<msgs::InjectIncidentRequest, msgs::InjectIncidentResponse>,
 }
 
 impl Servers {
@@ -191,6 +203,7 @@ impl Servers {
             reset: f.server("reset", ("std_srvs", "Trigger"))?,
             pause: f.server("pause", ("std_srvs", "SetBool"))?,
             step: f.server("step", ("drillstring_sim", "StepSimulation"))?,
+            inject_incident: f.server("inject_incident", ("drillstring_sim", "InjectIncident"))?,
         })
     }
 }

@@ -75,6 +75,23 @@ pub fn spawn_forwarders(
             Ok(AppliedInput::SpeedSetpoint(m))
         },
     );
+    forward(
+        subs.drawworks,
+        tx.clone(),
+        rejected.clone(),
+        |r| &r.drawworks_command,
+        warner(topics::DRAWWORKS_COMMAND.name),
+        move |m: msgs::DrawworksCommand| {
+            limits.drawworks(
+                topics::DRAWWORKS_COMMAND.name,
+                &m.mode,
+                m.block_velocity,
+                m.wob,
+                m.rop,
+            )?;
+            Ok(AppliedInput::Drawworks(m))
+        },
+    );
 }
 
 /// A rosout warning for one topic, at most one per [`WARN_PERIOD`] (the

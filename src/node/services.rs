@@ -1,5 +1,6 @@
-//! The reset, pause and step services: each request goes to the physics
-//! loop, and is answered when the loop has acted on it.
+//! The reset, pause, step and inject_incident services: each request goes
+//! to the physics loop, and is answered when the loop has acted on it (an
+//! incident is checked first and refused with the field named).
 
 use std::sync::mpsc;
 use std::time::Duration;
@@ -9,12 +10,14 @@ use futures::StreamExt;
 use super::endpoints::Servers;
 use crate::msgs;
 use crate::realtime::Command;
+use crate::runner::{incident_of, AppliedInput};
 
 /// The longest a service waits for the physics loop's answer.
 const ANSWER_WAIT: Duration = Duration::from_secs(600);
 
 /// Starts the task of every server.
-pub fn spawn(servers: Servers, tx: &mpsc::Sender<Command>) {
+/// `string_length` bounds the depth of an injected impulse.
+pub fn spawn(servers: Servers, tx: &mpsc::Sender<Command>, string_length: f64) {
     let t = tx.clone();
     serve(servers.reset, move |_| {
         let tx = t.clone();
@@ -64,6 +67,48 @@ pub fn spawn(servers: Servers, tx: &mpsc::Sender<Command>) {
             }
         }
     });
+    let t = tx.clone();
+    serve(
+        servers.inject_incident,
+        move |req: msgs::InjectIncidentRequest| {
+            let tx = t.clone();
+            async move {
+                let m = msgs::Incident {
+                    header: Default::default(),
+                    kind: req.kind,
+                    value: req.value,
+                    depth: req.depth,
+                    direction: req.direction,
+                    sensor: req.sensor,
+                    failure: req.failure,
+                    scripted: false,
+                };
+                let res = match incident_of("inject_incident", &m, string_length) {
+                    Err(e) => Err(e.to_string()),
+                    Ok(_) => {
+                        let kind = m.kind.clone();
+                        ask(&tx, |rtx| {
+                            Command::Acknowledged(AppliedInput::Incident(m), rtx)
+                        })
+                        .await
+                        .map(|t| (t, kind))
+                    }
+                };
+                match res {
+                    Ok((t, kind)) => msgs::InjectIncidentResponse {
+                        success: true,
+                        message: format!("{kind} from t = {t} s"),
+                        sim_time: t,
+                    },
+                    Err(e) => msgs::InjectIncidentResponse {
+                        success: false,
+                        message: e,
+                        sim_time: f64::NAN,
+                    },
+                }
+            }
+        },
+    );
 }
 
 /// Sends the physics loop a command and waits (off the async workers) for

@@ -221,6 +221,65 @@ impl DriveController {
     }
 }
 
+/// What moves the block.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum HoistMode {
+    /// The block velocity setpoint.
+    Velocity,
+    /// The auto-driller: a WOB setpoint under an ROP limit.
+    AutoDriller,
+}
+
+impl HoistMode {
+    /// Every mode with its parameter / message name.
+    pub const NAMES: [(&'static str, HoistMode); 2] = [
+        ("velocity", HoistMode::Velocity),
+        ("auto_driller", HoistMode::AutoDriller),
+    ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            HoistMode::Velocity => "velocity",
+            HoistMode::AutoDriller => "auto_driller",
+        }
+    }
+
+    pub fn from_name(name: &str) -> Option<HoistMode> {
+        Self::NAMES
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|(_, m)| *m)
+    }
+}
+
+/// The drawworks, drill line and auto-driller (`drawworks.*`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct DrawworksParams {
+    pub enabled: bool,
+    pub line_stiffness: f64,
+    pub line_damping: f64,
+    pub mode: HoistMode,
+    pub block_velocity: f64,
+    pub max_block_velocity: f64,
+    pub max_block_acceleration: f64,
+    pub wob_setpoint: f64,
+    pub rop_limit: f64,
+    pub max_wob: f64,
+    pub max_rop: f64,
+    pub auto_driller_time_constant: f64,
+    pub auto_driller_design_speed: f64,
+    pub tare: f64,
+}
+
+/// A scripted incident (`incidents.<name>.*`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ScriptedIncident {
+    pub name: String,
+    /// Sim time it happens (s).
+    pub time: f64,
+    pub incident: crate::rig::incidents::Incident,
+}
+
 /// The top drive: inertia, torque loop and speed controllers (`top_drive.*`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct TopDriveParams {
@@ -419,6 +478,7 @@ pub struct Params {
     pub mud: Mud,
     pub top: Top,
     pub top_drive: TopDriveParams,
+    pub drawworks: DrawworksParams,
     pub sensors: Sensors,
     pub downhole: Downhole,
     pub bit: Bit,
@@ -426,6 +486,7 @@ pub struct Params {
     pub stabilizers: Stabilizers,
     pub vard: Vard,
     pub loads: Vec<ScriptedLoad>,
+    pub incidents: Vec<ScriptedIncident>,
     pub initial: Initial,
     pub simulation: Numerics,
     pub node: NodeParams,

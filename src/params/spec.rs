@@ -162,6 +162,21 @@ pub const SPECS: &[Spec] = &[
     spec("top_drive.stick_slip_frequency", nonneg(1.0e3), D::Float(0.0), "rad/s", "soft_speed design frequency omega_s (I = J omega_s^2 cancels the drive's inertia there); 0: the string's lowest torsional mode with the top clamped and the bit free, computed at start."),
     spec("top_drive.soft_speed_damping", pos(100.0), D::Float(1.0), "-", "soft_speed design: P = this * zeta, zeta the torsional impedance of the top section (1: the drive absorbs the string's torsional waves at omega_s)."),
     spec("top_drive.z_torque_time_constant", nonneg(1.0e4), D::Float(0.0), "s", "z_torque: time constant of the low-pass mean the string torque is measured against (the slow loop that holds the mean speed); 0: one period of the stick-slip frequency (the absorber acts from there up)."),
+    // --- drawworks and auto-driller (issue 13) ---
+    spec("drawworks.enabled", Kind::Bool, D::Bool(false), "-", "Model the drawworks (needs top.axial = hook_load): the hook load is then the tension of the drill line, a spring-damper between the drum and the top of the string, and the drum pays out or reels in at a block velocity setpoint (drawworks_command topic), ramped and limited, or at the auto-driller's rate, which holds a WOB setpoint under an ROP limit (off: the hook_load topic sets the force at the top, as in the thesis)."),
+    spec("drawworks.line_stiffness", pos(1.0e10), D::Float(2.0e7), "N/m", "Stiffness of the drill line between drum and hook: n E A / L of its falls (10 falls of 1 3/8 in rope, E A about 7e7 N, over 30 m: about 2e7)."),
+    spec("drawworks.line_damping", nonneg(1.0e9), D::Float(1.0e5), "N s/m", "Damping of the drill line (a rope only pulls: tension = max(0, k stretch + c stretch rate))."),
+    spec("drawworks.mode", Kind::Choice(&["velocity", "auto_driller"]), D::Str("velocity"), "-", "What moves the block: velocity (the block velocity setpoint) or auto_driller (lowers the block to hold the WOB setpoint, never faster than the ROP limit; WOB measured at the surface as tare - hook load); also switched at run time on the drawworks_command topic. See docs/rig.md."),
+    spec("drawworks.block_velocity", range(-100.0, 100.0), D::Float(0.0), "m/s", "Initial block velocity setpoint (+ up, hoisting; - lowering)."),
+    spec("drawworks.max_block_velocity", pos(100.0), D::Float(1.5), "m/s", "Rated block speed: larger setpoints are rejected."),
+    spec("drawworks.max_block_acceleration", pos(100.0), D::Float(0.5), "m/s^2", "The block's velocity ramps at this rate at most (drawworks motor and brake)."),
+    spec("drawworks.wob_setpoint", nonneg(1.0e8), D::Float(0.0), "N", "Initial WOB setpoint of the auto-driller."),
+    spec("drawworks.rop_limit", nonneg(1.0), D::Float(0.01), "m/s", "Initial ROP limit of the auto-driller: it lowers the block no faster than this (0.01 m/s = 36 m/h)."),
+    spec("drawworks.max_wob", pos(1.0e8), D::Float(5.0e5), "N", "Rated WOB setpoint: larger ones are rejected."),
+    spec("drawworks.max_rop", pos(1.0), D::Float(0.1), "m/s", "Largest ROP limit a command may set (0.1 m/s = 360 m/h)."),
+    spec("drawworks.auto_driller_time_constant", pos(1.0e4), D::Float(5.0), "s", "Auto-driller design: its PI puts the WOB loop's slow pole at 1 / this, the gains computed from the series stiffness of the line and the string and the rock's drillability (docs/rig.md)."),
+    spec("drawworks.auto_driller_design_speed", nonneg(1.0e3), D::Float(0.0), "rad/s", "Bit speed the auto-driller's gains assume for the rock's drillability d ROP / d WOB (Detournay law: Omega / (2 pi zeta eps a)); 0: the top drive's speed setpoint with a top drive, else initial.angular_velocity."),
+    spec("drawworks.tare", nonneg(1.0e9), D::Float(0.0), "N", "Off-bottom hook load the auto-driller measures WOB against (WOB = tare - hook load); 0: the initial hook load plus the initial WOB, the string's hung weight."),
     // --- surface sensors (issue 13) ---
     spec("sensors.enabled", Kind::Bool, D::Bool(true), "-", "Publish the surface sensors' readings (sensors/torque, sensors/speed, sensors/hook_load, sensors/block_position): each the true value through a first-order lag, with seeded noise, quantised, at its own rate, beside the true value."),
     spec("sensors.seed", Kind::Int { min: 0, max: i64::MAX }, D::Int(1), "-", "Seed of the sensors' noise and dropouts: the same seed, parameters and inputs give the same readings, bit for bit."),
@@ -229,6 +244,7 @@ pub const SPECS: &[Spec] = &[
     spec("vard.max_amplitude", pos(1.0e8), D::Float(100000.0), "N", "Largest amplitude a command may ask for."),
     spec("vard.max_frequency", pos(1.0e5), D::Float(200.0), "Hz", "Largest frequency a command may ask for; must stay below 0.2/time_step (5 steps per period)."),
     // --- scripted experiment loads ---
+    spec("incidents.names", Kind::NameList, D::NameList, "-", "Names of scripted incidents; each name has its own group incidents.<name>.* (see below). They happen at their times, as if injected by the inject_incident service, and are published on the incidents topic."),
     spec("loads.names", Kind::NameList, D::NameList, "-", "Names of scripted loads; each name has its own group loads.<name>.* (see below)."),
     // --- initial state ---
     spec("initial.angular_velocity", range(-1.0e4, 1.0e4), D::Float(0.0), "rad/s", "Initial rotation speed of the whole string about its axis."),
@@ -282,6 +298,29 @@ pub const SECTION_FIELDS: &[Spec] = &[
     spec("shear_modulus", nonneg(1.0e13), D::Float(0.0), "Pa", "Shear modulus G; 0 derives it from E and nu."),
 ];
 
+/// Fields of each scripted incident `incidents.<name>.<field>` (the same
+/// fields as the inject_incident service's request).
+pub const INCIDENT_FIELDS: &[Spec] = &[
+    spec("time", nonneg(INF), D::Float(0.0), "s", "Sim time at which the incident happens (on the step grid)."),
+    spec("kind", Kind::Choice(INCIDENT_KINDS), D::Str("formation_change"), "-", "formation_change (value: rock strength factor), stuck_bit (value: holding torque, 0 = until free_bit), free_bit, lateral_impulse (value: impulse N s at depth, in direction), friction_change (value: bit friction factor), sensor_failure (sensor, failure; value: drift rate per second), sensor_repair (sensor). See docs/rig.md."),
+    spec("value", range(-1.0e9, 1.0e9), D::Float(1.0), "-", "The incident's magnitude; its unit depends on kind."),
+    spec("depth", nonneg(1.0e5), D::Float(0.0), "m", "lateral_impulse: depth along the string of the body struck."),
+    spec("direction", range(-1.0e3, 1.0e3), D::Float(0.0), "rad", "lateral_impulse: direction of the impulse in the horizontal plane, from +X towards +Y."),
+    spec("sensor", Kind::Choice(&["torque", "speed", "hook_load", "block_position"]), D::Str("torque"), "-", "sensor_failure, sensor_repair: which surface sensor."),
+    spec("failure", Kind::Choice(&["frozen", "drift", "dropout"]), D::Str("frozen"), "-", "sensor_failure: frozen (repeats its last reading), drift (adds value per second from now), dropout (publishes nothing)."),
+];
+
+/// The kinds of incident.
+pub const INCIDENT_KINDS: &[&str] = &[
+    "formation_change",
+    "stuck_bit",
+    "free_bit",
+    "lateral_impulse",
+    "friction_change",
+    "sensor_failure",
+    "sensor_repair",
+];
+
 /// The kinds of string section.
 pub const SECTION_KINDS: &[&str] = &[
     "drill_pipe",
@@ -327,8 +366,15 @@ pub const SECTIONS: Group = Group {
     member: "a string section",
 };
 
+/// The scripted incidents: `incidents.names`, `incidents.<name>.*`.
+pub const INCIDENTS: Group = Group {
+    prefix: "incidents",
+    fields: INCIDENT_FIELDS,
+    member: "a scripted incident",
+};
+
 /// The named groups of the schema.
-pub const GROUPS: &[Group] = &[LOADS, SECTIONS];
+pub const GROUPS: &[Group] = &[LOADS, SECTIONS, INCIDENTS];
 
 /// The spec of a fixed key, if it is one.
 pub fn find(key: &str) -> Option<&'static Spec> {

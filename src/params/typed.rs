@@ -19,6 +19,7 @@ impl Params {
         let mud = mud(set)?;
         let top = top(set)?;
         let top_drive = top_drive(set, &top)?;
+        let drawworks = drawworks(set, &top)?;
         let sensors = sensors(set);
         let downhole = downhole(set, &string)?;
         let bit = bit(set, &string)?;
@@ -27,6 +28,7 @@ impl Params {
         let simulation = numerics(set)?;
         let vard = vard(set, &string, &simulation)?;
         let loads = loads(set, &string)?;
+        let incidents = incidents(set, &string)?;
         let initial = initial(set)?;
         let node = node(set)?;
         Ok(Params {
@@ -37,6 +39,7 @@ impl Params {
             mud,
             top,
             top_drive,
+            drawworks,
             sensors,
             downhole,
             bit,
@@ -44,6 +47,7 @@ impl Params {
             stabilizers,
             vard,
             loads,
+            incidents,
             initial,
             simulation,
             node,
@@ -444,6 +448,96 @@ fn top_drive(set: &ParamSet, top: &Top) -> Result<TopDriveParams, ParamError> {
         ));
     }
     Ok(td)
+}
+
+/// The drawworks, which needs the top on the hook.
+fn drawworks(set: &ParamSet, top: &Top) -> Result<DrawworksParams, ParamError> {
+    let k = |f: &str| format!("drawworks.{f}");
+    let dw = DrawworksParams {
+        enabled: set.bool(&k("enabled")),
+        line_stiffness: set.f64(&k("line_stiffness")),
+        line_damping: set.f64(&k("line_damping")),
+        mode: set.choice(&k("mode"), &HoistMode::NAMES),
+        block_velocity: set.f64(&k("block_velocity")),
+        max_block_velocity: set.f64(&k("max_block_velocity")),
+        max_block_acceleration: set.f64(&k("max_block_acceleration")),
+        wob_setpoint: set.f64(&k("wob_setpoint")),
+        rop_limit: set.f64(&k("rop_limit")),
+        max_wob: set.f64(&k("max_wob")),
+        max_rop: set.f64(&k("max_rop")),
+        auto_driller_time_constant: set.f64(&k("auto_driller_time_constant")),
+        auto_driller_design_speed: set.f64(&k("auto_driller_design_speed")),
+        tare: set.f64(&k("tare")),
+    };
+    if dw.enabled && top.axial != TopAxial::HookLoad {
+        return Err(ParamError::Invalid {
+            key: k("enabled"),
+            value: "true".into(),
+            reason: "needs top.axial = hook_load (the drill line carries the top of the string)"
+                .into(),
+        });
+    }
+    let rated = [
+        (
+            "block_velocity",
+            dw.block_velocity.abs(),
+            "max_block_velocity",
+            dw.max_block_velocity,
+            "m/s",
+        ),
+        ("wob_setpoint", dw.wob_setpoint, "max_wob", dw.max_wob, "N"),
+        ("rop_limit", dw.rop_limit, "max_rop", dw.max_rop, "m/s"),
+    ];
+    for (key, v, limit, max, unit) in rated {
+        if v > max {
+            return Err(invalid(
+                &k(key),
+                v,
+                format!("exceeds the rated drawworks.{limit} = {max:?} {unit}"),
+            ));
+        }
+    }
+    Ok(dw)
+}
+
+/// The scripted incidents named in `incidents.names`.
+fn incidents(set: &ParamSet, string: &StringParams) -> Result<Vec<ScriptedIncident>, ParamError> {
+    let names = members(set, &spec::INCIDENTS)?;
+    let mut out = Vec::new();
+    for name in &names {
+        let k = |f: &str| format!("incidents.{name}.{f}");
+        let (kind, sensor, failure) = (
+            set.str(&k("kind")),
+            set.str(&k("sensor")),
+            set.str(&k("failure")),
+        );
+        let fields = crate::rig::incidents::IncidentFields {
+            kind: &kind,
+            value: set.f64(&k("value")),
+            depth: set.f64(&k("depth")),
+            direction: set.f64(&k("direction")),
+            sensor: &sensor,
+            failure: &failure,
+        };
+        let incident = crate::rig::incidents::Incident::parse(
+            &format!("incidents.{name}"),
+            &fields,
+            string.length,
+        )
+        .map_err(|e| ParamError::Invalid {
+            key: e.field,
+            value: e.value,
+            reason: format!("allowed is {}", e.allowed),
+        })?;
+        out.push(ScriptedIncident {
+            name: name.clone(),
+            time: set.f64(&k("time")),
+            incident,
+        });
+    }
+    // Stable: incidents at the same time keep the order of incidents.names.
+    out.sort_by(|a, b| a.time.total_cmp(&b.time));
+    Ok(out)
 }
 
 /// The top's conditions, inputs and rated limits.

@@ -3,13 +3,15 @@
 //! resolution and may drop a sample. Every channel has its own random
 //! stream, seeded from the run's seed and the channel, and draws the same
 //! numbers whether a sample is dropped or not, so a run and its replay
-//! give the same readings bit for bit.
+//! give the same readings bit for bit. A channel can be failed by an
+//! incident (frozen, drifting or silent) and repaired.
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::StandardNormal;
 
 use crate::params::SensorParams;
+use crate::rig::incidents::SensorFailure;
 
 /// One reading of a sensor.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -34,6 +36,10 @@ pub struct Sensor {
     seed: u64,
     filtered: Option<f64>,
     rng: ChaCha8Rng,
+    /// The failure in force and when it began (s).
+    failure: Option<(SensorFailure, f64)>,
+    /// The last value reported.
+    last: Option<f64>,
 }
 
 impl Sensor {
@@ -51,14 +57,23 @@ impl Sensor {
             seed,
             filtered: None,
             rng: ChaCha8Rng::seed_from_u64(seed),
+            failure: None,
+            last: None,
             config,
         }
+    }
+
+    /// Fails the sensor from sim time `time` on (`None`: repaired).
+    pub fn fail(&mut self, failure: Option<SensorFailure>, time: f64) {
+        self.failure = failure.map(|f| (f, time));
     }
 
     /// Back to the start: no history, the stream from its seed.
     pub fn reset(&mut self) {
         self.filtered = None;
         self.rng = ChaCha8Rng::seed_from_u64(self.seed);
+        self.failure = None;
+        self.last = None;
     }
 
     /// Takes the true value at the end of step `step` (time `time`) and
@@ -75,8 +90,17 @@ impl Sensor {
         let noise: f64 = self.rng.sample(StandardNormal);
         let dropped = self.rng.random::<f64>() < self.config.dropout;
         let mut value = f + self.config.noise * noise;
+        match self.failure {
+            None => {}
+            Some((SensorFailure::Dropout, _)) => return None,
+            Some((SensorFailure::Frozen, _)) => value = self.last.unwrap_or(value),
+            Some((SensorFailure::Drift { rate }, since)) => value += rate * (time - since),
+        }
         if self.config.resolution > 0.0 {
             value = (value / self.config.resolution).round() * self.config.resolution;
+        }
+        if !dropped {
+            self.last = Some(value);
         }
         (!dropped).then_some(Reading {
             time,
@@ -129,6 +153,14 @@ impl SurfaceSensors {
 
     pub fn reset(&mut self) {
         self.channels.iter_mut().for_each(Sensor::reset);
+    }
+
+    /// Fails channel `k` (in `Sensors::NAMES` order) from `time` on, or
+    /// repairs it (`None`).
+    pub fn fail(&mut self, k: usize, failure: Option<SensorFailure>, time: f64) {
+        if let Some(c) = self.channels.get_mut(k) {
+            c.fail(failure, time);
+        }
     }
 
     /// Feeds the true values at the end of step `step`; the readings due,
@@ -199,5 +231,29 @@ mod tests {
         a.reset();
         let again: Vec<_> = (0..500).map(|k| a.update(k, 0.0, 3.0)).collect();
         assert_eq!(first, again);
+    }
+
+    #[test]
+    fn a_failed_sensor_freezes_drifts_or_falls_silent_and_a_repair_restores_it() {
+        let mut s = sensor(1000.0, 0.0, 0.0, 0.0, 0.0);
+        let ramp = |k: u64| k as f64 * 0.5;
+        let read = |s: &mut Sensor, k: u64| s.update(k, k as f64 * 1e-3, ramp(k));
+        assert_eq!(read(&mut s, 10).map(|r| r.value), Some(5.0));
+        s.fail(Some(SensorFailure::Frozen), 0.010);
+        for k in 11..20 {
+            let r = read(&mut s, k).unwrap();
+            assert_eq!((r.value, r.true_value), (5.0, ramp(k)));
+        }
+        s.fail(Some(SensorFailure::Drift { rate: 100.0 }), 0.020);
+        let r = read(&mut s, 30).unwrap();
+        assert!(
+            (r.value - (15.0 + 100.0 * 0.010)).abs() < 1e-9,
+            "{}",
+            r.value
+        );
+        s.fail(Some(SensorFailure::Dropout), 0.030);
+        assert!((31..40).all(|k| read(&mut s, k).is_none()));
+        s.fail(None, 0.040);
+        assert_eq!(read(&mut s, 40).map(|r| r.value), Some(20.0));
     }
 }
