@@ -130,6 +130,8 @@ pub struct Publication {
     pub kpi_window: f64,
     pub sensors: Option<Sensors>,
     pub downhole: Option<Downhole>,
+    /// The seed of the sensors' noise (`sensors.seed`), the downhole sub's too.
+    pub seed: u64,
 }
 
 impl Publication {
@@ -139,6 +141,7 @@ impl Publication {
         Publication {
             sensors: p.sensors.enabled.then_some(p.sensors),
             downhole: p.downhole.enabled.then_some(p.downhole),
+            seed: p.sensors.seed,
             ..Publication::from_rates(
                 p.simulation.time_step,
                 p.node.publish_rate,
@@ -156,6 +159,7 @@ impl Publication {
             kpi_window,
             sensors: None,
             downhole: None,
+            seed: 1,
         }
     }
 
@@ -166,6 +170,7 @@ impl Publication {
         kpi_window: 0.0,
         sensors: None,
         downhole: None,
+        seed: 1,
     };
 }
 
@@ -208,7 +213,7 @@ impl Runner {
             .map(|s| SurfaceSensors::new(&s.channels, sim.time_step(), s.seed));
         let downhole = publication
             .downhole
-            .map(|d| DownholeSub::new(&d, &sim, sim.setup().gravity));
+            .map(|d| DownholeSub::new(&d, &sim, sim.setup().gravity, publication.seed));
         // Each applied before the step that starts at its time (rounded to
         // the step grid).
         let scripted = sim.setup().incidents.clone();

@@ -123,3 +123,54 @@ fn in_steady_rotation_the_sub_turns_with_the_string_and_telemetry_is_late() {
         }
     }
 }
+
+#[test]
+fn downhole_noise_has_its_standard_deviations_and_telemetry_loses_its_share() {
+    // The noise never touches the physics: a noisy run minus the same run
+    // without noise is the noise alone. Over n samples the sample standard
+    // deviation is within 5/sqrt(2n) of the true one (5 sigma), and the
+    // lost telemetry frames within 5 sigma of the binomial share.
+    let sets = [
+        "downhole.acceleration_noise=0.5",
+        "downhole.speed_noise=0.02",
+        "downhole.bending_noise=30.0",
+        "downhole.wob_noise=400.0",
+        "downhole.tob_noise=25.0",
+        "downhole.telemetry_dropout=0.3",
+        "downhole.telemetry_interval=0.01",
+        "downhole.telemetry_latency=0.0",
+    ];
+    let steps = 4000;
+    let (noisy, tele) = run(&scenario("drilling", &sets), steps);
+    let (clean, all) = run(&scenario("drilling", &sets[6..]), steps);
+    assert_eq!(noisy.len(), clean.len());
+    let n = noisy.len() as f64;
+    let std = |f: &dyn Fn(&DownholeSample) -> f64| {
+        let d: Vec<f64> = noisy.iter().zip(&clean).map(|(a, b)| f(a) - f(b)).collect();
+        let m = d.iter().sum::<f64>() / n;
+        (d.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (n - 1.0)).sqrt()
+    };
+    let rpm = 60.0 / (2.0 * std::f64::consts::PI);
+    for (what, got, want) in [
+        ("acceleration_x", std(&|s| s.acceleration_x), 0.5),
+        ("acceleration_z", std(&|s| s.acceleration_z), 0.5),
+        ("rpm", std(&|s| s.rpm), 0.02 * rpm),
+        ("bending", std(&|s| s.bending_moment), 30.0),
+        ("wob", std(&|s| s.wob), 400.0),
+        ("tob", std(&|s| s.tob), 25.0),
+    ] {
+        assert!(
+            (got / want - 1.0).abs() < 5.0 / (2.0 * n).sqrt(),
+            "{what}: {got} vs {want}"
+        );
+    }
+    let (kept, sent) = (tele.len() as f64, all.len() as f64);
+    let p = 0.3;
+    let sigma = (p * (1.0 - p) / sent).sqrt();
+    assert!(
+        ((1.0 - kept / sent) - p).abs() < 5.0 * sigma,
+        "{kept} of {sent}"
+    );
+    // The same seed gives the same noise: a second run is bit for bit.
+    assert_eq!(run(&scenario("drilling", &sets), steps).0, noisy);
+}

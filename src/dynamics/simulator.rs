@@ -70,20 +70,29 @@ impl Simulator {
             initial_inputs: inputs,
             solver,
         };
-        sim.refresh_outputs();
-        if let Some(dw) = &mut sim.model.drawworks {
-            if dw.tare == 0.0 {
-                // The hung weight: what the hook carries plus what the bit does.
-                let eval = sim.solver.last_forces();
-                let bit = eval.bit.wob
-                    + if sim.model.setup.bit_axial == crate::params::BitAxial::Load {
-                        sim.model.setup.bit_load
-                    } else {
-                        0.0
-                    };
-                dw.tare = eval.top_axial_force + bit;
+        if sim.model.drawworks.as_ref().is_some_and(|d| d.tare == 0.0) {
+            // The hung weight: what the hook carries plus what the bit
+            // does, at rest (turning, the rock law's cutting over the
+            // step already eases the bit's load).
+            let mut at_rest = sim.state.clone();
+            for b in &mut at_rest.bodies {
+                b.omega = Vector3::zeros();
+                b.velocity = Vector3::zeros();
+            }
+            sim.solver.evaluate_at(&sim.model, &inputs, &at_rest);
+            let eval = sim.solver.last_forces();
+            let bit = eval.bit.wob
+                + if sim.model.setup.bit_axial == crate::params::BitAxial::Load {
+                    sim.model.setup.bit_load
+                } else {
+                    0.0
+                };
+            let tare = eval.top_axial_force + bit;
+            if let Some(dw) = &mut sim.model.drawworks {
+                dw.tare = tare;
             }
         }
+        sim.refresh_outputs();
         Ok(sim)
     }
 

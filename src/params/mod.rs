@@ -336,6 +336,14 @@ pub struct Downhole {
     pub rate: f64,
     pub telemetry_interval: f64,
     pub telemetry_latency: f64,
+    /// Noise standard deviations: acceleration (each axis), speed,
+    /// bending moment, compression, torque; and the telemetry frame loss.
+    pub acceleration_noise: f64,
+    pub speed_noise: f64,
+    pub bending_noise: f64,
+    pub wob_noise: f64,
+    pub tob_noise: f64,
+    pub telemetry_dropout: f64,
 }
 
 /// Bottom of the string (the bit).

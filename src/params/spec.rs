@@ -205,6 +205,12 @@ pub const SPECS: &[Spec] = &[
     spec("downhole.distance_above_bit", nonneg(1.0e5), D::Float(5.0), "m", "Where the sub is: this far above the bit (at most string.length)."),
     spec("downhole.rate", Kind::Float { min: 0.0, max: 1.0e5, min_open: true, max_open: false }, D::Float(500.0), "Hz (sim time)", "Sample rate of downhole/high_rate, on the step grid: every round(1 / (rate time_step)) steps (500 Hz: every 2nd step at 1 ms)."),
     spec("downhole.telemetry_interval", Kind::Float { min: 0.0, max: 1.0e5, min_open: true, max_open: false }, D::Float(12.0), "s", "Telemetry sends one sample every this much sim time (12 s: five a minute)."),
+    spec("downhole.acceleration_noise", nonneg(1.0e6), D::Float(0.0), "m/s^2", "Standard deviation of the seeded Gaussian noise on each axis of the sub's accelerometer (0: none; the seed is sensors.seed)."),
+    spec("downhole.speed_noise", nonneg(1.0e6), D::Float(0.0), "rad/s", "Standard deviation of the noise on the sub's rotation speed."),
+    spec("downhole.bending_noise", nonneg(1.0e9), D::Float(0.0), "N m", "Standard deviation of the noise on the sub's bending moment."),
+    spec("downhole.wob_noise", nonneg(1.0e9), D::Float(0.0), "N", "Standard deviation of the noise on the sub's axial compression (downhole WOB)."),
+    spec("downhole.tob_noise", nonneg(1.0e9), D::Float(0.0), "N m", "Standard deviation of the noise on the sub's torque (downhole TOB)."),
+    spec("downhole.telemetry_dropout", range(0.0, 1.0), D::Float(0.0), "-", "Probability that a telemetry frame is lost on its way up (never published)."),
     spec("downhole.telemetry_latency", nonneg(1.0e5), D::Float(5.0), "s", "A telemetry sample arrives at the surface this much sim time after it was taken."),
     // --- bit boundary ---
     spec("bit.axial", Kind::Choice(&["free", "held", "load", "rock"]), D::Str("free"), "-", "Bit axial condition: free, held (anchor spring), load (constant upward force bit.axial_load, e.g. a WOB), or rock (unilateral contact with the hole bottom and the Detournay bit-rock law)."),

@@ -376,6 +376,12 @@ fn downhole(set: &ParamSet, string: &StringParams) -> Result<Downhole, ParamErro
         rate: set.f64("downhole.rate"),
         telemetry_interval: set.f64("downhole.telemetry_interval"),
         telemetry_latency: set.f64("downhole.telemetry_latency"),
+        acceleration_noise: set.f64("downhole.acceleration_noise"),
+        speed_noise: set.f64("downhole.speed_noise"),
+        bending_noise: set.f64("downhole.bending_noise"),
+        wob_noise: set.f64("downhole.wob_noise"),
+        tob_noise: set.f64("downhole.tob_noise"),
+        telemetry_dropout: set.f64("downhole.telemetry_dropout"),
     };
     if d.distance_above_bit > string.length {
         return Err(invalid(

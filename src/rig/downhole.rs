@@ -3,11 +3,16 @@
 //! its own rotating frame, its rpm, and the bending moment, axial
 //! compression and torque of the string at that depth; and a mud-pulse
 //! telemetry link that sends one sample every interval and delivers it a
-//! latency later, as a rig sees a downhole tool.
+//! latency later, as a rig sees a downhole tool. Each sample taken gets
+//! seeded Gaussian noise (the same draws whatever the noise levels, so a
+//! replay is bit for bit), and a telemetry frame may be lost.
 
 use std::collections::VecDeque;
 
 use nalgebra::Vector3;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rand_distr::StandardNormal;
 
 use crate::dynamics::Simulator;
 use crate::params::Downhole as DownholeParams;
@@ -53,10 +58,17 @@ pub struct DownholeSub {
     gravity: f64,
     previous_velocity: Option<Vector3<f64>>,
     in_flight: VecDeque<(u64, DownholeSample)>,
+    noise: DownholeParams,
+    seed: u64,
+    rng: ChaCha8Rng,
 }
 
 impl DownholeSub {
-    pub fn new(p: &DownholeParams, sim: &Simulator, gravity: f64) -> DownholeSub {
+    /// The sub of `p` on `sim`'s string; its noise stream from `seed`.
+    pub fn new(p: &DownholeParams, sim: &Simulator, gravity: f64, seed: u64) -> DownholeSub {
+        // A stream apart from the surface sensors' (which take seed + k x
+        // the splitmix64 increment, k = 1..4).
+        let seed = seed.wrapping_add(0xD1B5_4A32_D192_ED03);
         let chain = sim.chain();
         let h = sim.time_step();
         let depth = chain.length() - p.distance_above_bit;
@@ -77,12 +89,33 @@ impl DownholeSub {
             gravity,
             previous_velocity: None,
             in_flight: VecDeque::new(),
+            noise: *p,
+            seed,
+            rng: ChaCha8Rng::seed_from_u64(seed),
         }
     }
 
     pub fn reset(&mut self) {
         self.previous_velocity = None;
         self.in_flight.clear();
+        self.rng = ChaCha8Rng::seed_from_u64(self.seed);
+    }
+
+    /// The sample with its noise, and whether its telemetry frame is lost.
+    fn measure(&mut self, s: DownholeSample) -> (DownholeSample, bool) {
+        let p = self.noise;
+        let mut n = || -> f64 { self.rng.sample(StandardNormal) };
+        let a = Vector3::new(n(), n(), n()) * p.acceleration_noise;
+        let noisy = DownholeSample {
+            acceleration: s.acceleration + a,
+            omega: s.omega + p.speed_noise * n(),
+            bending_moment: s.bending_moment + p.bending_noise * n(),
+            compression: s.compression + p.wob_noise * n(),
+            torque: s.torque + p.tob_noise * n(),
+            ..s
+        };
+        let lost = self.rng.random::<f64>() < p.telemetry_dropout;
+        (noisy, lost)
     }
 
     /// Takes the state at the end of the step that just ended.
@@ -117,7 +150,7 @@ impl DownholeSub {
                 }
                 None => (0.0, 0.0, 0.0),
             };
-            let s = DownholeSample {
+            let (s, lost) = self.measure(DownholeSample {
                 time: state.time,
                 depth: self.depth,
                 acceleration: r.inverse() * (a - g),
@@ -125,11 +158,11 @@ impl DownholeSub {
                 bending_moment: bending,
                 compression,
                 torque,
-            };
+            });
             if k % self.every == 0 {
                 out.sample = Some(s);
             }
-            if k % self.telemetry_every == 0 {
+            if k % self.telemetry_every == 0 && !lost {
                 self.in_flight.push_back((k + self.latency_steps, s));
             }
         }

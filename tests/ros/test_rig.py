@@ -206,3 +206,70 @@ def test_the_downhole_sub_and_its_telemetry(ros, start_node):
         assert m == by_stamp[t(m.header.stamp)]
     assert high[-1].depth == 55.0
     assert abs(high[-1].acceleration_z / 9.81 - 1) < 0.01, high[-1]
+
+
+def test_the_drawworks_command_moves_the_block_and_bad_commands_are_refused(ros, start_node):
+    from drillstring_sim.msg import DrawworksCommand, HookLoad
+    n = start_node("params/drilling.yaml", ["node.start_paused:=true", "drawworks.enabled:=true"])
+    diags = ros.collect(DiagnosticArray, "/diagnostics")
+    logs = ros.collect(Log, "/rosout")
+    surface = ros.collect(SurfaceState, n.topic("surface_state"), matched=True)
+    bits = ros.collect(BitState, n.topic("bit_state"), matched=True)
+    pub = publisher(ros, DrawworksCommand, n.topic("drawworks_command"))
+    for bad in [DrawworksCommand(block_velocity=2.0), DrawworksCommand(mode="brake"),
+                DrawworksCommand(wob=1.0e9), DrawworksCommand(rop=float("nan"))]:
+        pub.publish(bad)
+    ros.spin_until(lambda: diag_value(diags, "rejected_drawworks_command") == "4", 20.0, "4 rejections")
+    hook = publisher(ros, HookLoad, n.topic("hook_load"))
+    hook.publish(HookLoad(load=1.0e5))
+    ros.spin_until(lambda: diag_value(diags, "rejected_hook_load") == "1", 20.0, "the hook load refused")
+    ros.spin_until(lambda: sum(1 for m in logs if m.level == 30) >= 5, 20.0, "5 rosout warnings")
+    text = "\n".join(m.msg for m in logs if m.level == 30)
+    for needle in ["drawworks_command.block_velocity = 2.0", "[-1.5, 1.5] m/s", 'drawworks_command.mode = "brake"',
+                   "drawworks_command.wob", "drawworks_command.rop = NaN", "whose drill line carries the string"]:
+        assert needle in text, (needle, text)
+    # Hoist at 0.1 m/s: the bit lifts off and the hook carries the hung
+    # weight (hook load + WOB at the start, 122 kN).
+    # A reset publishes the initial state again, now that the readers match;
+    # at rest its hook load and WOB add up to the hung weight.
+    assert ros.call(Trigger, n.topic("reset"), Trigger.Request()).success
+    ros.spin_until(lambda: surface and bits, 20.0, "the initial state")
+    assert t(surface[0].header.stamp) == 0.0 and t(bits[0].header.stamp) == 0.0, (surface[0], bits[0])
+    hung = surface[0].hook_load + bits[0].wob
+    pub.publish(DrawworksCommand(mode="velocity", block_velocity=0.1))
+    ros.spin_until(lambda: diag_value(diags, "accepted_inputs") == "1", 20.0, "the command taken")
+    for _ in range(30):
+        step(ros, n, 100)
+    ros.spin_until(lambda: surface and t(surface[-1].header.stamp) >= 3.0 - 1e-9, 20.0, "3 s of state")
+    late = [m for m in surface if t(m.header.stamp) >= 2.0]
+    mean = sum(m.hook_load for m in late) / len(late)
+    assert abs(mean / hung - 1) < 0.01, (mean, hung)
+    assert bits[-1].wob == 0.0
+    ros.spin_until(lambda: diag_value(diags, "drawworks_mode") == "velocity"
+                   and diag_value(diags, "block_velocity") == "0.100000", 20.0, "the drawworks in diagnostics")
+
+
+def test_incidents_are_injected_announced_and_bad_ones_refused(ros, start_node):
+    from drillstring_sim.msg import Incident
+    from drillstring_sim.srv import InjectIncident
+    n = start_node("params/drilling.yaml", ["node.start_paused:=true", "initial.angular_velocity:=15.0"])
+    incidents = ros.collect(Incident, n.topic("incidents"), matched=True)
+    bits = ros.collect(BitState, n.topic("bit_state"), matched=True)
+    for request, needle in [
+        (InjectIncident.Request(kind="earthquake"), 'inject_incident.kind = "earthquake"'),
+        (InjectIncident.Request(kind="lateral_impulse", value=10.0, depth=100.0), "inject_incident.depth = 100.0"),
+        (InjectIncident.Request(kind="formation_change", value=0.0), "inject_incident.value = 0.0"),
+        (InjectIncident.Request(kind="sensor_failure", sensor="mud_pit"), 'inject_incident.sensor = "mud_pit"'),
+    ]:
+        r = ros.call(InjectIncident, n.topic("inject_incident"), request)
+        assert not r.success and needle in r.message, (needle, r.message)
+    step(ros, n, 500)
+    r = ros.call(InjectIncident, n.topic("inject_incident"), InjectIncident.Request(kind="stuck_bit", value=0.0))
+    assert r.success and abs(r.sim_time - 0.5) < 1e-9, (r.success, r.message, r.sim_time)
+    ros.spin_until(lambda: incidents, 20.0, "the incident announced")
+    m = incidents[-1]
+    assert m.kind == "stuck_bit" and not m.scripted and abs(t(m.header.stamp) - 0.5) < 1e-9
+    for _ in range(10):
+        step(ros, n, 100)
+    ros.spin_until(lambda: bits and t(bits[-1].header.stamp) >= 1.5 - 1e-9, 20.0, "1 s stuck")
+    assert abs(bits[-1].angular_velocity) < 0.05, bits[-1].angular_velocity
