@@ -4,46 +4,24 @@
 
 mod common;
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
-use common::scenario;
-use drillstring_sim::bag::recorder::{output_record, Topics};
+use common::{scenario, tmp};
 use drillstring_sim::bag::{read_messages, BagWriter};
 use drillstring_sim::msgs;
-use drillstring_sim::offline::{self, Schedule};
+use drillstring_sim::offline::Schedule;
 use drillstring_sim::runner::Publication;
 use drillstring_sim::Simulator;
-
-fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("ds_{}_{}", name, std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    d
-}
 
 /// Runs the default scenario for 1.5 s with `schedule`, into a bag at `dir`.
 fn run_to_bag(dir: &Path, schedule: &Schedule) {
     let p = scenario("default", &[]);
-    let sim = Simulator::new(&p).unwrap();
-    let mut bag = BagWriter::create(dir).unwrap();
-    let topics = Topics::new("/drillstring", |n| n.to_string());
-    offline::run(
-        sim,
-        1500,
-        schedule,
-        Publication {
-            publish_every: 10,
-            clock_every: 10,
-            ..Publication::of(&p)
-        },
-        "hole",
-        |o| {
-            let it = output_record(o, &topics)?;
-            bag.write_cdr(&it.topic, it.type_name, it.time_ns, &it.data)
-        },
-        |_, _| Ok(()),
-    )
-    .unwrap();
-    bag.finish().unwrap();
+    let publication = Publication {
+        publish_every: 10,
+        clock_every: 10,
+        ..Publication::of(&p)
+    };
+    common::run_to_bag(&p, 1500, schedule, publication, dir);
 }
 
 #[test]

@@ -7,13 +7,13 @@
 mod common;
 
 use std::f64::consts::PI;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
-use common::{rel, scenario};
-use drillstring_sim::bag::recorder::{output_record, Topics};
+use common::{rel, run_to_bag, scenario, tmp};
+use drillstring_sim::bag::recorder::Topics;
 use drillstring_sim::bag::{read_messages, BagWriter};
 use drillstring_sim::msgs;
-use drillstring_sim::offline::{self, Schedule};
+use drillstring_sim::offline::Schedule;
 use drillstring_sim::output::Sample;
 use drillstring_sim::rig::Incident;
 use drillstring_sim::runner::{Output, Publication, Runner};
@@ -194,36 +194,10 @@ fn a_lateral_impulse_changes_the_strings_momentum_by_the_impulse() {
     assert!(sim.state().incidents.impulse.is_none());
 }
 
-/// A bag path of its own under the temp directory.
-fn bag_dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!(
-        "drillstring_incidents_{}_{name}",
-        std::process::id()
-    ));
-    let _ = std::fs::remove_dir_all(&d);
-    d
-}
-
 /// Runs `p` offline for `duration` s with `schedule`, into a bag at `dir`.
 fn record(p: &Params, duration: f64, schedule: &Schedule, dir: &Path) {
-    let sim = Simulator::new(p).unwrap();
-    let topics = Topics::new("/drillstring", |n| n.to_string());
-    let mut bag = BagWriter::create(dir).unwrap();
     let steps = (duration / p.simulation.time_step).round() as u64;
-    offline::run(
-        sim,
-        steps,
-        schedule,
-        Publication::of(p),
-        "hole",
-        |o| {
-            let it = output_record(o, &topics)?;
-            bag.write_cdr(&it.topic, it.type_name, it.time_ns, &it.data)
-        },
-        |_, _| Ok(()),
-    )
-    .unwrap();
-    bag.finish().unwrap();
+    run_to_bag(p, steps, schedule, Publication::of(p), dir);
 }
 
 fn incident(kind: &str, value: f64, sensor: &str, failure: &str) -> msgs::Incident {
@@ -253,7 +227,7 @@ fn a_run_with_injected_and_scripted_incidents_replays_bit_for_bit_from_its_bag()
         "incidents.frozen.sensor=speed",
         "incidents.frozen.failure=frozen",
     ]);
-    let inputs = bag_dir("inputs");
+    let inputs = tmp("inputs");
     let topics = Topics::new("/drillstring", |n| n.to_string());
     let mut bag = BagWriter::create(&inputs).unwrap();
     for (t, m) in [
@@ -270,7 +244,7 @@ fn a_run_with_injected_and_scripted_incidents_replays_bit_for_bit_from_its_bag()
     bag.finish().unwrap();
     let schedule = Schedule::from_bag(&inputs).unwrap();
     assert_eq!(schedule.len(), 4);
-    let first = bag_dir("first");
+    let first = tmp("first");
     record(&p, 1.5, &schedule, &first);
     // The recorded bag holds both kinds on the incidents topic; replayed,
     // only the injected ones are inputs (the scripted come from the params).
@@ -284,7 +258,7 @@ fn a_run_with_injected_and_scripted_incidents_replays_bit_for_bit_from_its_bag()
     assert_eq!(recorded.iter().filter(|m| m.scripted).count(), 2);
     let replayed_schedule = Schedule::from_bag(&first).unwrap();
     assert_eq!(replayed_schedule.len(), 4);
-    let second = bag_dir("second");
+    let second = tmp("second");
     record(&p, 1.5, &replayed_schedule, &second);
     let (a, b) = (
         read_messages(&first).unwrap(),
@@ -293,7 +267,7 @@ fn a_run_with_injected_and_scripted_incidents_replays_bit_for_bit_from_its_bag()
     assert_eq!(a.len(), b.len());
     assert!(a == b, "the replay differs");
     // And the incidents did something: without them the run differs.
-    let none = bag_dir("none");
+    let none = tmp("none");
     record(&drilling(&[]), 1.5, &Schedule::default(), &none);
     assert!(read_messages(&none).unwrap() != a);
     // The frozen speed sensor repeats one value from 0.6 s on.

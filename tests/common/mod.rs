@@ -2,7 +2,13 @@
 //! run it and record samples.
 #![allow(dead_code)]
 
+use std::path::{Path, PathBuf};
+
+use drillstring_sim::bag::recorder::{output_record, Topics};
+use drillstring_sim::bag::BagWriter;
+use drillstring_sim::offline::{self, Schedule};
 use drillstring_sim::output::Sample;
+use drillstring_sim::runner::Publication;
 use drillstring_sim::{Params, Simulator};
 
 /// Loads `params/<name>.yaml` with `key=value` overrides.
@@ -155,4 +161,40 @@ pub mod dds {
             std::thread::sleep(Duration::from_millis(10));
         }
     }
+}
+
+/// A fresh path under the temp directory, unique to this test process.
+pub fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("ds_{}_{}", name, std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+/// Runs `p` offline for `steps` steps with `schedule` and `publication`,
+/// into a bag at `dir` (the node's topics under /drillstring), as
+/// `simulate --output x.mcap` does.
+pub fn run_to_bag(
+    p: &Params,
+    steps: u64,
+    schedule: &Schedule,
+    publication: Publication,
+    dir: &Path,
+) {
+    let sim = Simulator::new(p).expect("simulator");
+    let mut bag = BagWriter::create(dir).expect("bag");
+    let topics = Topics::new("/drillstring", |n| n.to_string());
+    offline::run(
+        sim,
+        steps,
+        schedule,
+        publication,
+        "hole",
+        |o| {
+            let it = output_record(o, &topics)?;
+            bag.write_cdr(&it.topic, it.type_name, it.time_ns, &it.data)
+        },
+        |_, _| Ok(()),
+    )
+    .expect("offline run");
+    bag.finish().expect("finishing the bag");
 }

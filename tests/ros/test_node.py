@@ -80,6 +80,8 @@ def test_node_and_topics_are_in_the_ros_graph_with_their_types(ros, start_node):
         n.topic("vard_command"): "drillstring_sim/msg/VardCommand",
         n.topic("speed_setpoint"): "drillstring_sim/msg/SpeedSetpoint",
         n.topic("drilling_kpis"): "drillstring_sim/msg/DrillingKpis",
+        n.topic("drawworks_command"): "drillstring_sim/msg/DrawworksCommand",
+        n.topic("incidents"): "drillstring_sim/msg/Incident",
         "/clock": "rosgraph_msgs/msg/Clock",
         "/diagnostics": "diagnostic_msgs/msg/DiagnosticArray",
     }
@@ -91,7 +93,8 @@ def test_node_and_topics_are_in_the_ros_graph_with_their_types(ros, start_node):
     ros.spin_until(all_there, 20.0, "every topic with its type")
     services = dict(ros.node.get_service_names_and_types())
     for name, kind in [("reset", "std_srvs/srv/Trigger"), ("pause", "std_srvs/srv/SetBool"),
-                       ("step", "drillstring_sim/srv/StepSimulation")]:
+                       ("step", "drillstring_sim/srv/StepSimulation"),
+                       ("inject_incident", "drillstring_sim/srv/InjectIncident")]:
         ros.spin_until(lambda: kind in dict(ros.node.get_service_names_and_types()).get(n.topic(name), []),
                        20.0, f"service {name}")
     # Every message field decodes with the rosidl-generated class and the
