@@ -104,6 +104,8 @@ pub struct LoopStatus {
     /// The drilling KPIs of the window and the top drive's controller.
     pub kpis: Kpis,
     pub drive_controller: Option<DriveController>,
+    /// Whether the top drive has tripped on a stall.
+    pub drive_tripped: bool,
     /// The drawworks' state, with one.
     pub hoist: Option<crate::rig::HoistState>,
 }
@@ -493,6 +495,7 @@ impl PhysicsLoop {
             s.kpis = self.runner.kpis();
             s.drive_controller = sim.model().top_drive.as_ref().map(|_| st.drive.controller);
             s.hoist = sim.model().drawworks.as_ref().map(|_| st.hoist);
+            s.drive_tripped = st.drive.tripped.is_some();
         }
         self.window = (now, st.time, stats.steps);
     }
@@ -514,6 +517,7 @@ impl LoopStatus {
             last: None,
             kpis: Kpis::default(),
             drive_controller: None,
+            drive_tripped: false,
             hoist: None,
         }
     }

@@ -250,3 +250,68 @@ fn the_stiff_loop_sticks_and_slips_and_impedance_matching_stops_it() {
         "soft_speed mean bit speed {soft_mean}"
     );
 }
+
+#[test]
+fn a_stalled_drive_trips_after_its_stall_time_and_a_new_setpoint_rearms_it() {
+    // The drilling collar under a stiff drive rated 8 kN m; the bit gets
+    // stuck: the drive winds the string up to its rated torque and the
+    // quill swings about a standstill on it. Held at the limit for
+    // top_drive.stall_time with a mean quill speed below stall_speed over
+    // that time (measured here from the quill's own angle), it trips.
+    let p = scenario(
+        "drilling",
+        &[
+            "top_drive.enabled=true",
+            "top.max_surface_torque=8000.0",
+            "top_drive.speed_setpoint=10.0",
+            "initial.angular_velocity=10.0",
+        ],
+    );
+    let mut sim = Simulator::new(&p).unwrap();
+    run_to(&mut sim, 2.0);
+    sim.inject(&drillstring_sim::rig::Incident::StuckBit {
+        holding_torque: 0.0,
+    });
+    let h = sim.time_step();
+    let (mut limit_from, mut due, mut tripped_at) = (None, None, None);
+    while sim.state().time < 30.0 && tripped_at.is_none() {
+        let (t, angle) = (sim.state().time, sim.state().spin_angle(0));
+        sim.step().unwrap();
+        let d = sim.state().drive;
+        if d.tripped.is_some() {
+            tripped_at = Some(sim.state().time);
+            break;
+        }
+        if d.command.abs() >= 8000.0 {
+            let (t0, a0) = *limit_from.get_or_insert((t, angle));
+            let (dt, da) = (sim.state().time - t0, sim.state().spin_angle(0) - a0);
+            if due.is_none()
+                && dt >= p.top_drive.stall_time
+                && da.abs() < p.top_drive.stall_speed * dt
+            {
+                due = Some(sim.state().time);
+            }
+        } else {
+            (limit_from, due) = (None, None);
+        }
+    }
+    let at = tripped_at.expect("it trips");
+    println!("at the limit from {limit_from:?}, stall due {due:?}, tripped at {at:.3} s");
+    // Within a few steps of when the definition says (the drive sums its
+    // speed over the steps, the angle here is the exact one).
+    let due = due.unwrap_or(at);
+    assert!((at - due).abs() <= 5.0 * h, "{due} {at}");
+    assert!(at - limit_from.unwrap().0 >= p.top_drive.stall_time - h);
+    // Off: the motor's torque decays through its lag to nothing.
+    run_to(&mut sim, at + 0.2);
+    assert!(sim.state().drive.torque.abs() < 1e-3 * 8000.0);
+    // Freed, the string unwinds and coasts to rest; then a new setpoint
+    // re-arms the drive, which accelerates the string (at its limit for a
+    // while, turning on average well above the stall speed) to it.
+    sim.inject(&drillstring_sim::rig::Incident::FreeBit);
+    run_to(&mut sim, at + 5.0);
+    switch(&mut sim, DriveController::StiffPi, 5.0);
+    run_to(&mut sim, at + 15.0);
+    assert!(sim.state().drive.tripped.is_none());
+    assert!(rel(top_speed(&sim), 5.0) < 0.02, "{}", top_speed(&sim));
+}

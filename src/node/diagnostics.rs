@@ -118,6 +118,7 @@ pub fn diagnostic_array(
                 .map_or("none", |c| c.name())
                 .to_string(),
         ),
+        kv("top_drive_tripped", status.drive_tripped.to_string()),
         kv(
             "drawworks_mode",
             status.hoist.map_or("none", |h| h.mode.name()).to_string(),

@@ -296,6 +296,8 @@ pub struct TopDriveParams {
     pub stick_slip_frequency: f64,
     pub soft_speed_damping: f64,
     pub z_torque_time_constant: f64,
+    pub stall_time: f64,
+    pub stall_speed: f64,
 }
 
 impl TopDriveParams {

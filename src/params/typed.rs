@@ -428,6 +428,8 @@ fn top_drive(set: &ParamSet, top: &Top) -> Result<TopDriveParams, ParamError> {
         stick_slip_frequency: set.f64("top_drive.stick_slip_frequency"),
         soft_speed_damping: set.f64("top_drive.soft_speed_damping"),
         z_torque_time_constant: set.f64("top_drive.z_torque_time_constant"),
+        stall_time: set.f64("top_drive.stall_time"),
+        stall_speed: set.f64("top_drive.stall_speed"),
     };
     if td.enabled && top.torsional != TopTorsional::Driven {
         return Err(ParamError::Invalid {

@@ -22,6 +22,12 @@
 //! Every controller ramps its setpoint at the rated acceleration, stops
 //! integrating while the command is at the torque limit (anti-windup), and
 //! takes over without a jump in torque when switched to at run time.
+//!
+//! Stall protection: held at the rated torque for at least the stall time
+//! with the quill's mean speed over that time below the stall speed (the
+//! quill may swing on the wound-up string meanwhile), the drive trips
+//! (command 0, the motor coasts) until it is given a command other than
+//! the one it tripped on.
 
 use crate::model::Chain;
 use crate::params::{DriveController, TopDriveParams};
@@ -54,6 +60,10 @@ pub struct TopDrive {
     pub soft: PiGains,
     /// Time constant of z_torque's mean string torque (s).
     pub z_torque_time_constant: f64,
+    /// Stall protection: the time at the limit below the speed before it
+    /// trips (s, 0: never), and that speed (rad/s).
+    pub stall_time: f64,
+    pub stall_speed: f64,
 }
 
 /// What the rig asks of the drive (latched with the other inputs).
@@ -81,6 +91,11 @@ pub struct DriveState {
     pub controller: DriveController,
     /// Whether the command was at the torque limit in the last step.
     pub saturated: bool,
+    /// How long it has been at the torque limit (s), the quill's rotation
+    /// meanwhile (rad), and the command it tripped on.
+    pub stalled_for: f64,
+    pub stall_angle: f64,
+    pub tripped: Option<DriveCommand>,
 }
 
 impl DriveState {
@@ -94,6 +109,9 @@ impl DriveState {
             torque_mean: 0.0,
             controller,
             saturated: false,
+            stalled_for: 0.0,
+            stall_angle: 0.0,
+            tripped: None,
         }
     }
 }
@@ -132,6 +150,8 @@ impl TopDrive {
                 i: j * omega_s * omega_s,
             },
             z_torque_time_constant: z_tau,
+            stall_time: p.stall_time,
+            stall_speed: p.stall_speed,
         }
     }
 
@@ -199,8 +219,32 @@ impl TopDrive {
                 gains.p * e + st.integral
             }
         };
-        let command = raw.clamp(-self.max_torque, self.max_torque);
+        let mut command = raw.clamp(-self.max_torque, self.max_torque);
         st.saturated = command != raw;
+        if command.abs() >= self.max_torque {
+            st.stalled_for += h;
+            st.stall_angle += omega * h;
+        } else {
+            st.stalled_for = 0.0;
+            st.stall_angle = 0.0;
+        }
+        if st.tripped.is_some_and(|on| on != cmd) {
+            // Re-armed by a new command: the integral starts from rest.
+            st.tripped = None;
+            st.integral = 0.0;
+            st.stalled_for = 0.0;
+            st.stall_angle = 0.0;
+        }
+        if self.stall_time > 0.0
+            && st.stalled_for >= self.stall_time
+            && st.stall_angle.abs() < self.stall_speed * st.stalled_for
+        {
+            st.tripped = Some(cmd);
+        }
+        if st.tripped.is_some() {
+            command = 0.0;
+            st.integral = 0.0;
+        }
         st.command = command;
         let a = if self.torque_time_constant > 0.0 {
             1.0 - (-h / self.torque_time_constant).exp()
