@@ -129,8 +129,9 @@ fn figures_are_drawn_from_a_csv_and_from_a_bag() {
         text += "\n";
     }
     std::fs::write(&csv, text).unwrap();
-    // A bag adds the KPI figure; a CSV adds the hinge forces.
-    for (input, expect) in [(bag.clone(), 8usize), (csv.clone(), 8)] {
+    // Both draw the KPI figure (a CSV's KPIs computed here); a CSV adds
+    // the hinge forces.
+    for (input, expect) in [(bag.clone(), 8usize), (csv.clone(), 9)] {
         let out = tmp("figs");
         let data = drillstring_sim::plot::PlotData::read(&input).unwrap();
         let files = drillstring_sim::plot::draw_all(&data, &out).unwrap();
@@ -144,6 +145,59 @@ fn figures_are_drawn_from_a_csv_and_from_a_bag() {
         }
         let _ = std::fs::remove_dir_all(&out);
     }
+    let _ = std::fs::remove_dir_all(&bag);
+    let _ = std::fs::remove_file(&csv);
+}
+
+#[test]
+fn kpis_computed_from_a_csv_are_the_nodes_own_on_the_same_samples() {
+    // The default scenario's run as a bag (the node's KPIs, from the bit
+    // states every 10 steps) and as a CSV of the same states every 10
+    // steps: the KPIs plot computes from the CSV are the node's.
+    let bag = tmp("kpibag");
+    run_to_bag(&bag, &Schedule::default());
+    let p = scenario("default", &[]);
+    let mut sim = Simulator::new(&p).unwrap();
+    let (n, sk) = (sim.chain().body_count(), sim.chain().stabilizers.len());
+    let mut text = drillstring_sim::output::csv_header(n, sk) + "\n";
+    text += &drillstring_sim::output::Sample::capture(&sim).csv_row();
+    text += "\n";
+    for k in 1..=1500 {
+        sim.step().unwrap();
+        if k % 10 == 0 {
+            text += &drillstring_sim::output::Sample::capture(&sim).csv_row();
+            text += "\n";
+        }
+    }
+    let csv = tmp("kpicsv").with_extension("csv");
+    std::fs::write(&csv, text).unwrap();
+    let settings = drillstring_sim::plot::KpiSettings {
+        window: p.node.kpi_window,
+        bit_radius: p.bit.radius,
+        every: 0.01,
+    };
+    let from_csv = drillstring_sim::plot::PlotData::read_with(&csv, settings).unwrap();
+    let from_bag = drillstring_sim::plot::PlotData::read(&bag).unwrap();
+    let mut compared = 0;
+    for (i, t) in from_bag.kpi_time.iter().enumerate() {
+        let Some(j) = from_csv.kpi_time.iter().position(|u| (u - t).abs() < 1e-9) else {
+            continue;
+        };
+        // The CSV prints its numbers in full (shortest round-trip), so the
+        // KPIs agree to rounding.
+        let (a, b) = (from_csv.stick_slip_index[j], from_bag.stick_slip_index[i]);
+        assert!(
+            (a - b).abs() <= 1e-9 * b.abs().max(1.0),
+            "t {t}: {a} vs {b}"
+        );
+        let (a, b) = (from_csv.mse[j], from_bag.mse[i]);
+        assert!(
+            (a - b).abs() <= 1e-9 * b.abs().max(1.0),
+            "t {t}: MSE {a} vs {b}"
+        );
+        compared += 1;
+    }
+    assert!(compared > 100, "{compared}");
     let _ = std::fs::remove_dir_all(&bag);
     let _ = std::fs::remove_file(&csv);
 }

@@ -93,6 +93,12 @@ enum Command {
         /// Directory for the PNG files.
         #[arg(long)]
         output_dir: String,
+        /// For a CSV (which carries no KPIs): the KPI window (s) and the
+        /// bit radius (m) to compute them with; a bag has the node's own.
+        #[arg(long, default_value_t = 20.0)]
+        kpi_window: f64,
+        #[arg(long, default_value_t = 0.108)]
+        bit_radius: f64,
     },
     /// Print the parameter table of docs/parameters.md (from the schema).
     ParamsTable,
@@ -222,7 +228,12 @@ fn main() {
                 duration,
                 repeat,
             } => bench(&params, &set, &segments, duration, repeat),
-            Command::Plot { input, output_dir } => plot(&input, &output_dir),
+            Command::Plot {
+                input,
+                output_dir,
+                kpi_window,
+                bit_radius,
+            } => plot(&input, &output_dir, kpi_window, bit_radius),
             Command::ParamsTable => {
                 print!("{}", drillstring_sim::params::spec::markdown_table());
                 Ok(())
@@ -796,8 +807,18 @@ fn bench(
     Ok(())
 }
 
-fn plot(input: &str, dir: &str) -> Result<()> {
-    let data = drillstring_sim::plot::PlotData::read(std::path::Path::new(input))?;
+fn plot(input: &str, dir: &str, window: f64, bit_radius: f64) -> Result<()> {
+    for (name, v) in [("--kpi-window", window), ("--bit-radius", bit_radius)] {
+        if !(v.is_finite() && v > 0.0) {
+            anyhow::bail!("{name} = {v}: allowed is a finite value > 0");
+        }
+    }
+    let kpi = drillstring_sim::plot::KpiSettings {
+        window,
+        bit_radius,
+        ..Default::default()
+    };
+    let data = drillstring_sim::plot::PlotData::read_with(std::path::Path::new(input), kpi)?;
     let files = drillstring_sim::plot::draw_all(&data, std::path::Path::new(dir))?;
     for f in files {
         println!("{}", f.display());

@@ -54,8 +54,9 @@ pub struct PlotData {
     /// Axial force in each hinge over time (N, compression +): `[hinge][time]`.
     /// From a CSV only (bags do not carry it).
     pub hinge_axial_force: Vec<Vec<f64>>,
-    /// The node's drilling KPIs (from a bag only): their stamps (s), the
-    /// stick-slip index and MSE (Pa).
+    /// The drilling KPIs: the node's own from a bag; from a CSV computed
+    /// here with the node's definitions (`rig::kpi`) over `KpiSettings`.
+    /// Their times (s), the stick-slip index and MSE (Pa).
     pub kpi_time: Vec<f64>,
     pub stick_slip_index: Vec<f64>,
     pub mse: Vec<f64>,
@@ -63,17 +64,43 @@ pub struct PlotData {
 
 const RPM: f64 = 60.0 / (2.0 * std::f64::consts::PI);
 
+/// What a CSV's KPIs are computed with (a CSV does not carry them): the
+/// window (s), the bit radius (m) MSE is per, and how often (s).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct KpiSettings {
+    pub window: f64,
+    pub bit_radius: f64,
+    pub every: f64,
+}
+
+impl Default for KpiSettings {
+    /// The parameters' defaults (`node.kpi_window`, `bit.radius`), every 0.1 s.
+    fn default() -> Self {
+        let p = crate::params::Params::default();
+        KpiSettings {
+            window: p.node.kpi_window,
+            bit_radius: p.bit.radius,
+            every: 0.1,
+        }
+    }
+}
+
 impl PlotData {
     /// Reads a CSV written by `simulate`, a bag directory or a `.mcap` file.
     pub fn read(path: &Path) -> Result<PlotData, PlotError> {
+        Self::read_with(path, KpiSettings::default())
+    }
+
+    /// The same, a CSV's KPIs computed with `kpi`.
+    pub fn read_with(path: &Path, kpi: KpiSettings) -> Result<PlotData, PlotError> {
         if path.extension().and_then(|e| e.to_str()) == Some("csv") {
-            Self::from_csv(path)
+            Self::from_csv(path, kpi)
         } else {
             Self::from_bag(path)
         }
     }
 
-    fn from_csv(path: &Path) -> Result<PlotData, PlotError> {
+    fn from_csv(path: &Path, kpi: KpiSettings) -> Result<PlotData, PlotError> {
         let name = path.display().to_string();
         let text = std::fs::read_to_string(path)
             .map_err(|e| PlotError::Io(name.clone(), e.to_string()))?;
@@ -120,6 +147,9 @@ impl PlotData {
             hinge_axial_force: vec![Vec::new(); hinges],
             ..Default::default()
         };
+        let rop = col.get("rop").copied();
+        let mut window = crate::rig::KpiWindow::new(kpi.window, kpi.bit_radius);
+        let mut next_kpi = f64::NEG_INFINITY;
         let mut z0 = None;
         for (row, line) in lines.enumerate() {
             let v: Result<Vec<f64>, _> = line.split(',').map(str::parse::<f64>).collect();
@@ -159,6 +189,26 @@ impl PlotData {
                 d.stabilizers[k]
                     .fy
                     .push(v[col[format!("stab_{k}_fy").as_str()]]);
+            }
+            if let Some(c) = rop {
+                let t = v[ct];
+                window.push(crate::rig::kpi::BitSample {
+                    time: t,
+                    omega: v[bit_w],
+                    wob: v[cw],
+                    tob: v[ctob],
+                    rop: v[c],
+                    on_bottom: v[cw] > 0.0,
+                    lateral_x: v[cx[bodies - 1]],
+                    lateral_y: v[cy[bodies - 1]],
+                });
+                if t >= next_kpi {
+                    let k = window.kpis();
+                    d.kpi_time.push(t);
+                    d.stick_slip_index.push(k.stick_slip_index);
+                    d.mse.push(k.mse);
+                    next_kpi = t + kpi.every - 1e-9;
+                }
             }
         }
         Ok(d)

@@ -5,5 +5,5 @@ pub mod drag;
 pub mod figures;
 pub mod sweep_map;
 
-pub use data::{PlotData, PlotError};
+pub use data::{KpiSettings, PlotData, PlotError};
 pub use figures::draw_all;
