@@ -113,11 +113,6 @@ impl Drawworks {
         }
     }
 
-    /// The line's tension (N) for a stretch (m) and its rate (m/s).
-    pub fn tension(&self, stretch: f64, rate: f64) -> f64 {
-        (self.line_stiffness * stretch + self.line_damping * rate).max(0.0)
-    }
-
     /// One step: from the command and the hook load `hook_load` at the
     /// step's start, the block velocity held over the step of length `h`.
     pub fn update(&self, st: &mut HoistState, cmd: HoistCommand, hook_load: f64, h: f64) -> f64 {
