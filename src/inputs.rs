@@ -5,7 +5,8 @@
 use thiserror::Error;
 
 use crate::params::{DriveController, HoistMode, Params};
-use crate::rig::{DriveCommand, HoistCommand};
+use crate::rig::top_drive::UnstableGains;
+use crate::rig::{DriveCommand, HoistCommand, TopDrive};
 
 /// The VARD tool command.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -45,6 +46,7 @@ impl Inputs {
             drive: DriveCommand {
                 controller: p.top_drive.controller,
                 setpoint: p.top_drive.speed_setpoint,
+                acceleration: 0.0,
             },
             hoist: HoistCommand {
                 mode: p.drawworks.mode,
@@ -71,6 +73,7 @@ impl Inputs {
             drive: DriveCommand {
                 controller: DriveController::Torque,
                 setpoint: 0.0,
+                acceleration: 0.0,
             },
             hoist: HoistCommand {
                 mode: HoistMode::Velocity,
@@ -99,11 +102,23 @@ pub struct InputLimits {
     pub max_hook_load: f64,
     pub max_vard_amplitude: f64,
     pub max_vard_frequency: f64,
-    /// The rated quill speed, if there is a top drive to take a setpoint.
-    pub max_speed: Option<f64>,
+    /// The rated quill speed and ramp, if there is a top drive to take a
+    /// setpoint.
+    pub drive: Option<DriveLimits>,
     /// The rated block speed, WOB setpoint and ROP limit, if there is a
     /// drawworks to take a command.
     pub hoist: Option<HoistLimits>,
+}
+
+/// The top drive's rated speed (rad/s) and acceleration (rad/s^2), and
+/// the controllers whose gains would make its loop unstable.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DriveLimits {
+    pub max_speed: f64,
+    pub max_acceleration: f64,
+    /// stiff_pi's and z_torque's, and soft_speed's (see `TopDrive::unstable`).
+    pub unstable_stiff: Option<UnstableGains>,
+    pub unstable_soft: Option<UnstableGains>,
 }
 
 /// The drawworks' rated limits.
@@ -121,13 +136,28 @@ impl InputLimits {
             max_hook_load: p.top.max_hook_load,
             max_vard_amplitude: p.vard.max_amplitude,
             max_vard_frequency: p.vard.max_frequency,
-            max_speed: p.top_drive.enabled.then_some(p.top_drive.max_speed),
+            drive: p.top_drive.enabled.then_some(DriveLimits {
+                max_speed: p.top_drive.max_speed,
+                max_acceleration: p.top_drive.max_acceleration,
+                unstable_stiff: None,
+                unstable_soft: None,
+            }),
             hoist: p.drawworks.enabled.then_some(HoistLimits {
                 max_velocity: p.drawworks.max_block_velocity,
                 max_wob: p.drawworks.max_wob,
                 max_rop: p.drawworks.max_rop,
             }),
         }
+    }
+
+    /// The limits with the top drive's unstable controllers (from the
+    /// model, which checks the gains) refused as switch targets.
+    pub fn with_drive(mut self, td: Option<&TopDrive>) -> InputLimits {
+        if let (Some(d), Some(td)) = (&mut self.drive, td) {
+            d.unstable_stiff = td.unstable_stiff;
+            d.unstable_soft = td.unstable_soft;
+        }
+        self
     }
 
     /// Checks a surface torque command (N m).
@@ -141,15 +171,23 @@ impl InputLimits {
         )
     }
 
-    /// Checks a speed setpoint (rad/s) and the controller it names (empty:
-    /// keep the current one).
+    /// Checks a speed setpoint (rad/s), the ramp it asks for (rad/s^2, 0:
+    /// the rated one) and the controller it names (empty: keep the current
+    /// one).
     pub fn speed_setpoint(
         &self,
         prefix: &str,
         speed: f64,
+        acceleration: f64,
         controller: &str,
     ) -> Result<(), InputError> {
-        let Some(max) = self.max_speed else {
+        let Some(DriveLimits {
+            max_speed: max,
+            max_acceleration,
+            unstable_stiff,
+            unstable_soft,
+        }) = self.drive
+        else {
             return Err(InputError {
                 field: format!("{prefix}.speed"),
                 value: format!("{speed:?}"),
@@ -157,14 +195,47 @@ impl InputLimits {
             });
         };
         within(&format!("{prefix}.speed"), speed, -max, max, "rad/s")?;
-        if !controller.is_empty() && DriveController::from_name(controller).is_none() {
-            let names: Vec<&str> = DriveController::NAMES.iter().map(|(n, _)| *n).collect();
+        within(
+            &format!("{prefix}.acceleration"),
+            acceleration,
+            0.0,
+            max_acceleration,
+            "rad/s^2 (the rated top_drive.max_acceleration; 0: ramp at it)",
+        )?;
+        if controller.is_empty() {
+            return Ok(());
+        }
+        let field = format!("{prefix}.controller");
+        let unstable = match DriveController::from_name(controller) {
+            None => {
+                let names: Vec<&str> = DriveController::NAMES.iter().map(|(n, _)| *n).collect();
+                return Err(InputError {
+                    field,
+                    value: format!("{controller:?}"),
+                    allowed: format!(
+                        "one of {}, or empty to keep the current one",
+                        names.join(", ")
+                    ),
+                });
+            }
+            Some(DriveController::SoftSpeed) => unstable_soft,
+            Some(DriveController::Torque) => None,
+            Some(_) => unstable_stiff,
+        };
+        if let Some(u) = unstable {
+            let band = u
+                .band
+                .map_or("no P is stable with that I".to_string(), |(lo, hi)| {
+                    format!(
+                        "with that I the loop is stable for P in ({lo:.6e}, {hi:.6e}) N m s/rad"
+                    )
+                });
             return Err(InputError {
-                field: format!("{prefix}.controller"),
+                field,
                 value: format!("{controller:?}"),
                 allowed: format!(
-                    "one of {}, or empty to keep the current one",
-                    names.join(", ")
+                    "a controller whose gains keep the drive's speed loop stable: this one's design gains on this string, P = {:.6e} N m s/rad and I = {:.6e} N m/rad, make it unstable ({band}; set the top_drive gains, see docs/rig.md)",
+                    u.gains.p, u.gains.i
                 ),
             });
         }

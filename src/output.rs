@@ -70,7 +70,6 @@ impl SurfaceTruth {
     pub fn capture(sim: &Simulator) -> SurfaceTruth {
         let eval = sim.last_forces();
         let top = &sim.state().bodies[0];
-        let (top_arm, _) = sim.chain().bodies[0].hinge_arms();
         SurfaceTruth {
             torque: if sim.setup().top_driven {
                 eval.surface_torque
@@ -79,7 +78,7 @@ impl SurfaceTruth {
             },
             speed: top.omega.z,
             hook_load: eval.top_axial_force,
-            block_position: top.position.z + (top.orientation * top_arm).z,
+            block_position: sim.state().top_hinge_height(sim.chain()),
         }
     }
 }
@@ -124,13 +123,7 @@ impl Sample {
         let bot_arm_w = bit.orientation * bot_arm;
         let top_w = top.orientation * top.omega;
         let bit_w = bit.orientation * bit.omega;
-        let setup = sim.setup();
-        let wob = match setup.bit_axial {
-            crate::params::BitAxial::Rock => eval.bit.wob,
-            crate::params::BitAxial::Load => setup.bit_load,
-            crate::params::BitAxial::Held => eval.bottom_axial_force,
-            crate::params::BitAxial::Free => 0.0,
-        };
+        let wob = eval.bit_axial_load(sim.setup());
         let truth = SurfaceTruth::capture(sim);
         Sample {
             time: state.time,

@@ -99,6 +99,7 @@ impl AppliedInput {
             }
             AppliedInput::SpeedSetpoint(m) => {
                 inputs.drive.setpoint = m.speed;
+                inputs.drive.acceleration = m.acceleration;
                 // Checked on the way in; an unknown name keeps the current one.
                 if let Some(c) = DriveController::from_name(&m.controller) {
                     inputs.drive.controller = c;

@@ -55,7 +55,7 @@ fn a_chain_of_unequal_bodies_hangs_and_steps_with_each_body_its_own() {
     use drillstring_sim::inputs::Inputs;
     use drillstring_sim::model::Model;
     let p = scenario("thesis_spin_up", &[]);
-    let uniform = Model::new(&p);
+    let uniform = Model::new(&p).expect("model");
     let mut model = uniform.clone();
     let n = model.chain.body_count();
     for b in &mut model.chain.bodies[n / 2..] {

@@ -2,13 +2,18 @@
 //! the torque loop's lag and limit, the speed loop holding its setpoint, and
 //! on the stick-slip scenario the stiff loop in full stick-slip at the
 //! string's clamped-free torsional period while impedance matching,
-//! switched on at run time, stops it.
+//! switched on at run time, stops it; gains set by hand, refused with the
+//! stable range named when they make the drive's sampled loop unstable (a
+//! bound the full simulation confirms), and a setpoint's own ramp rate.
 
 mod common;
 
 use common::{rel, scenario, upward_crossings};
-use drillstring_sim::inputs::Inputs;
-use drillstring_sim::params::DriveController;
+use drillstring_sim::dynamics::solver::StepError;
+use drillstring_sim::inputs::{InputLimits, Inputs};
+use drillstring_sim::model::Model;
+use drillstring_sim::params::{DriveController, Params};
+use drillstring_sim::rig::drive_loop::DriveLoop;
 use drillstring_sim::rig::kpi::{BitSample, KpiWindow};
 use drillstring_sim::rig::DriveCommand;
 use drillstring_sim::Simulator;
@@ -29,6 +34,7 @@ fn switch(sim: &mut Simulator, controller: DriveController, setpoint: f64) {
         drive: DriveCommand {
             controller,
             setpoint,
+            acceleration: 0.0,
         },
         ..*sim.inputs()
     };
@@ -314,4 +320,232 @@ fn a_stalled_drive_trips_after_its_stall_time_and_a_new_setpoint_rearms_it() {
     run_to(&mut sim, at + 15.0);
     assert!(sim.state().drive.tripped.is_none());
     assert!(rel(top_speed(&sim), 5.0) < 0.02, "{}", top_speed(&sim));
+}
+
+/// The drive's own loop of a scenario, as `Model::new` checks it.
+fn drive_loop(p: &Params) -> DriveLoop {
+    let model = Model::new(p).expect("model");
+    let td = model.top_drive.expect("a top drive");
+    DriveLoop {
+        // Model::new has added the drive's inertia to the top body's.
+        inertia: model.chain.bodies[0].segment.polar_inertia,
+        torque_time_constant: td.torque_time_constant,
+        time_step: p.simulation.time_step,
+    }
+}
+
+/// The key a refused model names, and its message.
+fn refusal(p: &Params) -> (String, String) {
+    match Simulator::new(p) {
+        Err(StepError::Params(e)) => (e.key().unwrap_or("").to_string(), e.to_string()),
+        Err(e) => panic!("refused for another reason: {e}"),
+        Ok(_) => panic!("accepted"),
+    }
+}
+
+#[test]
+fn gains_set_by_hand_replace_the_rules_and_unstable_ones_are_refused_with_the_stable_range() {
+    let set = scenario(
+        "stick_slip",
+        &["top_drive.stiff_p=40000", "top_drive.soft_i=900"],
+    );
+    let td = Model::new(&set).expect("model").top_drive.expect("drive");
+    assert_eq!((td.stiff.p, td.soft.i), (40000.0, 900.0));
+    // The others still follow their rules.
+    let rule = Model::new(&scenario("stick_slip", &[]))
+        .expect("model")
+        .top_drive
+        .expect("drive");
+    assert_eq!((td.stiff.i, td.soft.p), (rule.stiff.i, rule.soft.p));
+
+    let l = drive_loop(&scenario("stick_slip", &[]));
+    let (lo, hi) = l.p_range(rule.stiff.i).expect("a stable band");
+    assert!(lo < rule.stiff.p && rule.stiff.p < hi);
+    // Too high a P: refused on its key, with the band's upper end named.
+    let (key, msg) = refusal(&scenario(
+        "stick_slip",
+        &[&format!("top_drive.stiff_p={}", 1.1 * hi)],
+    ));
+    assert_eq!(key, "top_drive.stiff_p", "{msg}");
+    assert!(msg.contains(&format!("{hi:.6e}")), "{msg}");
+    // Too high an I for the rule's P: refused on its key with the largest.
+    let imax = l.max_i(rule.stiff.p).expect("P alone is stable");
+    let (key, msg) = refusal(&scenario(
+        "stick_slip",
+        &[&format!("top_drive.stiff_i={}", 1.1 * imax)],
+    ));
+    assert_eq!(key, "top_drive.stiff_i", "{msg}");
+    assert!(msg.contains(&format!("{imax:.6e}")), "{msg}");
+    // Just inside both: accepted.
+    let inside = scenario(
+        "stick_slip",
+        &[
+            &format!("top_drive.stiff_p={}", 0.99 * hi),
+            &format!(
+                "top_drive.soft_i={}",
+                0.5 * l.max_i(rule.soft.p).expect("stable")
+            ),
+        ],
+    );
+    assert!(Simulator::new(&inside).is_ok());
+    // A rule's gains out of the band name the rule's own parameter: here a
+    // bandwidth far past what a 1 ms step samples.
+    let (key, msg) = refusal(&scenario("stick_slip", &["top_drive.stiff_bandwidth=900"]));
+    assert_eq!(key, "top_drive.stiff_bandwidth", "{msg}");
+    assert!(
+        msg.contains("largest stable top_drive.stiff_bandwidth"),
+        "{msg}"
+    );
+    // On the thesis collar the soft rule's I = J w_s^2 at its 84 rad/s
+    // mode is past what the drive's P and torque lag hold (P > tau I): the
+    // run may start on stiff_pi, and a switch to soft_speed is refused...
+    let collar = scenario(
+        "default",
+        &["top_drive.enabled=true", "top_drive.speed_setpoint=6.0"],
+    );
+    let model = Model::new(&collar).expect("stiff_pi is stable");
+    let limits = InputLimits::new(&collar).with_drive(model.top_drive.as_ref());
+    assert!(limits.speed_setpoint("s", 6.0, 0.0, "z_torque").is_ok());
+    let e = limits
+        .speed_setpoint("s", 6.0, 0.0, "soft_speed")
+        .expect_err("refused");
+    assert_eq!(e.field, "s.controller");
+    assert!(e.allowed.contains("unstable"), "{}", e.allowed);
+    // ...and starting on it is refused on the rule's parameter.
+    let mut on_soft = collar.clone();
+    on_soft.top_drive.controller = DriveController::SoftSpeed;
+    assert_eq!(refusal(&on_soft).0, "top_drive.soft_speed_damping");
+    // soft_speed: an I with no stable P names the I.
+    let big_i = 10.0 * l.max_i(rule.soft.p).expect("stable");
+    let (key, msg) = refusal(&scenario(
+        "stick_slip",
+        &[&format!("top_drive.soft_i={big_i}")],
+    ));
+    assert_eq!(key, "top_drive.soft_i", "{msg}");
+}
+
+#[test]
+fn the_full_simulation_goes_unstable_where_the_drives_loop_says() {
+    // The check leaves the string out; at the loop's fast edge the top pipe
+    // segment (a few kg m^2 on a spring, next to 2500 kg m^2) changes the
+    // loop by well under 3 %, so 3 % inside the edge the whole string's
+    // run must settle and 3 % outside it must run away. The torque limit
+    // is lifted so that the loop stays linear (saturation would bound it).
+    let p = scenario("stick_slip", &[]);
+    let l = drive_loop(&p);
+    let base = Model::new(&p).expect("model");
+    let i = base.top_drive.as_ref().expect("drive").stiff.i;
+    let (_, hi) = l.p_range(i).expect("band");
+    for (factor, stable) in [(0.97, true), (1.03, false)] {
+        let mut model = base.clone();
+        let td = model.top_drive.as_mut().expect("drive");
+        td.stiff.p = factor * hi;
+        td.max_torque = 1e12;
+        let mut sim = Simulator::with_model(&p, model).expect("simulator");
+        // The quill's speed second difference: the fast mode, with the
+        // setpoint's ramp taken out.
+        let (mut w, mut early, mut late) = ([0.0; 3], 0.0f64, 0.0f64);
+        let mut runaway = false;
+        while sim.state().time < 1.5 {
+            if sim.step().is_err() {
+                runaway = true;
+                break;
+            }
+            w = [w[1], w[2], top_speed(&sim)];
+            let d2 = (w[2] - 2.0 * w[1] + w[0]).abs();
+            let t = sim.state().time;
+            if (0.01..0.2).contains(&t) {
+                early = early.max(d2);
+            } else if t > 1.3 {
+                late = late.max(d2);
+            }
+            runaway |= sim.state().drive.command.abs() >= 1e12;
+        }
+        if stable {
+            assert!(
+                !runaway && late < 1e-6 * early,
+                "{factor}: {early} -> {late}"
+            );
+        } else {
+            assert!(runaway, "{factor}: {early} -> {late}");
+        }
+    }
+}
+
+#[test]
+fn the_full_simulation_goes_unstable_at_the_slow_edge_where_the_drives_loop_says() {
+    // The collar's soft_speed gains: P = zeta and I from the rule, past the
+    // slow edge P > tau I (about; the sampling moves it by h / tau); with
+    // I at half the edge the same run settles. The string's own damping
+    // shifts this edge a little, so the factors are 2 each way.
+    let p = scenario(
+        "default",
+        &[
+            "top_drive.enabled=true",
+            "top_drive.speed_setpoint=6.0",
+            "top_drive.controller=soft_speed",
+            "top_drive.soft_i=1000",
+        ],
+    );
+    let base = Model::new(&p).expect("model");
+    let l = drive_loop(&p);
+    let sp = base.top_drive.as_ref().expect("drive").soft.p;
+    let edge = l.max_i(sp).expect("P alone is stable");
+    for (factor, stable) in [(0.5, true), (2.0, false)] {
+        let mut model = base.clone();
+        let td = model.top_drive.as_mut().expect("drive");
+        td.soft.i = factor * edge;
+        td.max_torque = 1e12;
+        let mut sim = Simulator::with_model(&p, model).expect("simulator");
+        // The speed's largest error over 2-3 s and over 5-6 s.
+        let (mut mid, mut late): (f64, f64) = (0.0, 0.0);
+        let mut runaway = false;
+        while sim.state().time < 6.0 && !runaway {
+            runaway = sim.step().is_err() || sim.state().drive.command.abs() >= 1e12;
+            let (t, off) = (sim.state().time, (top_speed(&sim) - 6.0).abs());
+            if (2.0..3.0).contains(&t) {
+                mid = mid.max(off);
+            } else if t > 5.0 {
+                late = late.max(off);
+            }
+        }
+        // Decaying (seen: by 20 over 3 s) or growing (seen: by 3).
+        if stable {
+            assert!(!runaway && late < 0.25 * mid, "{factor}: {mid} -> {late}");
+        } else {
+            assert!(runaway || late > 2.0 * mid, "{factor}: {mid} -> {late}");
+        }
+    }
+}
+
+#[test]
+fn a_setpoint_ramps_at_its_own_rate_and_one_past_the_rating_is_refused() {
+    let p = scenario("stick_slip", &[]);
+    let mut sim = Simulator::new(&p).expect("simulator");
+    let start = sim.state().drive.setpoint;
+    let mut inputs = *sim.inputs();
+    inputs.drive.setpoint = start + 1.0;
+    inputs.drive.acceleration = 0.5;
+    sim.set_inputs(inputs);
+    let h = sim.time_step();
+    for k in 1..=100 {
+        sim.step().expect("step");
+        let ramped = sim.state().drive.setpoint - start;
+        assert!((ramped - 0.5 * h * k as f64).abs() < 1e-12, "{k}: {ramped}");
+    }
+    // 0 ramps at the rating (2 rad/s^2).
+    inputs.drive.acceleration = 0.0;
+    sim.set_inputs(inputs);
+    let before = sim.state().drive.setpoint;
+    sim.step().expect("step");
+    assert!(rel(sim.state().drive.setpoint - before, 2.0 * h) < 1e-9);
+    let limits = InputLimits::new(&p);
+    assert!(limits.speed_setpoint("s", 1.0, 2.0, "").is_ok());
+    for bad in [2.5, -0.1, f64::NAN] {
+        let e = limits
+            .speed_setpoint("s", 1.0, bad, "")
+            .expect_err("refused");
+        assert_eq!(e.field, "s.acceleration");
+        assert!(e.allowed.contains("[0.0, 2.0]"), "{}", e.allowed);
+    }
 }

@@ -126,6 +126,17 @@ impl ForceEval {
     pub fn tob(&self) -> f64 {
         self.bit.tob + self.thesis_tob
     }
+
+    /// The axial load the bit carries from below (N, pushing up): the
+    /// rock's WOB, a dead load, or a held bit's anchor force.
+    pub fn bit_axial_load(&self, setup: &LoadSetup) -> f64 {
+        match setup.bit_axial {
+            BitAxial::Rock => self.bit.wob,
+            BitAxial::Load => setup.bit_load,
+            BitAxial::Held => self.bottom_axial_force,
+            BitAxial::Free => 0.0,
+        }
+    }
 }
 
 /// One side of a joint: the hinge point, its velocity, the body's axis,

@@ -29,12 +29,18 @@ impl Simulator {
     /// Builds the simulator in its initial state (static equilibrium first
     /// if the parameters ask for it).
     pub fn new(params: &Params) -> Result<Simulator, StepError> {
+        Simulator::with_model(params, Model::new(params)?)
+    }
+
+    /// The simulator of `params` on a model the caller built from them and
+    /// may have altered (a study's variant, a gain `Model::new` would
+    /// refuse): what `Model::new` checks is then the caller's to keep.
+    pub fn with_model(params: &Params, model: Model) -> Result<Simulator, StepError> {
         if !params.well.survey.is_vertical() {
             return Err(StepError::Unsupported(
                 "well.survey: the dynamic model's hole is vertical for now (wall contact along a curved hole is still to come); an inclined survey is used by `drillstring_sim drag`".into(),
             ));
         }
-        let model = Model::new(params);
         let settings = SolverSettings::new(params);
         let solver = StepSolver::new(&model, settings)?;
         let mut state = State::initial(&model.chain, 0.0);
@@ -54,9 +60,7 @@ impl Simulator {
         );
         if model.drawworks.is_some() {
             // The line's drum end where it carries the initial hook load.
-            let (arm, _) = model.chain.bodies[0].hinge_arms();
-            let top = &state.bodies[0];
-            let hook = top.position.z + (top.orientation * arm).z;
+            let hook = state.top_hinge_height(&model.chain);
             let k = params.drawworks.line_stiffness;
             state.hoist =
                 HoistState::initial(params.drawworks.mode, hook + params.top.hook_load / k);
@@ -81,13 +85,7 @@ impl Simulator {
             }
             sim.solver.evaluate_at(&sim.model, &inputs, &at_rest);
             let eval = sim.solver.last_forces();
-            let bit = eval.bit.wob
-                + if sim.model.setup.bit_axial == crate::params::BitAxial::Load {
-                    sim.model.setup.bit_load
-                } else {
-                    0.0
-                };
-            let tare = eval.top_axial_force + bit;
+            let tare = eval.top_axial_force + eval.bit_axial_load(&sim.model.setup);
             if let Some(dw) = &mut sim.model.drawworks {
                 dw.tare = tare;
             }

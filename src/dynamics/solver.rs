@@ -48,6 +48,8 @@ pub enum StepError {
     NoEquilibrium(String),
     #[error("not supported: {0}")]
     Unsupported(String),
+    #[error(transparent)]
+    Params(#[from] crate::params::ParamError),
 }
 
 /// Counters of the Newton solver.

@@ -115,6 +115,14 @@ impl State {
         let b = &self.bodies[i];
         b.position - b.orientation * chain.bodies[i].cg_offset
     }
+
+    /// Height (m) of the top hinge point, where the hook and the quill
+    /// hold the string.
+    pub fn top_hinge_height(&self, chain: &Chain) -> f64 {
+        let (arm, _) = chain.bodies[0].hinge_arms();
+        let top = &self.bodies[0];
+        top.position.z + (top.orientation * arm).z
+    }
 }
 
 /// Updates the half-turn wrap counter after a step from quaternion `old` to

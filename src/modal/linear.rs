@@ -76,7 +76,7 @@ impl OperatingPoint {
     pub fn new(params: &Params, spin: f64) -> Result<OperatingPoint, StepError> {
         let mut p = params.clone();
         p.bit.cg_offset = 0.0;
-        let full = Model::new(&p);
+        let full = Model::new(&p)?;
         // Friction-type bit torques are regularised about zero speed; the
         // linearisation is about a steady state, so they only add damping.
         // A top drive's inertia stays on the top body; its speed loop is

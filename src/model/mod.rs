@@ -9,7 +9,7 @@ pub use chain::{Body, Chain, Joint, Restraint, Stretch, Support};
 pub use section::{Section, Segment};
 pub use setup::LoadSetup;
 
-use crate::params::Params;
+use crate::params::{ParamError, Params};
 use crate::rig::{Drawworks, TopDrive};
 
 /// The immutable model a run integrates: the chain, its fixed loads and
@@ -25,15 +25,23 @@ pub struct Model {
 }
 
 impl Model {
-    pub fn new(p: &Params) -> Model {
+    /// The model of `p`; refused (with the key named) where a check needs
+    /// the built chain: a top drive's gains that make its loop unstable.
+    pub fn new(p: &Params) -> Result<Model, ParamError> {
         let mut chain = Chain::new(p);
         let setup = LoadSetup::new(p, &chain);
         // Designed on the bare string; then the drive's inertia turns with
         // the top body (the quill is stiff next to kilometres of pipe).
-        let top_drive = p
-            .top_drive
-            .enabled
-            .then(|| TopDrive::new(&p.top_drive, p.top.max_surface_torque, &chain));
+        let top_drive = if p.top_drive.enabled {
+            Some(TopDrive::new(
+                &p.top_drive,
+                p.top.max_surface_torque,
+                &chain,
+                p.simulation.time_step,
+            )?)
+        } else {
+            None
+        };
         if let Some(td) = &top_drive {
             chain.bodies[0].segment.polar_inertia += td.inertia;
         }
@@ -51,11 +59,11 @@ impl Model {
                 .map_or(0.0, |r| r.drillability(speed));
             Drawworks::new(&p.drawworks, &chain, p.drawworks.tare, drillability)
         });
-        Model {
+        Ok(Model {
             chain,
             setup,
             top_drive,
             drawworks,
-        }
+        })
     }
 }

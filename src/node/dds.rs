@@ -151,6 +151,7 @@ async fn serve(
     sim: Simulator,
     dp: rustdds::DomainParticipant,
 ) -> Result<(), NodeError> {
+    let limits = InputLimits::new(&params).with_drive(sim.model().top_drive.as_ref());
     let (cmd_tx, cmd_rx) = mpsc::channel::<Command>();
     let (mut node, own) = start_node(&args, &set, dp, &cmd_tx)?;
     let (refuse_tx, mut refuse_rx) = tokio::sync::mpsc::channel::<String>(1);
@@ -200,13 +201,7 @@ async fn serve(
 
     let rejected = Arc::new(Rejections::default());
     let log_handle = Arc::new(node.logging_handle());
-    super::inputs::spawn_forwarders(
-        subscriptions,
-        &cmd_tx,
-        &rejected,
-        InputLimits::new(&params),
-        log_handle,
-    );
+    super::inputs::spawn_forwarders(subscriptions, &cmd_tx, &rejected, limits, log_handle);
     super::services::spawn(servers, &cmd_tx, params.string.length);
     let record = recorder.as_ref().map(|r| r.sender());
     spawn_diagnostics(&args, &params, &status, &rejected, pub_diag, record, topics);

@@ -71,7 +71,12 @@ pub fn spawn_forwarders(
         |r| &r.speed_setpoint,
         warner(topics::SPEED_SETPOINT.name),
         move |m: msgs::SpeedSetpoint| {
-            limits.speed_setpoint(topics::SPEED_SETPOINT.name, m.speed, &m.controller)?;
+            limits.speed_setpoint(
+                topics::SPEED_SETPOINT.name,
+                m.speed,
+                m.acceleration,
+                &m.controller,
+            )?;
             Ok(AppliedInput::SpeedSetpoint(m))
         },
     );

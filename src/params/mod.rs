@@ -293,6 +293,11 @@ pub struct TopDriveParams {
     pub max_speed: f64,
     pub max_acceleration: f64,
     pub stiff_bandwidth: f64,
+    /// Gains replacing the design rules' (0: the rule's).
+    pub stiff_p: f64,
+    pub stiff_i: f64,
+    pub soft_p: f64,
+    pub soft_i: f64,
     pub stick_slip_frequency: f64,
     pub soft_speed_damping: f64,
     pub z_torque_time_constant: f64,

@@ -7,6 +7,7 @@
 pub mod design;
 pub mod downhole;
 pub mod drawworks;
+pub mod drive_loop;
 pub mod incidents;
 pub mod kpi;
 pub mod sensors;

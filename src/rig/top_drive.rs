@@ -19,7 +19,13 @@
 //!   the top behaves as an endless pipe above the string (no reflection);
 //!   the slow mean of T_s holds the mean speed at the setpoint.
 //!
-//! Every controller ramps its setpoint at the rated acceleration, stops
+//! Gains set in the parameters (`top_drive.stiff_p`, ...) replace the
+//! design rule's; either way they are checked against the drive's own
+//! sampled loop (`drive_loop`) and refused, with the stable range named,
+//! when they would make it unstable.
+//!
+//! Every controller ramps its setpoint at the rated acceleration (or a
+//! slower rate a setpoint asks for), stops
 //! integrating while the command is at the torque limit (anti-windup), and
 //! takes over without a jump in torque when switched to at run time.
 //!
@@ -30,9 +36,10 @@
 //! the one it tripped on.
 
 use crate::model::Chain;
-use crate::params::{DriveController, TopDriveParams};
+use crate::params::{DriveController, ParamError, TopDriveParams};
 
 use super::design;
+use super::drive_loop::DriveLoop;
 
 /// Gains of a PI speed controller (N m s/rad and N m/rad).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -64,6 +71,18 @@ pub struct TopDrive {
     /// trips (s, 0: never), and that speed (rad/s).
     pub stall_time: f64,
     pub stall_speed: f64,
+    /// The design rules' gains of a controller not in use at the start
+    /// that would make the loop unstable (stiff: stiff_pi and z_torque).
+    pub unstable_stiff: Option<UnstableGains>,
+    pub unstable_soft: Option<UnstableGains>,
+}
+
+/// A controller's gains that make the drive's loop unstable, and the band
+/// of P that would be stable with their I (none if no P is).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct UnstableGains {
+    pub gains: PiGains,
+    pub band: Option<(f64, f64)>,
 }
 
 /// What the rig asks of the drive (latched with the other inputs).
@@ -72,6 +91,8 @@ pub struct DriveCommand {
     pub controller: DriveController,
     /// Quill speed setpoint (rad/s).
     pub setpoint: f64,
+    /// The rate to ramp to it (rad/s^2, at most the rated one; 0: rated).
+    pub acceleration: f64,
 }
 
 /// The drive's own state: part of the simulator's state, so that a
@@ -117,8 +138,15 @@ impl DriveState {
 }
 
 impl TopDrive {
-    /// The drive for `p` on `chain` (the chain without the drive's inertia).
-    pub fn new(p: &TopDriveParams, max_torque: f64, chain: &Chain) -> TopDrive {
+    /// The drive for `p` on `chain` (the chain without the drive's inertia),
+    /// its speed loop sampled every `time_step` s; refused if the gains
+    /// (set or from the rules) make that loop unstable.
+    pub fn new(
+        p: &TopDriveParams,
+        max_torque: f64,
+        chain: &Chain,
+        time_step: f64,
+    ) -> Result<TopDrive, ParamError> {
         let j = p.inertia();
         let zeta = design::torsional_impedance(chain);
         let omega_s = if p.stick_slip_frequency > 0.0 {
@@ -126,13 +154,100 @@ impl TopDrive {
         } else {
             design::clamped_free_torsional_frequency(chain)
         };
-        let wb = p.stiff_bandwidth;
         let z_tau = if p.z_torque_time_constant > 0.0 {
             p.z_torque_time_constant
         } else {
             2.0 * std::f64::consts::PI / omega_s
         };
-        TopDrive {
+        let or = |given: f64, rule: f64| if given > 0.0 { given } else { rule };
+        let stiff_rule = |wb: f64| PiGains {
+            p: or(p.stiff_p, j * wb),
+            i: or(p.stiff_i, j * wb * wb / 4.0),
+        };
+        let stiff = stiff_rule(p.stiff_bandwidth);
+        let soft = PiGains {
+            p: or(p.soft_p, p.soft_speed_damping * zeta),
+            i: or(p.soft_i, j * omega_s * omega_s),
+        };
+        let drive_loop = DriveLoop {
+            inertia: j + chain.bodies[0].segment.polar_inertia,
+            torque_time_constant: p.torque_time_constant,
+            time_step,
+        };
+        // Both rule gains scale with the bandwidth, stable as it goes to 0.
+        // Both rule gains scale with the bandwidth, stable as it goes to 0.
+        let stiff_hint = |_| {
+            if p.stiff_i > 0.0 {
+                "the design P = J stiff_bandwidth; set top_drive.stiff_p inside the band"
+                    .to_string()
+            } else {
+                format!(
+                    "the largest stable top_drive.stiff_bandwidth is {:.6e} rad/s",
+                    drive_loop.max_scale(p.stiff_bandwidth, stiff_rule)
+                )
+            }
+        };
+        let soft_hint = |(lo, hi): (f64, f64)| {
+            format!(
+                "P = top_drive.soft_speed_damping * {zeta:.6e} (the pipe's impedance) is stable for soft_speed_damping in ({:.6e}, {:.6e})",
+                lo / zeta,
+                hi / zeta
+            )
+        };
+        let stiff_check = check_gains(
+            &drive_loop,
+            stiff,
+            [
+                gain("stiff_p", p.stiff_p, "stiff_bandwidth", p.stiff_bandwidth),
+                gain("stiff_i", p.stiff_i, "stiff_bandwidth", p.stiff_bandwidth),
+            ],
+            &stiff_hint,
+        );
+        let soft_check = check_gains(
+            &drive_loop,
+            soft,
+            [
+                gain(
+                    "soft_p",
+                    p.soft_p,
+                    "soft_speed_damping",
+                    p.soft_speed_damping,
+                ),
+                gain("soft_i", p.soft_i, "stick_slip_frequency", omega_s),
+            ],
+            &soft_hint,
+        );
+        // Gains set by hand must be stable, and so must the gains of the
+        // controller the run starts with; a rule's gains for a controller
+        // not in use only refuse a switch to it.
+        let uses = |c: DriveController| p.controller == c;
+        for (check, given, in_use) in [
+            (
+                &stiff_check,
+                p.stiff_p > 0.0 || p.stiff_i > 0.0,
+                uses(DriveController::StiffPi) || uses(DriveController::ZTorque),
+            ),
+            (
+                &soft_check,
+                p.soft_p > 0.0 || p.soft_i > 0.0,
+                uses(DriveController::SoftSpeed),
+            ),
+        ] {
+            if let Err(e) = check {
+                if given || in_use {
+                    return Err(e.clone());
+                }
+            }
+        }
+        let unstable = |check: &Result<(), ParamError>, g: PiGains| {
+            check.is_err().then(|| UnstableGains {
+                gains: g,
+                band: drive_loop.p_range(g.i),
+            })
+        };
+        let unstable_stiff = unstable(&stiff_check, stiff);
+        let unstable_soft = unstable(&soft_check, soft);
+        Ok(TopDrive {
             inertia: j,
             gear_ratio: p.gear_ratio,
             torque_time_constant: p.torque_time_constant,
@@ -141,17 +256,23 @@ impl TopDrive {
             max_acceleration: p.max_acceleration,
             impedance: zeta,
             stick_slip_frequency: omega_s,
-            stiff: PiGains {
-                p: j * wb,
-                i: j * wb * wb / 4.0,
-            },
-            soft: PiGains {
-                p: p.soft_speed_damping * zeta,
-                i: j * omega_s * omega_s,
-            },
+            stiff,
+            soft,
             z_torque_time_constant: z_tau,
             stall_time: p.stall_time,
             stall_speed: p.stall_speed,
+            unstable_stiff,
+            unstable_soft,
+        })
+    }
+
+    /// The gains of controller `c` if they make the drive's loop unstable
+    /// (a switch to it is then refused).
+    pub fn unstable(&self, c: DriveController) -> Option<UnstableGains> {
+        match c {
+            DriveController::Torque => None,
+            DriveController::StiffPi | DriveController::ZTorque => self.unstable_stiff,
+            DriveController::SoftSpeed => self.unstable_soft,
         }
     }
 
@@ -186,7 +307,12 @@ impl TopDrive {
             // a switch to a speed controller starts from the speed it finds.
             st.setpoint = omega;
         } else {
-            let step = self.max_acceleration * h;
+            let rate = if cmd.acceleration > 0.0 {
+                cmd.acceleration.min(self.max_acceleration)
+            } else {
+                self.max_acceleration
+            };
+            let step = rate * h;
             st.setpoint += (cmd.setpoint - st.setpoint).clamp(-step, step);
         }
         if switched || cmd.controller != DriveController::ZTorque {
@@ -253,5 +379,89 @@ impl TopDrive {
         };
         st.torque += a * (command - st.torque);
         st.torque
+    }
+}
+
+/// Where one gain came from: its own key and value (0: not set), and the
+/// design rule's key and value it was computed from otherwise.
+struct Gain {
+    key: &'static str,
+    value: f64,
+    rule_key: &'static str,
+    rule_value: f64,
+}
+
+fn gain(key: &'static str, value: f64, rule_key: &'static str, rule_value: f64) -> Gain {
+    Gain {
+        key,
+        value,
+        rule_key,
+        rule_value,
+    }
+}
+
+impl Gain {
+    fn given(&self) -> bool {
+        self.value > 0.0
+    }
+
+    /// The parameter to name: the gain's own if set, else its rule's.
+    fn refuse(&self, reason: String) -> ParamError {
+        let (key, value) = if self.given() {
+            (self.key, self.value)
+        } else {
+            (self.rule_key, self.rule_value)
+        };
+        ParamError::Invalid {
+            key: format!("top_drive.{key}"),
+            value: format!("{value:?}"),
+            reason,
+        }
+    }
+}
+
+/// Refuses gains `g` (P from `keys[0]`, I from `keys[1]`) that make the
+/// drive's loop unstable, naming the parameter to change and how far:
+/// the largest stable I for the P if the I was set and the P is stable
+/// alone, else the stable band of P for the I (with `rule_hint` on it when
+/// the P came from the design rule), else the I, which no P can hold.
+fn check_gains(
+    l: &DriveLoop,
+    g: PiGains,
+    [kp, ki]: [Gain; 2],
+    rule_hint: &dyn Fn((f64, f64)) -> String,
+) -> Result<(), ParamError> {
+    if l.is_stable(g) {
+        return Ok(());
+    }
+    let what = format!(
+        "with P = {:.6e} N m s/rad and I = {:.6e} N m/rad the top drive's speed loop, sampled every {} s with a torque lag of {} s on {:.6e} kg m^2, is unstable (spectral radius {:.6})",
+        g.p,
+        g.i,
+        l.time_step,
+        l.torque_time_constant,
+        l.inertia,
+        l.spectral_radius(g)
+    );
+    if ki.given() {
+        if let Some(max) = l.max_i(g.p) {
+            return Err(ki.refuse(format!(
+                "{what}; with that P the largest stable I is {max:.6e} N m/rad"
+            )));
+        }
+    }
+    match l.p_range(g.i) {
+        Some(band) => {
+            let hint = if kp.given() {
+                String::new()
+            } else {
+                format!(" ({})", rule_hint(band))
+            };
+            Err(kp.refuse(format!(
+                "{what}; with that I the loop is stable for P in ({:.6e}, {:.6e}) N m s/rad{hint}",
+                band.0, band.1
+            )))
+        }
+        None => Err(ki.refuse(format!("{what}; no P is stable with that I"))),
     }
 }

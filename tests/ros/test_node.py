@@ -267,6 +267,10 @@ def test_bad_commands_are_rejected_with_a_warning_and_the_last_good_input_stays(
     (["-p", "string.inner_diameter:=0.5"], ["string.inner_diameter", "0.5", "outer_diameter"]),
     (["-p", "string.segmnts:=20"], ["string.segmnts", "string.segments"]),
     (["-p", "string.segments:=0"], ["string.segments", "0", "[2, 5000]"]),
+    # A top-drive gain past what the drive's loop holds at the 1 ms step:
+    # refused on its key, with the stable band named.
+    (["-p", "top_drive.enabled:=true", "-p", "top_drive.stiff_p:=1.0e9"],
+     ["top_drive.stiff_p", "1000000000.0", "unstable", "stable for P in ("]),
 ])
 def test_bad_parameters_exit_non_zero_before_any_dds_traffic(args, needles):
     cmd = [str(NODE), "--ros-args", "--params-file", str(ROOT / "params/default.yaml"), *args]

@@ -38,21 +38,33 @@ def test_the_speed_setpoint_drives_the_top_drive_and_bad_setpoints_are_refused(r
     surface = ros.collect(SurfaceState, n.topic("surface_state"), matched=True)
     kpis = ros.collect(DrillingKpis, n.topic("drilling_kpis"), matched=True)
     pub = publisher(ros, SpeedSetpoint, n.topic("speed_setpoint"))
+    # Past the rated speed, NaN, an unknown controller, a ramp past the
+    # rated 2 rad/s^2, and soft_speed, whose design gains on this 60 m
+    # collar (I = J w_s^2 at its 84 rad/s mode) the drive cannot hold.
     for bad in [SpeedSetpoint(speed=1.0e3), SpeedSetpoint(speed=float("nan")),
-                SpeedSetpoint(speed=1.0, controller="pid")]:
+                SpeedSetpoint(speed=1.0, controller="pid"), SpeedSetpoint(speed=1.0, acceleration=3.0),
+                SpeedSetpoint(speed=1.0, controller="soft_speed")]:
         pub.publish(bad)
-    ros.spin_until(lambda: diag_value(diags, "rejected_speed_setpoint") == "3", 20.0, "3 rejections counted")
-    ros.spin_until(lambda: sum(1 for m in logs if m.level == 30) >= 3, 20.0, "3 rosout warnings")
+    ros.spin_until(lambda: diag_value(diags, "rejected_speed_setpoint") == "5", 20.0, "5 rejections counted")
+    ros.spin_until(lambda: sum(1 for m in logs if m.level == 30) >= 5, 20.0, "5 rosout warnings")
     text = "\n".join(m.msg for m in logs if m.level == 30)
     for needle in ["speed_setpoint.speed = 1000.0", "[-25.0, 25.0] rad/s", "speed_setpoint.speed = NaN",
-                   'speed_setpoint.controller = "pid"', "stiff_pi, soft_speed, z_torque"]:
+                   'speed_setpoint.controller = "pid"', "stiff_pi, soft_speed, z_torque",
+                   "speed_setpoint.acceleration = 3.0", "[0.0, 2.0] rad/s^2",
+                   'speed_setpoint.controller = "soft_speed"', "make it unstable"]:
         assert needle in text, (needle, text)
-    # A good setpoint: ramped at 2 rad/s^2, then held by the stiff loop
-    # against the mud's drag (c L w = 240 N m s/rad x w).
-    pub.publish(SpeedSetpoint(speed=5.0))
+    # A good setpoint with a ramp of its own (1 rad/s^2, half the rated),
+    # then held by the stiff loop against the mud's drag
+    # (c L w = 240 N m s/rad x w).
+    pub.publish(SpeedSetpoint(speed=5.0, acceleration=1.0))
     ros.spin_until(lambda: diag_value(diags, "accepted_inputs") == "1", 20.0, "the setpoint taken")
     step(ros, n, 8000)
     ros.spin_until(lambda: surface and t(surface[-1].header.stamp) >= 8.0 - 1e-9, 20.0, "8 s of surface state")
+    # On the ramp the quill follows 1 rad/s^2 (the stiff loop tracks a ramp
+    # with a small lag; the rated ramp would be at 2 t, 2 rad/s away).
+    ramp = [m for m in surface if 2.0 <= t(m.header.stamp) <= 4.0]
+    assert ramp and all(abs(m.rotation_speed - t(m.header.stamp)) < 0.1 for m in ramp), \
+        [(t(m.header.stamp), m.rotation_speed) for m in ramp[:5]]
     late = [m for m in surface if t(m.header.stamp) >= 6.0]
     assert all(abs(m.rotation_speed / 5.0 - 1) < 0.01 for m in late), [m.rotation_speed for m in late[:5]]
     assert abs(late[-1].applied_torque / (240.0 * 5.0) - 1) < 0.02, late[-1].applied_torque
