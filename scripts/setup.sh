@@ -7,7 +7,9 @@
 #   3. the drillstring_sim ROS package built with CMake against the venv as
 #      its ROS prefix: interfaces for rclpy from msg/ and srv/, and the Rust
 #      binaries (cargo), installed into install/,
-#   4. install/env.sh, which puts all of it on the paths.
+#   4. install/env.sh, which puts all of it on the paths,
+#   5. the Python bindings (import drillsim, bindings/python) built with
+#      maturin and installed into the venv.
 # Usage: scripts/setup.sh [--quiet]
 set -euo pipefail
 
@@ -88,4 +90,20 @@ export LD_LIBRARY_PATH="$prefix/lib:$venv/lib\${LD_LIBRARY_PATH:+:\$LD_LIBRARY_P
 export PYTHONPATH="$site\${PYTHONPATH:+:\$PYTHONPATH}"
 export RMW_IMPLEMENTATION="\${RMW_IMPLEMENTATION:-rmw_fastrtps_cpp}"
 EOF
+# 5. The Python bindings: one wheel built by maturin on the same target
+# directory (the library the binaries use is linked as it is), installed
+# into the venv without touching its other packages.
+maturin_req="maturin==1.16.0"
+if ! "$venv/bin/python" -m maturin --version 2>/dev/null | grep -q "${maturin_req#maturin==}"; then
+  say "installing $maturin_req"
+  "$venv/bin/python" -m pip install --quiet --disable-pip-version-check "$maturin_req"
+fi
+say "building the Python bindings (drillsim)"
+wheels="$root/build/wheels"
+rm -rf "$wheels"
+PYO3_PYTHON="$venv/bin/python" CARGO_TARGET_DIR="$root/target" "$venv/bin/python" -m maturin build --release --quiet \
+  -m "$root/bindings/python/Cargo.toml" -i "$venv/bin/python" -o "$wheels" >"$root/build/wheels.log" 2>&1 \
+  || { tail -50 "$root/build/wheels.log" >&2; exit 1; }
+"$venv/bin/python" -m pip install --quiet --disable-pip-version-check --no-deps --force-reinstall "$wheels"/drillsim-*.whl
+
 say "ready: source $prefix/env.sh"

@@ -9,13 +9,16 @@ scripts/setup.sh
 echo "== cargo fmt --check, clippy"
 cargo fmt --all -- --check
 cargo clippy --release --all-targets -- -D warnings
+PYO3_PYTHON="$root/.venv/bin/python" cargo clippy --release -p drillsim_py -- -D warnings
 echo "== cargo doc --no-deps (warnings denied)"
 RUSTDOCFLAGS="-D warnings" cargo doc --release --no-deps --quiet
 echo "== Rust tests (cargo test --release)"
 cargo test --release
-echo "== rclpy tests (pytest tests/ros)"
 # shellcheck disable=SC1091
 . "$root/install/env.sh"
+echo "== Python bindings (pytest tests/python)"
+python -m pytest -q -p no:cacheprovider "$root/tests/python"
+echo "== rclpy tests (pytest tests/ros)"
 export DRILLSTRING_TEST_DOMAIN="${DRILLSTRING_TEST_DOMAIN:-$(( 1 + $$ % 200 ))}"
 cd "$root/tests/ros"
 python -m pytest -q -p no:cacheprovider "$@"

@@ -1,0 +1,89 @@
+"""Typed stubs of the extension module drillsim._core."""
+
+from typing import Optional, TypedDict
+
+import numpy as np
+import numpy.typing as npt
+
+Array = npt.NDArray[np.float64]
+
+class ParamsError(ValueError):
+    """A params file or override that is refused (key, value, what is allowed)."""
+
+class InputError(ValueError):
+    """An input refused as the node refuses it on its topic; nothing of the call is latched."""
+
+class SimulationError(RuntimeError):
+    """A run that cannot go on: a non-finite state or a failed step."""
+
+class Samples(TypedDict):
+    """Samples by column, one row per sample (the CSV contract's columns)."""
+
+    time: Array  # (n,) s
+    x: Array  # (n, bodies) m
+    y: Array  # (n, bodies) m
+    z: Array  # (n, bodies) m, from the initial position
+    phi: Array  # (n, bodies) rad
+    omega: Array  # (n, bodies) rad/s
+    axial_force: Array  # (n, hinges) N, compression positive
+    torque: Array  # (n, hinges) N m
+    wob: Array  # (n,) N
+    tob: Array  # (n,) N m
+    rop: Array  # (n,) m/s
+    surface_torque: Array  # (n,) N m
+    hook_load: Array  # (n,) N
+    stabilizer_fx: Array  # (n, stabilizers) N
+    stabilizer_fy: Array  # (n, stabilizers) N
+
+class Mode(TypedDict):
+    frequency_hz: float
+    omega: float
+    direction: str  # "axial", "torsional" or "lateral"
+    damping_ratio: Optional[float]
+    rigid: bool
+    shape: Array  # (bodies, 6): x, y, z, rx, ry, rz
+
+class Simulator:
+    """A simulator of one params file: the string, its rig and its inputs."""
+
+    def __init__(self, params: str, overrides: list[str] = ...) -> None:
+        """Loads `params` with `overrides` ("key=value"); raises ParamsError when refused."""
+    @property
+    def time(self) -> float:
+        """Sim time (s)."""
+    @property
+    def steps(self) -> int:
+        """Steps since the start or the last reset."""
+    @property
+    def time_step(self) -> float:
+        """The fixed step h (s)."""
+    @property
+    def body_depths(self) -> Array:
+        """Depth of each body's centre below the top (m)."""
+    @property
+    def stabilizer_depths(self) -> Array:
+        """Depth of each stabilizer below the top (m)."""
+    def set_inputs(
+        self,
+        *,
+        surface_torque: Optional[float] = None,
+        hook_load: Optional[float] = None,
+        speed_setpoint: Optional[float] = None,
+        controller: Optional[str] = None,
+        acceleration: Optional[float] = None,
+        vard_enabled: Optional[bool] = None,
+        vard_amplitude: float = 0.0,
+        vard_frequency: float = 0.0,
+    ) -> None:
+        """Latches inputs for the next step, checked as the node checks its topics."""
+    def step(self, steps: int = 1) -> None:
+        """Takes `steps` steps."""
+    def run(self, duration: float, every: int = 1) -> Samples:
+        """Runs `duration` s; returns the samples of every `every`-th step."""
+    def sample(self) -> Samples:
+        """The current sample (one row)."""
+    def reset(self) -> None:
+        """Back to the initial state and inputs."""
+
+def modes(params: str, overrides: list[str] = ..., count: Optional[int] = None) -> list[Mode]:
+    """The natural modes of the non-spinning string, lowest first."""

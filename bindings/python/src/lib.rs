@@ -1,0 +1,359 @@
+//! Python bindings of the simulator core (`drillsim._core`): a params file
+//! with overrides (the CLI's validation and messages), inputs latched as
+//! the node's topics would latch them (the node's checks), steps and runs
+//! through the same runner as `drillstring_sim simulate` (so the same
+//! numbers, bit for bit), samples as numpy arrays, and the natural modes.
+
+use drillstring_sim::dynamics::solver::StepError;
+use drillstring_sim::inputs::InputLimits;
+use drillstring_sim::msgs;
+use drillstring_sim::output::Sample;
+use drillstring_sim::params::Params;
+use drillstring_sim::runner::{AppliedInput, Publication, Runner};
+use drillstring_sim::Simulator as Core;
+use numpy::ndarray::Array2;
+use numpy::{IntoPyArray, PyArray1};
+use pyo3::create_exception;
+use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+create_exception!(
+    _core,
+    ParamsError,
+    PyValueError,
+    "A params file or override that is refused (the message names the key, the value and what is allowed)."
+);
+create_exception!(
+    _core,
+    InputError,
+    PyValueError,
+    "An input refused as the node refuses it on its topic (field, value, what is allowed); nothing of the call is latched."
+);
+create_exception!(
+    _core,
+    SimulationError,
+    PyRuntimeError,
+    "A run that cannot go on: a non-finite state or a failed step."
+);
+
+fn step_error(e: StepError) -> PyErr {
+    match e {
+        StepError::Params(p) => ParamsError::new_err(p.to_string()),
+        e => SimulationError::new_err(e.to_string()),
+    }
+}
+
+/// A simulator of one params file: the string, its rig and its inputs.
+#[pyclass(module = "drillsim._core")]
+struct Simulator {
+    runner: Runner,
+    limits: InputLimits,
+}
+
+/// Samples gathered column by column (the CSV contract's columns).
+#[derive(Default)]
+struct Columns {
+    rows: usize,
+    time: Vec<f64>,
+    body: [Vec<f64>; 5],
+    hinge: [Vec<f64>; 2],
+    ends: [Vec<f64>; 5],
+    stabilizer: [Vec<f64>; 2],
+}
+
+const BODY: [&str; 5] = ["x", "y", "z", "phi", "omega"];
+const HINGE: [&str; 2] = ["axial_force", "torque"];
+const ENDS: [&str; 5] = ["wob", "tob", "rop", "surface_torque", "hook_load"];
+const STABILIZER: [&str; 2] = ["stabilizer_fx", "stabilizer_fy"];
+
+impl Columns {
+    fn push(&mut self, s: &Sample) {
+        self.rows += 1;
+        self.time.push(s.time);
+        for b in &s.bodies {
+            for (col, v) in self.body.iter_mut().zip([b.x, b.y, b.z, b.phi, b.omega]) {
+                col.push(v);
+            }
+        }
+        self.hinge[0].extend_from_slice(&s.hinge_axial_force);
+        self.hinge[1].extend_from_slice(&s.hinge_torque);
+        for (col, v) in
+            self.ends
+                .iter_mut()
+                .zip([s.wob, s.tob, s.rop, s.surface_torque, s.hook_load])
+        {
+            col.push(v);
+        }
+        for st in &s.stabilizers {
+            self.stabilizer[0].push(st.fx);
+            self.stabilizer[1].push(st.fy);
+        }
+    }
+
+    fn into_dict(self, py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
+        let d = PyDict::new(py);
+        let rows = self.rows;
+        let matrix = |v: Vec<f64>| -> PyResult<_> {
+            let cols = v.len().checked_div(rows).unwrap_or(0);
+            let a = Array2::from_shape_vec((rows, cols), v)
+                .map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
+            Ok(a.into_pyarray(py))
+        };
+        d.set_item("time", PyArray1::from_vec(py, self.time))?;
+        for (name, v) in BODY.iter().zip(self.body) {
+            d.set_item(*name, matrix(v)?)?;
+        }
+        for (name, v) in HINGE.iter().zip(self.hinge) {
+            d.set_item(*name, matrix(v)?)?;
+        }
+        for (name, v) in ENDS.iter().zip(self.ends) {
+            d.set_item(*name, PyArray1::from_vec(py, v))?;
+        }
+        for (name, v) in STABILIZER.iter().zip(self.stabilizer) {
+            d.set_item(*name, matrix(v)?)?;
+        }
+        Ok(d)
+    }
+}
+
+#[pymethods]
+impl Simulator {
+    /// Loads `params` (a ROS 2 params YAML file) with `overrides`
+    /// ("key=value", as `drillstring_sim simulate --set`), and builds the
+    /// simulator in its initial state. Raises ParamsError when refused.
+    #[new]
+    #[pyo3(signature = (params, overrides = Vec::new()))]
+    fn new(params: &str, overrides: Vec<String>) -> PyResult<Simulator> {
+        let (p, _) =
+            Params::load(params, &overrides).map_err(|e| ParamsError::new_err(e.to_string()))?;
+        let sim = Core::new(&p).map_err(step_error)?;
+        let limits = InputLimits::new(&p).with_drive(sim.model().top_drive.as_ref());
+        let runner = Runner::new(sim, &p.node.frame_id, Publication::NEVER);
+        Ok(Simulator { runner, limits })
+    }
+
+    /// Sim time (s).
+    #[getter]
+    fn time(&self) -> f64 {
+        self.runner.sim().state().time
+    }
+
+    /// Steps taken since the start (or the last reset).
+    #[getter]
+    fn steps(&self) -> u64 {
+        self.runner.sim().state().steps
+    }
+
+    /// The fixed step h (s).
+    #[getter]
+    fn time_step(&self) -> f64 {
+        self.runner.sim().time_step()
+    }
+
+    /// Depth of each body's centre below the top (m).
+    #[getter]
+    fn body_depths<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        let depths = self.runner.sim().chain().bodies.iter();
+        PyArray1::from_vec(py, depths.map(|b| b.centre_depth).collect())
+    }
+
+    /// Depth of each stabilizer below the top (m).
+    #[getter]
+    fn stabilizer_depths<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        let depths = self.runner.sim().chain().stabilizers.iter();
+        PyArray1::from_vec(py, depths.map(|s| s.depth).collect())
+    }
+
+    /// Latches inputs for the next step, each checked as the node checks
+    /// its topic (surface_torque, hook_load, speed_setpoint with its
+    /// controller and ramp, vard_command); raises InputError naming the
+    /// field, and then latches nothing of the call.
+    #[pyo3(signature = (*, surface_torque=None, hook_load=None, speed_setpoint=None, controller=None, acceleration=None, vard_enabled=None, vard_amplitude=0.0, vard_frequency=0.0))]
+    #[allow(clippy::too_many_arguments)]
+    fn set_inputs(
+        &mut self,
+        surface_torque: Option<f64>,
+        hook_load: Option<f64>,
+        speed_setpoint: Option<f64>,
+        controller: Option<String>,
+        acceleration: Option<f64>,
+        vard_enabled: Option<bool>,
+        vard_amplitude: f64,
+        vard_frequency: f64,
+    ) -> PyResult<()> {
+        let refuse = |e: drillstring_sim::inputs::InputError| InputError::new_err(e.to_string());
+        let mut latch = Vec::new();
+        if let Some(torque) = surface_torque {
+            self.limits
+                .surface_torque("surface_torque.torque", torque)
+                .map_err(refuse)?;
+            latch.push(AppliedInput::SurfaceTorque(msgs::SurfaceTorque {
+                torque,
+                ..Default::default()
+            }));
+        }
+        if let Some(load) = hook_load {
+            self.limits
+                .hook_load("hook_load.load", load)
+                .map_err(refuse)?;
+            latch.push(AppliedInput::HookLoad(msgs::HookLoad {
+                load,
+                ..Default::default()
+            }));
+        }
+        match speed_setpoint {
+            Some(speed) => {
+                let controller = controller.unwrap_or_default();
+                let acceleration = acceleration.unwrap_or(0.0);
+                self.limits
+                    .speed_setpoint("speed_setpoint", speed, acceleration, &controller)
+                    .map_err(refuse)?;
+                latch.push(AppliedInput::SpeedSetpoint(msgs::SpeedSetpoint {
+                    speed,
+                    controller,
+                    acceleration,
+                    ..Default::default()
+                }));
+            }
+            None if controller.is_some() || acceleration.is_some() => {
+                return Err(InputError::new_err(
+                    "controller and acceleration come with a speed_setpoint (as on the speed_setpoint topic)",
+                ));
+            }
+            None => {}
+        }
+        if let Some(enabled) = vard_enabled {
+            let cmd = drillstring_sim::inputs::VardCommand {
+                enabled,
+                amplitude: vard_amplitude,
+                frequency: vard_frequency,
+            };
+            self.limits.vard("vard_command", cmd).map_err(refuse)?;
+            latch.push(AppliedInput::Vard(msgs::VardCommand {
+                enabled,
+                amplitude: vard_amplitude,
+                frequency: vard_frequency,
+                ..Default::default()
+            }));
+        }
+        for input in latch {
+            self.runner.latch(input);
+        }
+        Ok(())
+    }
+
+    /// Takes `steps` steps.
+    #[pyo3(signature = (steps = 1))]
+    fn step(&mut self, py: Python<'_>, steps: u64) -> PyResult<()> {
+        let runner = &mut self.runner;
+        py.allow_threads(|| {
+            for _ in 0..steps {
+                runner.step(&mut |_| {})?;
+            }
+            Ok::<_, drillstring_sim::runner::RunError>(())
+        })
+        .map_err(|e| SimulationError::new_err(e.to_string()))
+    }
+
+    /// Runs for `duration` s of sim time (rounded to whole steps) and
+    /// returns the samples taken every `every` steps (counted from the
+    /// start, as `simulate --rate` does) as a dict of numpy arrays: `time`
+    /// (n,); `x`, `y`, `z` (m; z from the initial position), `phi` (rad),
+    /// `omega` (rad/s) (n, bodies); `axial_force` (N, compression +) and
+    /// `torque` (N m) (n, hinges); `wob`, `tob`, `rop`, `surface_torque`,
+    /// `hook_load` (n,); `stabilizer_fx`, `stabilizer_fy` (N)
+    /// (n, stabilizers).
+    #[pyo3(signature = (duration, every = 1))]
+    fn run<'py>(
+        &mut self,
+        py: Python<'py>,
+        duration: f64,
+        every: u64,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        if !(duration.is_finite() && duration >= 0.0) {
+            return Err(PyValueError::new_err(format!(
+                "duration = {duration:?}: a finite, non-negative number of seconds"
+            )));
+        }
+        if every == 0 {
+            return Err(PyValueError::new_err("every = 0: at least 1 step"));
+        }
+        let total = (duration / self.runner.sim().time_step()).round() as u64;
+        let runner = &mut self.runner;
+        let columns = py
+            .allow_threads(|| {
+                let mut c = Columns::default();
+                for _ in 0..total {
+                    runner.step(&mut |_| {})?;
+                    if runner.sim().state().steps % every == 0 {
+                        c.push(&Sample::capture(runner.sim()));
+                    }
+                }
+                Ok::<_, drillstring_sim::runner::RunError>(c)
+            })
+            .map_err(|e| SimulationError::new_err(e.to_string()))?;
+        columns.into_dict(py)
+    }
+
+    /// The current sample, as `run` returns them (one row).
+    fn sample<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let mut c = Columns::default();
+        c.push(&Sample::capture(self.runner.sim()));
+        c.into_dict(py)
+    }
+
+    /// Back to the initial state and inputs.
+    fn reset(&mut self) -> PyResult<()> {
+        self.runner.reset().map_err(step_error)
+    }
+}
+
+/// The natural modes of the non-spinning string of `params` with
+/// `overrides`, lowest first (at most `count`): a list of dicts with
+/// `frequency_hz`, `omega`, `direction` ("axial", "torsional", "lateral"),
+/// `damping_ratio` (or None), `rigid`, and `shape` ((bodies, 6) array:
+/// x, y, z, rx, ry, rz).
+#[pyfunction]
+#[pyo3(signature = (params, overrides = Vec::new(), count = None))]
+fn modes<'py>(
+    py: Python<'py>,
+    params: &str,
+    overrides: Vec<String>,
+    count: Option<usize>,
+) -> PyResult<Vec<Bound<'py, PyDict>>> {
+    let (p, _) =
+        Params::load(params, &overrides).map_err(|e| ParamsError::new_err(e.to_string()))?;
+    let modes = py
+        .allow_threads(|| drillstring_sim::modal::natural_modes(&p))
+        .map_err(|e| SimulationError::new_err(e.to_string()))?;
+    let n = count.unwrap_or(modes.len());
+    modes
+        .into_iter()
+        .take(n)
+        .map(|m| {
+            let d = PyDict::new(py);
+            d.set_item("frequency_hz", m.frequency_hz)?;
+            d.set_item("omega", m.omega)?;
+            d.set_item("direction", m.direction.to_string())?;
+            d.set_item("damping_ratio", m.damping_ratio)?;
+            d.set_item("rigid", m.rigid)?;
+            let rows = m.shape.len();
+            let flat: Vec<f64> = m.shape.iter().flatten().copied().collect();
+            let shape = Array2::from_shape_vec((rows, 6), flat)
+                .map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
+            d.set_item("shape", shape.into_pyarray(py))?;
+            Ok(d)
+        })
+        .collect()
+}
+
+#[pymodule]
+fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<Simulator>()?;
+    m.add_function(wrap_pyfunction!(modes, m)?)?;
+    m.add("ParamsError", m.py().get_type::<ParamsError>())?;
+    m.add("InputError", m.py().get_type::<InputError>())?;
+    m.add("SimulationError", m.py().get_type::<SimulationError>())?;
+    Ok(())
+}
