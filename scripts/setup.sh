@@ -98,6 +98,12 @@ if ! "$venv/bin/python" -m maturin --version 2>/dev/null | grep -q "${maturin_re
   say "installing $maturin_req"
   "$venv/bin/python" -m pip install --quiet --disable-pip-version-check "$maturin_req"
 fi
+# Ray, for `python -m drillsim.sweep`, held to the ROS wheels' versions.
+ray_req="ray==2.61.0"
+if ! "$venv/bin/python" -c "import ray, sys; sys.exit(ray.__version__ != '${ray_req#ray==}')" 2>/dev/null; then
+  say "installing $ray_req (about a minute)"
+  "$venv/bin/python" -m pip install --quiet --disable-pip-version-check "$ray_req" -c "$root/scripts/ros-constraints.txt"
+fi
 say "building the Python bindings (drillsim)"
 wheels="$root/build/wheels"
 rm -rf "$wheels"

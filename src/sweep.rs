@@ -27,6 +27,12 @@ pub enum SweepError {
     Metric(String, String),
     #[error("{0}")]
     Resume(String),
+    #[error("--duration {0}: must be a positive number of seconds")]
+    Duration(f64),
+    #[error(transparent)]
+    Params(#[from] crate::params::ParamError),
+    #[error("--grid {0}: {1}")]
+    GridKey(String, crate::params::ParamError),
 }
 
 impl Axis {
@@ -210,6 +216,88 @@ pub struct Summary {
 }
 
 impl Sweep {
+    /// A sweep of `params` with `set`, over `grid` (`KEY=START:STOP:COUNT`
+    /// each), for `duration` s, writing `metrics` (empty: all). The file
+    /// and overrides are checked once here: a typo there is not a failed
+    /// point but a sweep that cannot start.
+    pub fn new(
+        params: &str,
+        set: &[String],
+        grid: &[String],
+        duration: f64,
+        metrics: &[String],
+    ) -> Result<Sweep, SweepError> {
+        if !(duration.is_finite() && duration > 0.0) {
+            return Err(SweepError::Duration(duration));
+        }
+        Params::load(params, set)?;
+        let axes = grid
+            .iter()
+            .map(|g| Axis::parse(g))
+            .collect::<Result<Vec<_>, _>>()?;
+        for a in &axes {
+            crate::params::source::lookup(&a.key)
+                .map_err(|e| SweepError::GridKey(a.key.clone(), e))?;
+        }
+        let metrics: Vec<String> = if metrics.is_empty() {
+            METRICS.iter().map(|(m, _)| m.to_string()).collect()
+        } else {
+            check_metrics(metrics)?;
+            metrics.to_vec()
+        };
+        Ok(Sweep {
+            params: params.to_string(),
+            set: set.to_vec(),
+            axes,
+            duration,
+            metrics,
+        })
+    }
+
+    /// Runs point `index` of the grid (`None` past its end) and returns its
+    /// CSV row.
+    pub fn point_row(&self, index: usize) -> Option<String> {
+        let all = points(&self.axes);
+        let point = all.get(index)?;
+        let outcome = run_point(&self.params, &self.set, &self.axes, point, self.duration);
+        Some(self.row(index, point, &outcome))
+    }
+
+    /// The rows of `output` (written by an earlier run of this sweep, cut
+    /// short or not) that are points of this grid, by index; none if there
+    /// is no such file. A file of another sweep is an error.
+    pub fn done(
+        &self,
+        output: &std::path::Path,
+    ) -> Result<std::collections::BTreeMap<usize, String>, SweepError> {
+        let io = |e: std::io::Error| SweepError::Resume(format!("{}: {e}", output.display()));
+        let header = self.header();
+        let all = points(&self.axes);
+        let mut done = std::collections::BTreeMap::new();
+        if output.exists() {
+            let text = std::fs::read_to_string(output).map_err(io)?;
+            let mut lines = text.split_inclusive('\n');
+            match lines.next() {
+                Some(h) if h.trim_end() == header => {}
+                _ => {
+                    return Err(SweepError::Resume(format!(
+                        "{} exists and was written for another sweep (its header is not {header:?}); move it or choose another --output",
+                        output.display()
+                    )))
+                }
+            }
+            for line in lines.filter(|l| l.ends_with('\n')) {
+                let index = line.split(',').next().and_then(|i| i.parse::<usize>().ok());
+                if let Some(i) = index.filter(|i| *i < all.len()) {
+                    if self.row_matches(line, &all[i]) {
+                        done.insert(i, line.trim_end().to_string());
+                    }
+                }
+            }
+        }
+        Ok(done)
+    }
+
     /// The CSV header.
     pub fn header(&self) -> String {
         let mut h = vec!["index".to_string()];
@@ -258,28 +346,7 @@ impl Sweep {
         let io = |e: std::io::Error| SweepError::Resume(format!("{}: {e}", output.display()));
         let header = self.header();
         let all = points(&self.axes);
-        let mut done = std::collections::BTreeMap::new();
-        if output.exists() {
-            let text = std::fs::read_to_string(output).map_err(io)?;
-            let mut lines = text.split_inclusive('\n');
-            match lines.next() {
-                Some(h) if h.trim_end() == header => {}
-                _ => {
-                    return Err(SweepError::Resume(format!(
-                        "{} exists and was written for another sweep (its header is not {header:?}); move it or choose another --output",
-                        output.display()
-                    )))
-                }
-            }
-            for line in lines.filter(|l| l.ends_with('\n')) {
-                let index = line.split(',').next().and_then(|i| i.parse::<usize>().ok());
-                if let Some(i) = index.filter(|i| *i < all.len()) {
-                    if self.row_matches(line, &all[i]) {
-                        done.insert(i, line.trim_end().to_string());
-                    }
-                }
-            }
-        }
+        let done = self.done(output)?;
         // Start the file afresh with what is kept (a torn last line goes).
         let mut file = std::fs::File::create(output).map_err(io)?;
         writeln!(file, "{header}").map_err(io)?;

@@ -299,34 +299,8 @@ fn sweep(
     output: &str,
     jobs: Option<usize>,
 ) -> Result<String> {
-    use drillstring_sim::sweep::{check_metrics, Axis, Sweep, METRICS};
-    if !(duration.is_finite() && duration > 0.0) {
-        bail!("--duration {duration} must be a positive number of seconds");
-    }
-    // The file and overrides are checked once up front: a typo there is
-    // not a failed point but a sweep that cannot start.
-    Params::load(params, set)?;
-    let axes = grid
-        .iter()
-        .map(|g| Axis::parse(g))
-        .collect::<Result<Vec<_>, _>>()?;
-    for a in &axes {
-        drillstring_sim::params::source::lookup(&a.key)
-            .with_context(|| format!("--grid {}", a.key))?;
-    }
-    let metrics: Vec<String> = if metric.is_empty() {
-        METRICS.iter().map(|(m, _)| m.to_string()).collect()
-    } else {
-        check_metrics(metric)?;
-        metric.to_vec()
-    };
-    let sweep = Sweep {
-        params: params.to_string(),
-        set: set.to_vec(),
-        axes,
-        duration,
-        metrics,
-    };
+    use drillstring_sim::sweep::Sweep;
+    let sweep = Sweep::new(params, set, grid, duration, metric)?;
     let jobs = jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
     let total = drillstring_sim::sweep::points(&sweep.axes).len() as u64;
     let bar = if std::io::stderr().is_terminal() {

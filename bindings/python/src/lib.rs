@@ -348,9 +348,64 @@ fn modes<'py>(
         .collect()
 }
 
+/// A parameter sweep, as `drillstring_sim sweep` sets it up and writes it:
+/// the grid, the CSV header, and one point's row at a time, so that any
+/// engine (the CLI's rayon pool, Ray tasks) can spread the points.
+#[pyclass(module = "drillsim._core", name = "Sweep")]
+struct PySweep {
+    sweep: drillstring_sim::sweep::Sweep,
+}
+
+#[pymethods]
+impl PySweep {
+    /// The sweep of `params` with `overrides` over `grid`
+    /// ("KEY=START:STOP:COUNT" each) for `duration` s, writing `metrics`
+    /// (empty: all); refused as the CLI refuses it (ParamsError).
+    #[new]
+    #[pyo3(signature = (params, grid, duration, metrics = Vec::new(), overrides = Vec::new()))]
+    fn new(
+        params: &str,
+        grid: Vec<String>,
+        duration: f64,
+        metrics: Vec<String>,
+        overrides: Vec<String>,
+    ) -> PyResult<PySweep> {
+        drillstring_sim::sweep::Sweep::new(params, &overrides, &grid, duration, &metrics)
+            .map(|sweep| PySweep { sweep })
+            .map_err(|e| ParamsError::new_err(e.to_string()))
+    }
+
+    /// Every point of the grid (the first axis varying slowest).
+    fn points(&self) -> Vec<Vec<f64>> {
+        drillstring_sim::sweep::points(&self.sweep.axes)
+    }
+
+    /// The CSV header.
+    fn header(&self) -> String {
+        self.sweep.header()
+    }
+
+    /// Runs point `index` and returns its CSV row (a failed point is a row
+    /// that says so, with the reason).
+    fn row(&self, py: Python<'_>, index: usize) -> PyResult<String> {
+        let sweep = &self.sweep;
+        py.allow_threads(|| sweep.point_row(index))
+            .ok_or_else(|| PyValueError::new_err(format!("index = {index}: past the grid's end")))
+    }
+
+    /// The rows already in `output` that are points of this grid, by index
+    /// (resuming a sweep cut short); a file of another sweep is an error.
+    fn done(&self, output: &str) -> PyResult<std::collections::BTreeMap<usize, String>> {
+        self.sweep
+            .done(std::path::Path::new(output))
+            .map_err(|e| ParamsError::new_err(e.to_string()))
+    }
+}
+
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Simulator>()?;
+    m.add_class::<PySweep>()?;
     m.add_function(wrap_pyfunction!(modes, m)?)?;
     m.add("ParamsError", m.py().get_type::<ParamsError>())?;
     m.add("InputError", m.py().get_type::<InputError>())?;

@@ -85,5 +85,21 @@ class Simulator:
     def reset(self) -> None:
         """Back to the initial state and inputs."""
 
+class Sweep:
+    """A parameter sweep as `drillstring_sim sweep` sets it up and writes it."""
+
+    def __init__(
+        self, params: str, grid: list[str], duration: float, metrics: list[str] = ..., overrides: list[str] = ...
+    ) -> None:
+        """The sweep over `grid` ("KEY=START:STOP:COUNT" each); raises ParamsError as the CLI refuses."""
+    def points(self) -> list[list[float]]:
+        """Every point of the grid, the first axis varying slowest."""
+    def header(self) -> str:
+        """The CSV header."""
+    def row(self, index: int) -> str:
+        """Runs point `index` and returns its CSV row (a failed point says so, with the reason)."""
+    def done(self, output: str) -> dict[int, str]:
+        """The rows already in `output` that are points of this grid, by index."""
+
 def modes(params: str, overrides: list[str] = ..., count: Optional[int] = None) -> list[Mode]:
     """The natural modes of the non-spinning string, lowest first."""
