@@ -7,7 +7,9 @@
 
 use thiserror::Error;
 
+use crate::output::Sample;
 use crate::params::Params;
+use crate::rig::kpi::{BitSample, KpiWindow};
 use crate::Simulator;
 
 /// One axis of the grid: `KEY=START:STOP:COUNT` (COUNT values, evenly
@@ -109,6 +111,18 @@ pub const METRICS: &[(&str, &str)] = &[
         "largest stabilizer force on the string (N)",
     ),
     ("max_wob", "largest weight on bit (N)"),
+    (
+        "mse",
+        "Teale's mechanical specific energy over the second half (Pa; the drilling KPI's definition, docs/rig.md)",
+    ),
+    (
+        "whirl_ratio",
+        "the bit's mean orbital over mean spin speed over the second half (+1 forward synchronous, negative backward whirl; the KPI's definition)",
+    ),
+    (
+        "bit_bounces",
+        "times the bit left the hole bottom in the second half",
+    ),
 ];
 
 /// Checks metric names.
@@ -160,6 +174,8 @@ pub fn run_point(
     let n = sim.chain().body_count();
     let (mut lateral, mut reaction, mut wob) = (0.0f64, 0.0f64, 0.0f64);
     let (mut lo, mut hi, mut sum, mut count) = (f64::INFINITY, f64::NEG_INFINITY, 0.0, 0u64);
+    // The node's KPIs over the second half (a window that drops nothing).
+    let mut kpis = KpiWindow::new(duration, sim.setup().bit_radius);
     for k in 0..steps {
         sim.step().map_err(|e| e.to_string())?;
         let s = sim.state();
@@ -180,8 +196,21 @@ pub fn run_point(
             hi = hi.max(w);
             sum += w;
             count += 1;
+            let sample = Sample::capture(&sim);
+            let bit = &sample.bodies[n - 1];
+            kpis.push(BitSample {
+                time: sample.time,
+                omega: bit.omega,
+                wob: sample.wob,
+                tob: sample.tob,
+                rop: sample.rop,
+                on_bottom: sample.wob > 0.0,
+                lateral_x: bit.x,
+                lateral_y: bit.y,
+            });
         }
     }
+    let k = kpis.kpis();
     let mean = if count > 0 {
         sum / count as f64
     } else {
@@ -192,7 +221,16 @@ pub fn run_point(
     } else {
         f64::NAN
     };
-    Ok(vec![index, crate::units::rpm(mean), lateral, reaction, wob])
+    Ok(vec![
+        index,
+        crate::units::rpm(mean),
+        lateral,
+        reaction,
+        wob,
+        k.mse,
+        k.whirl_ratio,
+        f64::from(k.bit_bounces),
+    ])
 }
 
 /// A sweep over one params file.

@@ -131,3 +131,40 @@ fn a_two_axis_sweep_is_mapped_and_a_one_axis_one_is_refused() {
     let e = draw(&one, "max_wob", None, &png).unwrap_err().to_string();
     assert!(e.contains("exactly two axes"), "{e}");
 }
+
+#[test]
+fn mse_and_whirl_follow_their_definitions() {
+    use drillstring_sim::output::Sample;
+    use drillstring_sim::params::Params;
+    use drillstring_sim::Simulator;
+    let index = |name: &str| METRICS.iter().position(|(m, _)| *m == name).unwrap();
+    // Teale: MSE = W / A + 2 pi N T / (A R), from the second half's means
+    // of the samples simulate writes (2 pi N = omega).
+    let (duration, path) = (8.0, "params/drilling.yaml");
+    let values = run_point(path, &[], &[], &[], duration).expect("the point runs");
+    let (p, _) = Params::load(path, &[]).unwrap();
+    let mut sim = Simulator::new(&p).unwrap();
+    let steps = (duration / p.simulation.time_step).round() as u64;
+    let (mut w, mut t, mut r, mut om, mut n) = (0.0, 0.0, 0.0, 0.0, 0.0);
+    for k in 0..steps {
+        sim.step().unwrap();
+        if 2 * k >= steps {
+            let s = Sample::capture(&sim);
+            w += s.wob;
+            t += s.tob;
+            r += s.rop;
+            om += s.bodies.last().unwrap().omega;
+            n += 1.0;
+        }
+    }
+    let area = std::f64::consts::PI * p.bit.radius * p.bit.radius;
+    let mse = (w / n) / area + (om / n) * (t / n) / (area * (r / n));
+    let got = values[index("mse")];
+    assert!(mse > 0.0 && ((got - mse) / mse).abs() < 1e-9, "{got} vs {mse}");
+    // An unbalanced bit whirls forward, synchronously with its spin: the
+    // centre's orbit follows the centrifugal force of the offset mass.
+    let values = run_point("params/thesis_unbalance.yaml", &[], &[], &[], 2.0).expect("runs");
+    let whirl = values[index("whirl_ratio")];
+    assert!((whirl - 1.0).abs() < 0.01, "{whirl}");
+    assert_eq!(values[index("bit_bounces")], 0.0);
+}
