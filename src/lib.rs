@@ -25,6 +25,7 @@ pub mod realtime;
 pub mod rig;
 pub mod runner;
 pub mod sweep;
+pub mod sweep_parquet;
 pub mod topics;
 pub mod units;
 pub mod well;

@@ -160,11 +160,63 @@ fn mse_and_whirl_follow_their_definitions() {
     let area = std::f64::consts::PI * p.bit.radius * p.bit.radius;
     let mse = (w / n) / area + (om / n) * (t / n) / (area * (r / n));
     let got = values[index("mse")];
-    assert!(mse > 0.0 && ((got - mse) / mse).abs() < 1e-9, "{got} vs {mse}");
+    assert!(
+        mse > 0.0 && ((got - mse) / mse).abs() < 1e-9,
+        "{got} vs {mse}"
+    );
     // An unbalanced bit whirls forward, synchronously with its spin: the
     // centre's orbit follows the centrifugal force of the offset mass.
     let values = run_point("params/thesis_unbalance.yaml", &[], &[], &[], 2.0).expect("runs");
     let whirl = values[index("whirl_ratio")];
     assert!((whirl - 1.0).abs() < 0.01, "{whirl}");
     assert_eq!(values[index("bit_bounces")], 0.0);
+}
+
+#[test]
+fn a_parquet_table_holds_the_csvs_rows_column_by_column() {
+    use parquet::file::reader::{FileReader, SerializedFileReader};
+    use parquet::record::Field;
+    // A refused point (past the rated torque) gives nulls and a reason
+    // with commas and quotes in it.
+    let s = sweep(&[
+        "top.surface_torque=1000:70000:2",
+        "bit.cg_offset=0.0:0.01:2",
+    ]);
+    let csv = tmp("pq");
+    s.run(&csv, 2, || {}).unwrap();
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let pq = csv.with_extension("parquet");
+    drillstring_sim::sweep_parquet::write(&s, &text, &pq).unwrap();
+    let reader = SerializedFileReader::new(std::fs::File::open(&pq).unwrap()).unwrap();
+    let names: Vec<String> = reader
+        .metadata()
+        .file_metadata()
+        .schema_descr()
+        .columns()
+        .iter()
+        .map(|c| c.name().to_string())
+        .collect();
+    assert_eq!(names.join(","), text.lines().next().unwrap());
+    let rows: Vec<_> = reader
+        .get_row_iter(None)
+        .unwrap()
+        .map(|r| r.unwrap())
+        .collect();
+    let lines: Vec<&str> = text.lines().skip(1).collect();
+    assert_eq!(rows.len(), 4);
+    let mut failed = 0;
+    for (row, line) in rows.iter().zip(&lines) {
+        let fields: Vec<&str> = line.splitn(names.len(), ',').collect();
+        for ((_, value), text) in row.get_column_iter().zip(&fields) {
+            match value {
+                Field::Long(i) => assert_eq!(i.to_string(), *text),
+                Field::Double(x) => assert_eq!(x.to_bits(), text.parse::<f64>().unwrap().to_bits()),
+                Field::Str(v) => assert_eq!(*v, text.trim_matches('"').replace("\"\"", "\"")),
+                Field::Null => assert!(text.is_empty(), "{text}"),
+                other => panic!("unexpected {other:?}"),
+            }
+        }
+        failed += usize::from(fields[3] == "failed");
+    }
+    assert_eq!(failed, 2);
 }

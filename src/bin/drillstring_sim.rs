@@ -159,7 +159,8 @@ enum Command {
         /// Metrics to write (default: all of them).
         #[arg(long)]
         metric: Vec<String>,
-        /// The CSV to write (or resume).
+        /// The table to write (or resume): FILE.csv, or FILE.parquet (with
+        /// FILE.parquet.csv beside it, the CSV it resumes from).
         #[arg(long)]
         output: String,
         /// Worker threads (default: every core).
@@ -196,94 +197,93 @@ enum BagCommand {
 
 fn main() {
     let cli = Cli::parse();
-    let result =
-        match cli.command {
-            Command::Simulate {
-                params,
-                set,
-                duration,
-                output,
-                rate,
-                inputs,
-                namespace,
-            } => simulate(
-                &params,
-                &set,
-                duration,
-                &output,
-                rate,
-                inputs.as_deref(),
-                &namespace,
-            ),
-            Command::Modes {
-                params,
-                set,
-                count,
-                output,
-            } => modes(&params, &set, count, output.as_deref()),
-            Command::Bench {
-                params,
-                set,
-                segments,
-                duration,
-                repeat,
-            } => bench(&params, &set, &segments, duration, repeat),
-            Command::Plot {
-                input,
-                output_dir,
-                kpi_window,
-                bit_radius,
-            } => plot(&input, &output_dir, kpi_window, bit_radius),
-            Command::ParamsTable => {
-                print!("{}", drillstring_sim::params::spec::markdown_table());
-                Ok(())
-            }
-            Command::Campbell {
-                params,
-                set,
-                rpm,
-                count,
-                output,
-            } => campbell(&params, &set, &rpm, count, output.as_deref()),
-            Command::Bag {
-                command: BagCommand::Repair { dir },
-            } => repair(&dir),
-            Command::Sweep {
-                params,
-                set,
-                grid,
-                duration,
-                metric,
-                output,
-                jobs,
-                map,
-                map_metric,
-                boundary,
-            } => sweep(&params, &set, &grid, duration, &metric, &output, jobs).and_then(|first| {
-                match map {
-                    Some(png) => {
-                        let m = map_metric.unwrap_or(first);
-                        drillstring_sim::plot::sweep_map::draw(
-                            std::path::Path::new(&output),
-                            &m,
-                            boundary,
-                            std::path::Path::new(&png),
-                        )?;
-                        println!("wrote {png}");
-                        Ok(())
-                    }
-                    None => Ok(()),
+    let result = match cli.command {
+        Command::Simulate {
+            params,
+            set,
+            duration,
+            output,
+            rate,
+            inputs,
+            namespace,
+        } => simulate(
+            &params,
+            &set,
+            duration,
+            &output,
+            rate,
+            inputs.as_deref(),
+            &namespace,
+        ),
+        Command::Modes {
+            params,
+            set,
+            count,
+            output,
+        } => modes(&params, &set, count, output.as_deref()),
+        Command::Bench {
+            params,
+            set,
+            segments,
+            duration,
+            repeat,
+        } => bench(&params, &set, &segments, duration, repeat),
+        Command::Plot {
+            input,
+            output_dir,
+            kpi_window,
+            bit_radius,
+        } => plot(&input, &output_dir, kpi_window, bit_radius),
+        Command::ParamsTable => {
+            print!("{}", drillstring_sim::params::spec::markdown_table());
+            Ok(())
+        }
+        Command::Campbell {
+            params,
+            set,
+            rpm,
+            count,
+            output,
+        } => campbell(&params, &set, &rpm, count, output.as_deref()),
+        Command::Bag {
+            command: BagCommand::Repair { dir },
+        } => repair(&dir),
+        Command::Sweep {
+            params,
+            set,
+            grid,
+            duration,
+            metric,
+            output,
+            jobs,
+            map,
+            map_metric,
+            boundary,
+        } => sweep(&params, &set, &grid, duration, &metric, &output, jobs).and_then(
+            |(first, table)| match map {
+                Some(png) => {
+                    let m = map_metric.unwrap_or(first);
+                    drillstring_sim::plot::sweep_map::draw(
+                        std::path::Path::new(&table),
+                        &m,
+                        boundary,
+                        std::path::Path::new(&png),
+                    )?;
+                    println!("wrote {png}");
+                    Ok(())
                 }
-            }),
-            Command::Drag {
-                params,
-                set,
-                friction,
-                wob,
-                tob,
-                output_dir,
-            } => drag(&params, &set, &friction, wob, tob, output_dir.as_deref()),
-        };
+                None => Ok(()),
+            },
+        ),
+        Command::Drag {
+            params,
+            set,
+            friction,
+            wob,
+            tob,
+            output_dir,
+        } => drag(&params, &set, &friction, wob, tob, output_dir.as_deref()),
+    };
     if let Err(e) = result {
         eprintln!("error: {e:#}");
         std::process::exit(2);
@@ -298,9 +298,17 @@ fn sweep(
     metric: &[String],
     output: &str,
     jobs: Option<usize>,
-) -> Result<String> {
+) -> Result<(String, String)> {
     use drillstring_sim::sweep::Sweep;
     let sweep = Sweep::new(params, set, grid, duration, metric)?;
+    // A Parquet table is written at the end from the CSV the sweep keeps
+    // beside it to resume from (Parquet cannot be appended to row by row).
+    let parquet = output.ends_with(".parquet");
+    let table = if parquet {
+        format!("{output}.csv")
+    } else {
+        output.to_string()
+    };
     let jobs = jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
     let total = drillstring_sim::sweep::points(&sweep.axes).len() as u64;
     let bar = if std::io::stderr().is_terminal() {
@@ -309,7 +317,11 @@ fn sweep(
         indicatif::ProgressBar::hidden()
     };
     let started = std::time::Instant::now();
-    let summary = sweep.run(std::path::Path::new(output), jobs, || bar.inc(1))?;
+    let summary = sweep.run(std::path::Path::new(&table), jobs, || bar.inc(1))?;
+    if parquet {
+        let csv = std::fs::read_to_string(&table).with_context(|| format!("reading {table}"))?;
+        drillstring_sim::sweep_parquet::write(&sweep, &csv, std::path::Path::new(output))?;
+    }
     bar.finish_and_clear();
     let wall = started.elapsed().as_secs_f64();
     println!(
@@ -320,7 +332,7 @@ fn sweep(
         summary.skipped,
         summary.run as f64 / wall.max(1e-9)
     );
-    Ok(sweep.metrics[0].clone())
+    Ok((sweep.metrics[0].clone(), table))
 }
 
 fn drag(

@@ -40,6 +40,13 @@ def test_the_ray_sweep_writes_the_clis_file_and_resumes(tmp_path):
     assert p.returncode == 0, p.stderr[-3000:]
     assert "4 points: 2 run" in p.stdout and "2 already done" in p.stdout, p.stdout
     assert ray.read_text() == text
+    # A Parquet table: the same bytes as the CLI's from the same rows.
+    subprocess.run([str(CLI), "sweep", *ARGS, "--output", str(tmp_path / "cli.parquet")],
+                   cwd=ROOT, check=True, capture_output=True, timeout=300)
+    p = ray_sweep(tmp_path / "ray.parquet")
+    assert p.returncode == 0, p.stderr[-3000:]
+    assert (tmp_path / "ray.parquet.csv").read_text() == text
+    assert (tmp_path / "ray.parquet").read_bytes() == (tmp_path / "cli.parquet").read_bytes()
 
 
 def test_a_sweep_the_cli_refuses_is_refused_the_same_way(tmp_path):

@@ -393,6 +393,15 @@ impl PySweep {
             .ok_or_else(|| PyValueError::new_err(format!("index = {index}: past the grid's end")))
     }
 
+    /// Writes the sweep's CSV table `csv` (a path) as Parquet to `path`, as
+    /// `drillstring_sim sweep --output FILE.parquet` does.
+    fn write_parquet(&self, csv: &str, path: &str) -> PyResult<()> {
+        let text = std::fs::read_to_string(csv)
+            .map_err(|e| PyRuntimeError::new_err(format!("{csv}: {e}")))?;
+        drillstring_sim::sweep_parquet::write(&self.sweep, &text, std::path::Path::new(path))
+            .map_err(|e| PyRuntimeError::new_err(e.to_string()))
+    }
+
     /// The rows already in `output` that are points of this grid, by index
     /// (resuming a sweep cut short); a file of another sweep is an error.
     fn done(&self, output: &str) -> PyResult<std::collections::BTreeMap<usize, String>> {

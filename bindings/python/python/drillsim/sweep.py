@@ -46,8 +46,10 @@ def run(
     num_cpus: Optional[int] = None,
 ) -> dict:
     """Runs the sweep on Ray (a local instance if `address` is None) and
-    writes `output` as the CLI does; returns the counts of points, run,
-    skipped and failed. Raises ParamsError for a sweep the CLI refuses."""
+    writes `output` as the CLI does (FILE.csv, or FILE.parquet with the CSV
+    it resumes from beside it as FILE.parquet.csv); returns the counts of
+    points, run, skipped and failed. Raises ParamsError for a sweep the CLI
+    refuses."""
     try:
         import ray
     except ImportError as e:  # pragma: no cover - ray is installed by setup
@@ -55,6 +57,7 @@ def run(
     # Workers may start in another directory.
     args = (os.path.abspath(params), list(grid), duration, list(metrics), list(overrides))
     sweep = _core.Sweep(*args)
+    parquet, output = (output, output + ".csv") if output.endswith(".parquet") else (None, output)
     header, points = sweep.header(), sweep.points()
     status_field = len(grid) + 1
     done = sweep.done(output)
@@ -84,6 +87,8 @@ def run(
         for _, row in rows:
             f.write(row + "\n")
     os.replace(tmp, output)
+    if parquet:
+        sweep.write_parquet(output, parquet)
     return {"points": len(points), "run": len(todo), "skipped": len(done), "failed": failed}
 
 
@@ -94,7 +99,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     p.add_argument("--grid", action="append", required=True, metavar="KEY=START:STOP:COUNT")
     p.add_argument("--duration", type=float, required=True, help="sim time per point (s)")
     p.add_argument("--metric", action="append", default=[], help="metrics to write (default: all)")
-    p.add_argument("--output", required=True, help="the CSV to write (or resume)")
+    p.add_argument("--output", required=True, help="the table to write (or resume): FILE.csv or FILE.parquet")
     p.add_argument("--ray", default=None, metavar="ADDRESS",
                    help="a Ray cluster's address (default: start a local instance)")
     p.add_argument("--num-cpus", type=int, default=None, help="workers of a local instance")
