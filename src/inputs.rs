@@ -5,7 +5,7 @@
 use thiserror::Error;
 
 use crate::params::{DriveController, HoistMode, Params};
-use crate::rig::top_drive::UnstableGains;
+use crate::rig::top_drive::UnstableControllers;
 use crate::rig::{DriveCommand, HoistCommand, TopDrive};
 
 /// The VARD tool command.
@@ -116,9 +116,7 @@ pub struct InputLimits {
 pub struct DriveLimits {
     pub max_speed: f64,
     pub max_acceleration: f64,
-    /// stiff_pi's and z_torque's, and soft_speed's (see `TopDrive::unstable`).
-    pub unstable_stiff: Option<UnstableGains>,
-    pub unstable_soft: Option<UnstableGains>,
+    pub unstable: UnstableControllers,
 }
 
 /// The drawworks' rated limits.
@@ -139,8 +137,7 @@ impl InputLimits {
             drive: p.top_drive.enabled.then_some(DriveLimits {
                 max_speed: p.top_drive.max_speed,
                 max_acceleration: p.top_drive.max_acceleration,
-                unstable_stiff: None,
-                unstable_soft: None,
+                unstable: UnstableControllers::default(),
             }),
             hoist: p.drawworks.enabled.then_some(HoistLimits {
                 max_velocity: p.drawworks.max_block_velocity,
@@ -154,8 +151,7 @@ impl InputLimits {
     /// model, which checks the gains) refused as switch targets.
     pub fn with_drive(mut self, td: Option<&TopDrive>) -> InputLimits {
         if let (Some(d), Some(td)) = (&mut self.drive, td) {
-            d.unstable_stiff = td.unstable_stiff;
-            d.unstable_soft = td.unstable_soft;
+            d.unstable = td.unstable;
         }
         self
     }
@@ -184,8 +180,7 @@ impl InputLimits {
         let Some(DriveLimits {
             max_speed: max,
             max_acceleration,
-            unstable_stiff,
-            unstable_soft,
+            unstable,
         }) = self.drive
         else {
             return Err(InputError {
@@ -206,7 +201,8 @@ impl InputLimits {
             return Ok(());
         }
         let field = format!("{prefix}.controller");
-        let unstable = match DriveController::from_name(controller) {
+        let chosen = match DriveController::from_name(controller) {
+            Some(c) => c,
             None => {
                 let names: Vec<&str> = DriveController::NAMES.iter().map(|(n, _)| *n).collect();
                 return Err(InputError {
@@ -218,18 +214,9 @@ impl InputLimits {
                     ),
                 });
             }
-            Some(DriveController::SoftSpeed) => unstable_soft,
-            Some(DriveController::Torque) => None,
-            Some(_) => unstable_stiff,
         };
-        if let Some(u) = unstable {
-            let band = u
-                .band
-                .map_or("no P is stable with that I".to_string(), |(lo, hi)| {
-                    format!(
-                        "with that I the loop is stable for P in ({lo:.6e}, {hi:.6e}) N m s/rad"
-                    )
-                });
+        if let Some(u) = unstable.of(chosen) {
+            let band = u.band_text();
             return Err(InputError {
                 field,
                 value: format!("{controller:?}"),

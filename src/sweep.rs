@@ -7,7 +7,6 @@
 
 use thiserror::Error;
 
-use crate::output::Sample;
 use crate::params::Params;
 use crate::rig::kpi::{BitSample, KpiWindow};
 use crate::Simulator;
@@ -178,11 +177,11 @@ pub fn run_point(
     let mut kpis = KpiWindow::new(duration, sim.setup().bit_radius);
     for k in 0..steps {
         sim.step().map_err(|e| e.to_string())?;
-        let s = sim.state();
-        for (b, body) in s.bodies.iter().zip(&sim.chain().bodies) {
+        let (s, chain) = (sim.state(), sim.chain());
+        for i in 0..n {
             // The geometric centre, not the centre of gravity (the bit's
             // may be off axis).
-            let centre = b.position - b.orientation * body.cg_offset;
+            let centre = s.centre(chain, i);
             lateral = lateral.max(centre.x.hypot(centre.y));
         }
         let f = sim.last_forces();
@@ -196,15 +195,17 @@ pub fn run_point(
             hi = hi.max(w);
             sum += w;
             count += 1;
-            let sample = Sample::capture(&sim);
-            let bit = &sample.bodies[n - 1];
+            // What Sample::capture gives for the bit, without building
+            // the whole sample every step.
+            let bit = s.centre(chain, n - 1);
+            let bit_wob = f.bit_axial_load(sim.setup());
             kpis.push(BitSample {
-                time: sample.time,
-                omega: bit.omega,
-                wob: sample.wob,
-                tob: sample.tob,
-                rop: sample.rop,
-                on_bottom: sample.wob > 0.0,
+                time: s.time,
+                omega: w,
+                wob: bit_wob,
+                tob: f.tob(),
+                rop: f.bit.rop,
+                on_bottom: bit_wob > 0.0,
                 lateral_x: bit.x,
                 lateral_y: bit.y,
             });
@@ -419,7 +420,19 @@ impl Sweep {
         });
         written.map_err(io)?;
         drop(file);
-        // In point order, so that the same sweep gives the same file.
+        self.write_sorted(output)?;
+        Ok(Summary {
+            points: all.len(),
+            run: todo.len(),
+            skipped: done.len(),
+            failed: failed.into_inner(),
+        })
+    }
+
+    /// Rewrites `output` in point order, so that the same sweep gives the
+    /// same file whatever order its points finished in.
+    pub fn write_sorted(&self, output: &std::path::Path) -> Result<(), SweepError> {
+        let io = |e: std::io::Error| SweepError::Resume(format!("{}: {e}", output.display()));
         let text = std::fs::read_to_string(output).map_err(io)?;
         let mut rows: Vec<(usize, &str)> = text
             .lines()
@@ -427,7 +440,7 @@ impl Sweep {
             .filter_map(|l| Some((l.split(',').next()?.parse().ok()?, l)))
             .collect();
         rows.sort_by_key(|r| r.0);
-        let mut sorted = format!("{header}\n");
+        let mut sorted = format!("{}\n", self.header());
         for (_, l) in rows {
             sorted.push_str(l);
             sorted.push('\n');
@@ -435,13 +448,7 @@ impl Sweep {
         let tmp = output.with_extension("csv.tmp");
         std::fs::write(&tmp, sorted)
             .and_then(|()| std::fs::rename(&tmp, output))
-            .map_err(io)?;
-        Ok(Summary {
-            points: all.len(),
-            run: todo.len(),
-            skipped: done.len(),
-            failed: failed.into_inner(),
-        })
+            .map_err(io)
     }
 
     /// Whether a kept row is the point it claims (the grid values match).

@@ -71,10 +71,9 @@ pub struct TopDrive {
     /// trips (s, 0: never), and that speed (rad/s).
     pub stall_time: f64,
     pub stall_speed: f64,
-    /// The design rules' gains of a controller not in use at the start
-    /// that would make the loop unstable (stiff: stiff_pi and z_torque).
-    pub unstable_stiff: Option<UnstableGains>,
-    pub unstable_soft: Option<UnstableGains>,
+    /// The design rules' gains of the controllers not in use at the start
+    /// that would make the loop unstable.
+    pub unstable: UnstableControllers,
 }
 
 /// A controller's gains that make the drive's loop unstable, and the band
@@ -83,6 +82,38 @@ pub struct TopDrive {
 pub struct UnstableGains {
     pub gains: PiGains,
     pub band: Option<(f64, f64)>,
+}
+
+impl UnstableGains {
+    /// What P would do with these gains' I.
+    pub fn band_text(&self) -> String {
+        match self.band {
+            Some((lo, hi)) => {
+                format!("with that I the loop is stable for P in ({lo:.6e}, {hi:.6e}) N m s/rad")
+            }
+            None => "no P is stable with that I".to_string(),
+        }
+    }
+}
+
+/// The gain sets that make the loop unstable: the stiff one (stiff_pi
+/// and z_torque's inner loop) and the soft one (soft_speed).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct UnstableControllers {
+    pub stiff: Option<UnstableGains>,
+    pub soft: Option<UnstableGains>,
+}
+
+impl UnstableControllers {
+    /// The gains of controller `c` if they make the loop unstable (a
+    /// switch to it is then refused).
+    pub fn of(&self, c: DriveController) -> Option<UnstableGains> {
+        match c {
+            DriveController::Torque => None,
+            DriveController::StiffPi | DriveController::ZTorque => self.stiff,
+            DriveController::SoftSpeed => self.soft,
+        }
+    }
 }
 
 /// What the rig asks of the drive (latched with the other inputs).
@@ -220,33 +251,29 @@ impl TopDrive {
         // Gains set by hand must be stable, and so must the gains of the
         // controller the run starts with; a rule's gains for a controller
         // not in use only refuse a switch to it.
+        let mut unstable = UnstableControllers::default();
         let uses = |c: DriveController| p.controller == c;
-        for (check, given, in_use) in [
+        for (check, given, in_use, slot) in [
             (
-                &stiff_check,
+                stiff_check,
                 p.stiff_p > 0.0 || p.stiff_i > 0.0,
                 uses(DriveController::StiffPi) || uses(DriveController::ZTorque),
+                &mut unstable.stiff,
             ),
             (
-                &soft_check,
+                soft_check,
                 p.soft_p > 0.0 || p.soft_i > 0.0,
                 uses(DriveController::SoftSpeed),
+                &mut unstable.soft,
             ),
         ] {
-            if let Err(e) = check {
+            if let Some((error, gains)) = check {
                 if given || in_use {
-                    return Err(e.clone());
+                    return Err(error);
                 }
+                *slot = Some(gains);
             }
         }
-        let unstable = |check: &Result<(), ParamError>, g: PiGains| {
-            check.is_err().then(|| UnstableGains {
-                gains: g,
-                band: drive_loop.p_range(g.i),
-            })
-        };
-        let unstable_stiff = unstable(&stiff_check, stiff);
-        let unstable_soft = unstable(&soft_check, soft);
         Ok(TopDrive {
             inertia: j,
             gear_ratio: p.gear_ratio,
@@ -261,19 +288,8 @@ impl TopDrive {
             z_torque_time_constant: z_tau,
             stall_time: p.stall_time,
             stall_speed: p.stall_speed,
-            unstable_stiff,
-            unstable_soft,
+            unstable,
         })
-    }
-
-    /// The gains of controller `c` if they make the drive's loop unstable
-    /// (a switch to it is then refused).
-    pub fn unstable(&self, c: DriveController) -> Option<UnstableGains> {
-        match c {
-            DriveController::Torque => None,
-            DriveController::StiffPi | DriveController::ZTorque => self.unstable_stiff,
-            DriveController::SoftSpeed => self.unstable_soft,
-        }
     }
 
     /// The reflection coefficient of torsional waves at the top for a PI
@@ -425,15 +441,31 @@ impl Gain {
 /// the largest stable I for the P if the I was set and the P is stable
 /// alone, else the stable band of P for the I (with `rule_hint` on it when
 /// the P came from the design rule), else the I, which no P can hold.
+/// The refusal (none if stable) comes with the gains and their band.
 fn check_gains(
     l: &DriveLoop,
     g: PiGains,
+    keys: [Gain; 2],
+    rule_hint: &dyn Fn((f64, f64)) -> String,
+) -> Option<(ParamError, UnstableGains)> {
+    if l.is_stable(g) {
+        return None;
+    }
+    let unstable = UnstableGains {
+        gains: g,
+        band: l.p_range(g.i),
+    };
+    Some((refusal(l, unstable, keys, rule_hint), unstable))
+}
+
+/// The error for `u`, named as `check_gains` says.
+fn refusal(
+    l: &DriveLoop,
+    u: UnstableGains,
     [kp, ki]: [Gain; 2],
     rule_hint: &dyn Fn((f64, f64)) -> String,
-) -> Result<(), ParamError> {
-    if l.is_stable(g) {
-        return Ok(());
-    }
+) -> ParamError {
+    let g = u.gains;
     let what = format!(
         "with P = {:.6e} N m s/rad and I = {:.6e} N m/rad the top drive's speed loop, sampled every {} s with a torque lag of {} s on {:.6e} kg m^2, is unstable (spectral radius {:.6})",
         g.p,
@@ -445,23 +477,20 @@ fn check_gains(
     );
     if ki.given() {
         if let Some(max) = l.max_i(g.p) {
-            return Err(ki.refuse(format!(
+            return ki.refuse(format!(
                 "{what}; with that P the largest stable I is {max:.6e} N m/rad"
-            )));
+            ));
         }
     }
-    match l.p_range(g.i) {
+    match u.band {
         Some(band) => {
             let hint = if kp.given() {
                 String::new()
             } else {
                 format!(" ({})", rule_hint(band))
             };
-            Err(kp.refuse(format!(
-                "{what}; with that I the loop is stable for P in ({:.6e}, {:.6e}) N m s/rad{hint}",
-                band.0, band.1
-            )))
+            kp.refuse(format!("{what}; {}{hint}", u.band_text()))
         }
-        None => Err(ki.refuse(format!("{what}; no P is stable with that I"))),
+        None => ki.refuse(format!("{what}; {}", u.band_text())),
     }
 }

@@ -393,6 +393,13 @@ impl PySweep {
             .ok_or_else(|| PyValueError::new_err(format!("index = {index}: past the grid's end")))
     }
 
+    /// Rewrites `output` in point order, as the CLI does at a sweep's end.
+    fn write_sorted(&self, output: &str) -> PyResult<()> {
+        self.sweep
+            .write_sorted(std::path::Path::new(output))
+            .map_err(|e| PyRuntimeError::new_err(e.to_string()))
+    }
+
     /// Writes the sweep's CSV table `csv` (a path) as Parquet to `path`, as
     /// `drillstring_sim sweep --output FILE.parquet` does.
     fn write_parquet(&self, csv: &str, path: &str) -> PyResult<()> {

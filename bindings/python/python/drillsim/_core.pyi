@@ -98,6 +98,8 @@ class Sweep:
         """The CSV header."""
     def row(self, index: int) -> str:
         """Runs point `index` and returns its CSV row (a failed point says so, with the reason)."""
+    def write_sorted(self, output: str) -> None:
+        """Rewrites `output` in point order, as the CLI does at a sweep's end."""
     def write_parquet(self, csv: str, path: str) -> None:
         """Writes the CSV table `csv` as Parquet to `path`, as the CLI does for FILE.parquet."""
     def done(self, output: str) -> dict[int, str]:

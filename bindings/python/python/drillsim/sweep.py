@@ -79,14 +79,7 @@ def run(
             failed += row.split(",")[status_field] == "failed"
             f.write(row + "\n")
             f.flush()
-    # In point order, so that the same sweep gives the same file.
-    rows = sorted(sweep.done(output).items())
-    tmp = output + ".tmp"
-    with open(tmp, "w") as f:
-        f.write(header + "\n")
-        for _, row in rows:
-            f.write(row + "\n")
-    os.replace(tmp, output)
+    sweep.write_sorted(output)
     if parquet:
         sweep.write_parquet(output, parquet)
     return {"points": len(points), "run": len(todo), "skipped": len(done), "failed": failed}
