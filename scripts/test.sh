@@ -14,6 +14,8 @@ echo "== cargo doc --no-deps (warnings denied)"
 RUSTDOCFLAGS="-D warnings" cargo doc --release --no-deps --quiet
 echo "== Rust tests (cargo test --release)"
 cargo test --release
+echo "== the patched dependencies' own tests of their fixes (scripts/test_vendor.sh)"
+scripts/test_vendor.sh
 # shellcheck disable=SC1091
 . "$root/install/env.sh"
 echo "== Python bindings (pytest tests/python)"

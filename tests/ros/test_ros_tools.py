@@ -87,7 +87,10 @@ def test_first_service_call_of_a_new_process_is_fast(ros, start_node):
         latencies.append(float(last))
     # Loopback: discovery is done when the service is ready; what is left is
     # one request and one reply (was 3 s every time: the Fast DDS heartbeat
-    # period). The typical call is tens of ms. A request can arrive before
+    # period; then one call in ~60, when the request came before the node
+    # matched the client's writer and Fast DDS ignored the node's request to
+    # resend it: the node now keeps such a sample and delivers it on the
+    # match). The typical call is tens of ms. A request can arrive before
     # the node has discovered the client's reply reader; the reply then waits
     # for that match (it was lost before: the call hung, seen in CI). That
     # wait is one discovery round trip on loopback, so every call stays

@@ -2,7 +2,7 @@
 //! frequencies, static axial force profiles, energy conservation, the two
 //! kinds of damping and whirl, exact rotation over many turns, determinism.
 
-mod common;
+use crate::common;
 
 use common::*;
 use drillstring_sim::analysis::fit::rms;

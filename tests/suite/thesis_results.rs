@@ -2,7 +2,7 @@
 //! simulator. Each test names the physical fact it checks; tolerances are
 //! justified where they are set.
 
-mod common;
+use crate::common;
 
 use common::*;
 use drillstring_sim::analysis::fit::{linear_fit, rms};

@@ -1,7 +1,7 @@
 //! The node's drilling KPIs on the scenarios that show them: the thesis's
 //! unbalanced bit whirls forward in step with its rotation (whirl ratio 1).
 
-mod common;
+use crate::common;
 
 use common::scenario;
 use drillstring_sim::msgs::DrillingKpis;

@@ -6,7 +6,7 @@
 //! WOB setpoint with the mass balance of drilling (block speed = ROP) and
 //! respects its ROP limit, and its gains are the design rule's.
 
-mod common;
+use crate::common;
 
 use common::{rel, run_sim, scenario};
 use drillstring_sim::inputs::{InputLimits, Inputs};

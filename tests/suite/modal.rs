@@ -2,7 +2,7 @@
 //! closed forms (thesis Table 3, fixed-free rods, Euler buckling), against
 //! the time-domain simulator, and the Campbell diagram.
 
-mod common;
+use crate::common;
 
 use common::*;
 use drillstring_sim::analysis::spectrum::amplitude_spectrum;

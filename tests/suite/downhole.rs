@@ -4,7 +4,7 @@
 //! string below it, rpm is the body's, and telemetry delivers one sample
 //! per interval a latency after it was taken.
 
-mod common;
+use crate::common;
 
 use common::scenario;
 use drillstring_sim::msgs::DownholeSample;

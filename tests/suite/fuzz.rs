@@ -7,7 +7,7 @@
 //!
 //! `DRILLSTRING_FUZZ_CASES` sets the cases per property (CI: the defaults
 //! below, about ten seconds in all); a long local run: `DRILLSTRING_FUZZ_CASES=100000
-//! cargo test --release --test fuzz`.
+//! cargo test --release --test suite fuzz`.
 
 use drillstring_sim::inputs::{InputLimits, VardCommand};
 use drillstring_sim::msgs;

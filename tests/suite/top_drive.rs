@@ -6,7 +6,7 @@
 //! stable range named when they make the drive's sampled loop unstable (a
 //! bound the full simulation confirms), and a setpoint's own ramp rate.
 
-mod common;
+use crate::common;
 
 use common::{rel, scenario, upward_crossings};
 use drillstring_sim::dynamics::solver::StepError;

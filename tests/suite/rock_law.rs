@@ -5,7 +5,7 @@
 //! no penetration) and the cutting regime; and the drilling scenario on
 //! bottom against the figures docs/model.md quotes for it.
 
-mod common;
+use crate::common;
 
 use std::f64::consts::PI;
 

@@ -2,7 +2,7 @@
 //! inputs to the same outputs, bit for bit; figures are drawn from a CSV and
 //! from a bag, at their stated size.
 
-mod common;
+use crate::common;
 
 use std::path::Path;
 

@@ -1,7 +1,7 @@
 //! The static equilibrium the simulator starts from
 //! (`initial.static_equilibrium`).
 
-mod common;
+use crate::common;
 
 use common::*;
 use drillstring_sim::Simulator;

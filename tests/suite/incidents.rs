@@ -4,7 +4,7 @@
 //! ones happen at their time, and a run with injected incidents replayed
 //! from its bag is the same bit for bit.
 
-mod common;
+use crate::common;
 
 use std::f64::consts::PI;
 use std::path::Path;

@@ -4,7 +4,7 @@
 //! cannot be right are refused naming the key, the value and what is
 //! allowed.
 
-mod common;
+use crate::common;
 
 use common::rel;
 use drillstring_sim::modal::{natural_modes, Direction};
