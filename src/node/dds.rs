@@ -252,6 +252,7 @@ fn start_node(
     cmd_tx: &mpsc::Sender<Command>,
 ) -> Result<(Node, ros2_client::Gid), NodeError> {
     let own = ros2_client::Gid::from(rustdds::RTPSEntity::guid(&dp));
+    announce_type_hashes(&dp);
     let context = Context::from_domain_participant(dp).map_err(dds("context"))?;
     let started = Arc::new(AtomicBool::new(false));
     let options = super::parameters::node_options(set, cmd_tx.clone(), started.clone());
@@ -263,6 +264,24 @@ fn start_node(
     let spinner = node.spinner().map_err(dds("spinner"))?;
     tokio::spawn(spinner.spin());
     Ok((node, own))
+}
+
+/// Announces each topic type's RIHS01 hash in discovery as rmw does: the
+/// USER_DATA of every reader and writer of the type holds
+/// `typehash=RIHS01_<hex>;` (rmw_dds_common's encoding), which the ROS graph
+/// API reads back (`ros2 topic info -v`, `TopicEndpointInfo.topic_type_hash`)
+/// and rosbag2 records. Types the crate has no definition of (the services,
+/// rosout's `rcl_interfaces/msg/Log`) are announced without one, as before.
+fn announce_type_hashes(dp: &rustdds::DomainParticipant) {
+    for spec in topics::ALL {
+        let (package, ty) = spec.package_and_type();
+        if let Some(hash) = msgs::type_hash::rihs01(spec.type_name) {
+            dp.set_user_data_for_type(
+                &ros2_client::MessageTypeName::new(package, ty).dds_msg_type(),
+                format!("typehash={hash};").into_bytes(),
+            );
+        }
+    }
 }
 
 /// How long after its start a node yields to another live node of the same

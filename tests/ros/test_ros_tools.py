@@ -100,6 +100,37 @@ def test_first_service_call_of_a_new_process_is_fast(ros, start_node):
     assert latencies[-1] < 1.0, latencies
 
 
+def test_endpoints_announce_the_type_hashes_rosidl_computes(ros, start_node):
+    """Every reader and writer of the node's own message types carries the
+    type's RIHS01 hash in discovery (rmw's `typehash=...;` USER_DATA), equal
+    to the hash rosidl generated; before, endpoints showed an unset hash."""
+    from test_bag import rosidl_hash
+    n = start_node()
+    wait_for_service_node(ros, n)
+    outputs = ["bit_state", "span_lateral_displacement", "stabilizer_reactions", "surface_state",
+               "drilling_kpis", "/clock", "/diagnostics"]
+    inputs = ["surface_torque", "hook_load", "vard_command", "speed_setpoint", "drawworks_command"]
+    full = lambda t: t if t.startswith("/") else n.topic(t)  # noqa: E731
+
+    def ours(infos):
+        return [i for i in infos if i.node_name == "drillstring_sim" and i.node_namespace == n.namespace]
+
+    def endpoints():
+        got = {}
+        for t in outputs:
+            got[(t, "pub")] = ours(ros.node.get_publishers_info_by_topic(full(t)))
+        for t in inputs:
+            got[(t, "sub")] = ours(ros.node.get_subscriptions_info_by_topic(full(t)))
+        return got
+
+    ros.spin_until(lambda: all(endpoints().values()), 20.0, "the node's endpoints with its node name")
+    for (topic, kind), infos in endpoints().items():
+        for info in infos:
+            h = info.topic_type_hash
+            assert h.version == 1, (topic, kind, h.version)
+            assert f"RIHS01_{bytes(h.value).hex()}" == rosidl_hash(info.topic_type), (topic, kind, info.topic_type)
+
+
 def test_clock_has_one_type(ros, start_node):
     n = start_node()
     wait_for_service_node(ros, n)
