@@ -131,6 +131,27 @@ pub mod std_srvs {
         pub structure_needs_at_least_one_member: u8,
     }
 
+    impl TriggerRequest {
+        pub const TYPE_NAME: &'static str = "std_srvs/srv/Trigger_Request";
+        /// As rosidl describes an empty request: its placeholder field.
+        pub const DEFINITION: &'static str = "uint8 structure_needs_at_least_one_member\n";
+    }
+
+    impl TriggerResponse {
+        pub const TYPE_NAME: &'static str = "std_srvs/srv/Trigger_Response";
+        pub const DEFINITION: &'static str = "bool success\nstring message\n";
+    }
+
+    impl SetBoolRequest {
+        pub const TYPE_NAME: &'static str = "std_srvs/srv/SetBool_Request";
+        pub const DEFINITION: &'static str = "bool data\n";
+    }
+
+    impl SetBoolResponse {
+        pub const TYPE_NAME: &'static str = "std_srvs/srv/SetBool_Response";
+        pub const DEFINITION: &'static str = "bool success\nstring message\n";
+    }
+
     /// `std_srvs/srv/Trigger` response.
     #[derive(Debug, Clone, PartialEq, Eq, Default, Serialize, Deserialize)]
     pub struct TriggerResponse {
@@ -152,9 +173,40 @@ pub mod std_srvs {
     }
 }
 
-/// The definition text of a type by its full name (`pkg/msg/Type`).
+/// service_msgs: what every service's `_Event` type holds.
+pub mod service_msgs {
+    /// `service_msgs/msg/ServiceEventInfo` (only its description is used).
+    pub struct ServiceEventInfo;
+
+    impl ServiceEventInfo {
+        pub const TYPE_NAME: &'static str = "service_msgs/msg/ServiceEventInfo";
+        pub const DEFINITION: &'static str = "uint8 REQUEST_SENT = 0\nuint8 REQUEST_RECEIVED = 1\n\
+            uint8 RESPONSE_SENT = 2\nuint8 RESPONSE_RECEIVED = 3\nuint8 event_type\n\
+            builtin_interfaces/Time stamp\nchar[16] client_gid\nint64 sequence_number\n";
+    }
+}
+
+/// The services the node serves, by full name (`pkg/srv/Service`).
+pub const SERVICES: [&str; 4] = [
+    "std_srvs/srv/Trigger",
+    "std_srvs/srv/SetBool",
+    "drillstring_sim/srv/StepSimulation",
+    "drillstring_sim/srv/InjectIncident",
+];
+
+/// The definition text of a type by its full name (`pkg/msg/Type`, or a
+/// service's `pkg/srv/Service_Request` / `_Response`).
 pub fn definition(type_name: &str) -> Option<&'static str> {
     Some(match type_name {
+        service_msgs::ServiceEventInfo::TYPE_NAME => service_msgs::ServiceEventInfo::DEFINITION,
+        std_srvs::TriggerRequest::TYPE_NAME => std_srvs::TriggerRequest::DEFINITION,
+        std_srvs::TriggerResponse::TYPE_NAME => std_srvs::TriggerResponse::DEFINITION,
+        std_srvs::SetBoolRequest::TYPE_NAME => std_srvs::SetBoolRequest::DEFINITION,
+        std_srvs::SetBoolResponse::TYPE_NAME => std_srvs::SetBoolResponse::DEFINITION,
+        StepSimulationRequest::TYPE_NAME => StepSimulationRequest::DEFINITION,
+        StepSimulationResponse::TYPE_NAME => StepSimulationResponse::DEFINITION,
+        InjectIncidentRequest::TYPE_NAME => InjectIncidentRequest::DEFINITION,
+        InjectIncidentResponse::TYPE_NAME => InjectIncidentResponse::DEFINITION,
         std_msgs::Time::TYPE_NAME => std_msgs::Time::DEFINITION,
         std_msgs::Header::TYPE_NAME => std_msgs::Header::DEFINITION,
         rosgraph_msgs::Clock::TYPE_NAME => rosgraph_msgs::Clock::DEFINITION,

@@ -166,6 +166,75 @@ pub fn type_description(type_name: &str) -> Option<TypeDescription> {
     })
 }
 
+/// A field holding a nested type (`array`: a sequence bounded to 1).
+fn nested_field(name: &str, type_name: &str, bounded_to_one: bool) -> Field {
+    Field {
+        name: name.to_string(),
+        ty: FieldType {
+            type_id: NESTED_TYPE + if bounded_to_one { BOUNDED_SEQUENCE } else { 0 },
+            capacity: u64::from(bounded_to_one),
+            string_capacity: 0,
+            nested_type_name: type_name.to_string(),
+        },
+    }
+}
+
+/// The description of a service (`pkg/srv/Service`) as rosidl makes it:
+/// the service type holds `request_message`, `response_message` and
+/// `event_message`; `Service_Event` holds a `service_msgs/ServiceEventInfo`
+/// and a request and a response each as a sequence bounded to 1 (REP 2011,
+/// rosidl's `generate_type_description` for services). rmw announces this
+/// hash on both of the service's topics.
+pub fn service_description(service: &str) -> Option<TypeDescription> {
+    let (request, response, event) = (
+        format!("{service}_Request"),
+        format!("{service}_Response"),
+        format!("{service}_Event"),
+    );
+    let main = IndividualType {
+        type_name: service.to_string(),
+        fields: vec![
+            nested_field("request_message", &request, false),
+            nested_field("response_message", &response, false),
+            nested_field("event_message", &event, false),
+        ],
+    };
+    let event_type = IndividualType {
+        type_name: event.clone(),
+        fields: vec![
+            nested_field(
+                "info",
+                super::service_msgs::ServiceEventInfo::TYPE_NAME,
+                false,
+            ),
+            nested_field("request", &request, true),
+            nested_field("response", &response, true),
+        ],
+    };
+    let mut referenced = BTreeMap::new();
+    for name in [
+        &request,
+        &response,
+        super::service_msgs::ServiceEventInfo::TYPE_NAME,
+    ] {
+        let d = type_description(name)?;
+        for t in d.referenced_type_descriptions {
+            referenced.insert(t.type_name.clone(), t);
+        }
+        referenced.insert(name.to_string(), d.type_description);
+    }
+    referenced.insert(event, event_type);
+    Some(TypeDescription {
+        type_description: main,
+        referenced_type_descriptions: referenced.into_values().collect(),
+    })
+}
+
+/// The RIHS01 hash of a service the node serves (`pkg/srv/Service`).
+pub fn service_rihs01(service: &str) -> Option<String> {
+    service_description(service).map(|d| d.rihs01())
+}
+
 fn nested_names(t: &IndividualType) -> Vec<String> {
     t.fields
         .iter()

@@ -270,16 +270,34 @@ fn start_node(
 /// USER_DATA of every reader and writer of the type holds
 /// `typehash=RIHS01_<hex>;` (rmw_dds_common's encoding), which the ROS graph
 /// API reads back (`ros2 topic info -v`, `TopicEndpointInfo.topic_type_hash`)
-/// and rosbag2 records. Types the crate has no definition of (the services,
-/// rosout's `rcl_interfaces/msg/Log`) are announced without one, as before.
+/// and rosbag2 records. A service's request and response topics both carry
+/// the service type's hash, as rmw does. Types the crate has no definition
+/// of (ros2-client's parameter services and rosout's
+/// `rcl_interfaces/msg/Log`) are announced without one.
 fn announce_type_hashes(dp: &rustdds::DomainParticipant) {
+    let announce = |dds_type: &str, hash: String| {
+        dp.set_user_data_for_type(dds_type, format!("typehash={hash};").into_bytes())
+    };
     for spec in topics::ALL {
         let (package, ty) = spec.package_and_type();
         if let Some(hash) = msgs::type_hash::rihs01(spec.type_name) {
-            dp.set_user_data_for_type(
+            announce(
                 &ros2_client::MessageTypeName::new(package, ty).dds_msg_type(),
-                format!("typehash={hash};").into_bytes(),
+                hash,
             );
+        }
+    }
+    for service in msgs::SERVICES {
+        let (Some(hash), Some((package, ty))) = (
+            msgs::type_hash::service_rihs01(service),
+            service.split_once("/srv/"),
+        ) else {
+            continue;
+        };
+        // ros2-client's DDS names of the two types (`dds_request_type` is
+        // private to it): `pkg::srv::dds_::Service_Request_`.
+        for part in ["Request", "Response"] {
+            announce(&format!("{package}::srv::dds_::{ty}_{part}_"), hash.clone());
         }
     }
 }

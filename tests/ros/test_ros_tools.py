@@ -129,6 +129,22 @@ def test_endpoints_announce_the_type_hashes_rosidl_computes(ros, start_node):
             h = info.topic_type_hash
             assert h.version == 1, (topic, kind, h.version)
             assert f"RIHS01_{bytes(h.value).hex()}" == rosidl_hash(info.topic_type), (topic, kind, info.topic_type)
+    # A service's request reader and reply writer carry the service type's
+    # hash (as rmw announces them; the DDS topic names, unmangled).
+    services = {"reset": "std_srvs/srv/Trigger", "pause": "std_srvs/srv/SetBool",
+                "step": "drillstring_sim/srv/StepSimulation",
+                "inject_incident": "drillstring_sim/srv/InjectIncident"}
+    base = f"{n.namespace}/"
+
+    def service_endpoints(name):
+        return (ours(ros.node.get_subscriptions_info_by_topic(f"rq{base}{name}Request", no_mangle=True))
+                + ours(ros.node.get_publishers_info_by_topic(f"rr{base}{name}Reply", no_mangle=True)))
+
+    ros.spin_until(lambda: all(len(service_endpoints(s)) == 2 for s in services), 20.0, "the service endpoints")
+    for name, srv in services.items():
+        for info in service_endpoints(name):
+            h = info.topic_type_hash
+            assert (h.version, f"RIHS01_{bytes(h.value).hex()}") == (1, rosidl_hash(srv)), (name, info.topic_type)
 
 
 def test_clock_has_one_type(ros, start_node):

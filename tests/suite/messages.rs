@@ -258,3 +258,15 @@ fn type_hashes_equal_rosidls() {
         assert!(types.contains(&topic.type_name), "{}", topic.type_name);
     }
 }
+
+/// The same for the services the node serves (the service type, with its
+/// `_Request`, `_Response`, `_Event` and `service_msgs/ServiceEventInfo`),
+/// against rosidl's files for the project's services and std_srvs.
+#[test]
+fn service_type_hashes_equal_rosidls() {
+    for service in msgs::SERVICES {
+        let ours = msgs::type_hash::service_rihs01(service)
+            .unwrap_or_else(|| panic!("no description of {service}"));
+        assert_eq!(ours, rosidl_hash(service), "{service}");
+    }
+}
