@@ -10,6 +10,7 @@ mod generated {
 }
 
 pub mod convert;
+pub mod describe_type;
 pub mod type_hash;
 
 pub use generated::*;

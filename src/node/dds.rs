@@ -61,6 +61,8 @@ ros_message!(
     msgs::DownholeSample,
     msgs::DrawworksCommand,
     msgs::Incident,
+    msgs::describe_type::GetTypeDescriptionRequest,
+    msgs::describe_type::GetTypeDescriptionResponse,
     msgs::StepSimulationRequest,
     msgs::StepSimulationResponse,
     msgs::InjectIncidentRequest,

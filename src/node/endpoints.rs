@@ -12,6 +12,7 @@ use super::args::NodeArgs;
 use super::dds::{dds, NodeError};
 use super::qos;
 use crate::msgs;
+use crate::msgs::describe_type::{GetTypeDescriptionRequest, GetTypeDescriptionResponse};
 use crate::params::qos::{QosOverride, Role};
 use crate::runner::{AppliedInput, Output};
 use crate::topics::{self, fully_qualified, Direction, Topic};
@@ -188,13 +189,15 @@ impl Subscriptions {
     }
 }
 
-/// The reset, pause, step and inject_incident servers.
+/// The reset, pause, step, inject_incident and get_type_description servers.
 pub struct Servers {
     pub reset: ros2_client::Server<msgs::std_srvs::TriggerRequest, msgs::std_srvs::TriggerResponse>,
     pub pause: ros2_client::Server<msgs::std_srvs::SetBoolRequest, msgs::std_srvs::SetBoolResponse>,
     pub step: ros2_client::Server<msgs::StepSimulationRequest, msgs::StepSimulationResponse>,
     pub inject_incident:
         ros2_client::Server<msgs::InjectIncidentRequest, msgs::InjectIncidentResponse>,
+    /// `~/get_type_description`, as rcl serves it.
+    pub describe_type: ros2_client::Server<GetTypeDescriptionRequest, GetTypeDescriptionResponse>,
 }
 
 impl Servers {
@@ -204,6 +207,10 @@ impl Servers {
             pause: f.server("pause", ("std_srvs", "SetBool"))?,
             step: f.server("step", ("drillstring_sim", "StepSimulation"))?,
             inject_incident: f.server("inject_incident", ("drillstring_sim", "InjectIncident"))?,
+            describe_type: f.server(
+                &format!("{}/get_type_description", f.args.fully_qualified()),
+                ("type_description_interfaces", "GetTypeDescription"),
+            )?,
         })
     }
 }

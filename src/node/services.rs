@@ -1,6 +1,7 @@
 //! The reset, pause, step and inject_incident services: each request goes
 //! to the physics loop, and is answered when the loop has acted on it (an
-//! incident is checked first and refused with the field named).
+//! incident is checked first and refused with the field named); and
+//! `~/get_type_description`, answered from the type descriptions.
 
 use std::sync::mpsc;
 use std::time::Duration;
@@ -18,6 +19,12 @@ const ANSWER_WAIT: Duration = Duration::from_secs(600);
 /// Starts the task of every server.
 /// `string_length` bounds the depth of an injected impulse.
 pub fn spawn(servers: Servers, tx: &mpsc::Sender<Command>, string_length: f64) {
+    serve(
+        servers.describe_type,
+        |req: msgs::describe_type::GetTypeDescriptionRequest| async move {
+            msgs::describe_type::answer(&req)
+        },
+    );
     let t = tx.clone();
     serve(servers.reset, move |_| {
         let tx = t.clone();

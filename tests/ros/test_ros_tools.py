@@ -147,6 +147,47 @@ def test_endpoints_announce_the_type_hashes_rosidl_computes(ros, start_node):
             assert (h.version, f"RIHS01_{bytes(h.value).hex()}") == (1, rosidl_hash(srv)), (name, info.topic_type)
 
 
+def test_get_type_description_answers_as_rosidl_describes(ros, start_node):
+    """`~/get_type_description` (what `ros2 interface` and Foxglove ask a
+    node) gives rosidl's description of the node's types and services, with
+    sources; an unknown type or a wrong hash is refused with the reason."""
+    import json
+    from type_description_interfaces.srv import GetTypeDescription
+    from test_bag import rosidl_hash
+    n = start_node()
+    service = f"{n.namespace}/drillstring_sim/get_type_description"
+
+    def as_dict(t):
+        return {"type_name": t.type_name,
+                "fields": [{"name": f.name, "type": {"type_id": f.type.type_id, "capacity": f.type.capacity,
+                                                      "string_capacity": f.type.string_capacity,
+                                                      "nested_type_name": f.type.nested_type_name},
+                            "default_value": f.default_value} for f in t.fields]}
+
+    for type_name in ["drillstring_sim/msg/BitState", "drillstring_sim/msg/SpanLateralDisplacement",
+                      "drillstring_sim/srv/StepSimulation", "std_srvs/srv/Trigger"]:
+        pkg, kind, name = type_name.split("/")
+        f = next(p / "share" / pkg / kind / f"{name}.json" for p in (ROOT / "install", ROOT / ".venv")
+                 if (p / "share" / pkg / kind / f"{name}.json").exists())
+        expected = json.loads(f.read_text())["type_description_msg"]
+        got = ros.call(GetTypeDescription, service, GetTypeDescription.Request(
+            type_name=type_name, type_hash=rosidl_hash(type_name), include_type_sources=True))
+        assert got.successful, (type_name, got.failure_reason)
+        assert as_dict(got.type_description.type_description) == expected["type_description"], type_name
+        assert [as_dict(t) for t in got.type_description.referenced_type_descriptions] \
+            == expected["referenced_type_descriptions"], type_name
+        names = [s.type_name for s in got.type_sources]
+        assert names[0] == type_name and len(names) == 1 + len(expected["referenced_type_descriptions"])
+        if kind == "msg":  # the .msg file itself
+            assert got.type_sources[0].encoding == "msg"
+            assert got.type_sources[0].raw_file_contents == (ROOT / "msg" / f"{name}.msg").read_text(), name
+    wrong = ros.call(GetTypeDescription, service, GetTypeDescription.Request(
+        type_name="drillstring_sim/msg/BitState", type_hash="RIHS01_" + "0" * 64))
+    assert not wrong.successful and "mismatch" in wrong.failure_reason, wrong.failure_reason
+    unknown = ros.call(GetTypeDescription, service, GetTypeDescription.Request(type_name="nav_msgs/msg/Odometry"))
+    assert not unknown.successful and "nav_msgs/msg/Odometry" in unknown.failure_reason
+
+
 def test_clock_has_one_type(ros, start_node):
     n = start_node()
     wait_for_service_node(ros, n)
