@@ -157,15 +157,35 @@ def test_the_surface_sensors_have_their_rates_lags_noise_and_dropouts(ros, start
                               "sensors.seed:=42"])
     topics = {k: ros.collect(SensorReading, n.topic(f"sensors/{k}"), matched=True)
               for k in ["torque", "speed", "hook_load", "block_position"]}
+    # rclpy having matched the node's writers (matched=True) does not mean
+    # the node has matched rclpy's readers, and a reading written before
+    # that is not sent to them (CI once lost the first 0.17 s). So: run 2 s,
+    # wait for a reading on every topic (hook_load: 20 due, half lost) and
+    # for the last speed and torque ones, then reset. The run measured
+    # below starts at t = 0 with every writer matched; its readings are
+    # those after the stamps went back (a reset restarts them, seeded).
+    step(ros, n, 2000)
+    ros.spin_until(lambda: all(topics.values()) and all(t(topics[c][-1].header.stamp) >= 2.0 - 1e-9
+                                                        for c in ["speed", "torque"]),
+                   20.0, "the readings of the first 2 s")
+    assert ros.call(Trigger, n.topic("reset"), Trigger.Request()).success
+
+    def since_reset(readings):
+        stamps = [t(m.header.stamp) for m in readings]
+        back = [i for i in range(1, len(stamps)) if stamps[i] < stamps[i - 1]]
+        return readings[back[-1]:] if back else []
+
     # In bursts of 0.5 s (50 speed readings, within the history depth of
     # 100), each waited for: a burst deeper than the history would
     # outrun a slow reliable reader, as with any KeepLast publisher.
     for k in range(60):
         step(ros, n, 500)
         done = 0.5 * (k + 1) - 1e-9
-        ros.spin_until(lambda: all(topics[c] and t(topics[c][-1].header.stamp) >= done for c in ["speed", "torque"]),
+        ros.spin_until(lambda: all((r := since_reset(topics[c])) and t(r[-1].header.stamp) >= done
+                                   for c in ["speed", "torque"]),
                        20.0, f"the readings to {done:.1f} s")
-    speed, torque, hook = topics["speed"], topics["torque"], topics["hook_load"]
+    live = topics["speed"]
+    speed, torque, hook = (since_reset(topics[c]) for c in ["speed", "torque", "hook_load"])
     # Rates on the step grid: speed 100 Hz (default), torque 50 Hz (set).
     assert np.allclose(np.diff([t(m.header.stamp) for m in speed]), 0.01, atol=1e-9)
     assert np.allclose(np.diff([t(m.header.stamp) for m in torque]), 0.02, atol=1e-9)
@@ -183,16 +203,17 @@ def test_the_surface_sensors_have_their_rates_lags_noise_and_dropouts(ros, start
     assert abs(kept - 150.5) < 4 * math.sqrt(301 * 0.25), kept
     # A reset starts the same readings again (seeded, bit for bit).
     first = [(m.header.stamp.sec, m.header.stamp.nanosec, m.value) for m in speed if t(m.header.stamp) <= 2.0]
-    count = len(speed)
+    count = len(live)
     assert ros.call(Trigger, n.topic("reset"), Trigger.Request()).success
     for k in range(4):
         step(ros, n, 500)
         done = 0.5 * (k + 1) - 1e-9
-        ros.spin_until(lambda: len(speed) > count and t(speed[-1].header.stamp) >= done, 20.0,
+        ros.spin_until(lambda: len(live) > count and t(live[-1].header.stamp) >= done, 20.0,
                        f"the readings to {done:.1f} s after the reset")
-    # (The first run's reading at 0 s was sent before this reader matched.)
-    again = {(m.header.stamp.sec, m.header.stamp.nanosec): m.value for m in speed[count:]}
-    assert len(first) >= 199 and all(again.get((s, ns)) == v for s, ns, v in first), first[:3]
+    again = {(m.header.stamp.sec, m.header.stamp.nanosec): m.value for m in live[count:]}
+    # Every reading of the measured run's first 2 s (0.01 s to 2 s, and the
+    # one at 0 s if a reset publishes it) comes again.
+    assert len(first) >= 200 and all(again.get((s, ns)) == v for s, ns, v in first), first[:3]
 
 
 def test_the_downhole_sub_and_its_telemetry(ros, start_node):
