@@ -31,6 +31,14 @@ def step(ros, n, steps):
     return r.sim_time
 
 
+def since_reset(readings):
+    """The messages after the stamps last went back (a reset restarts sim
+    time at 0), or none if they never did."""
+    stamps = [t(m.header.stamp) for m in readings]
+    back = [i for i in range(1, len(stamps)) if stamps[i] < stamps[i - 1]]
+    return readings[back[-1]:] if back else []
+
+
 def test_the_speed_setpoint_drives_the_top_drive_and_bad_setpoints_are_refused(ros, start_node):
     n = start_node(overrides=["node.start_paused:=true", "top_drive.enabled:=true"])
     diags = ros.collect(DiagnosticArray, "/diagnostics")
@@ -170,11 +178,6 @@ def test_the_surface_sensors_have_their_rates_lags_noise_and_dropouts(ros, start
                    20.0, "the readings of the first 2 s")
     assert ros.call(Trigger, n.topic("reset"), Trigger.Request()).success
 
-    def since_reset(readings):
-        stamps = [t(m.header.stamp) for m in readings]
-        back = [i for i in range(1, len(stamps)) if stamps[i] < stamps[i - 1]]
-        return readings[back[-1]:] if back else []
-
     # In bursts of 0.5 s (50 speed readings, within the history depth of
     # 100), each waited for: a burst deeper than the history would
     # outrun a slow reliable reader, as with any KeepLast publisher.
@@ -224,15 +227,25 @@ def test_the_downhole_sub_and_its_telemetry(ros, start_node):
     n = start_node(overrides=["node.start_paused:=true", "downhole.rate:=100.0",
                               "downhole.telemetry_interval:=1.0", "downhole.telemetry_latency:=0.5",
                               "top.surface_torque:=0.0"])
-    high = ros.collect(DownholeSample, n.topic("downhole/high_rate"), matched=True)
-    tele = ros.collect(DownholeSample, n.topic("downhole/telemetry"), matched=True)
+    all_high = ros.collect(DownholeSample, n.topic("downhole/high_rate"), matched=True)
+    all_tele = ros.collect(DownholeSample, n.topic("downhole/telemetry"), matched=True)
+    # Until a first sample has come, the node may not have matched these
+    # readers (rclpy's match says nothing of the node's): run 2 s (two
+    # telemetry samples) and reset, then measure from t = 0.
+    step(ros, n, 2000)
+    ros.spin_until(lambda: all_high and t(all_high[-1].header.stamp) >= 2.0 - 1e-9 and len(all_tele) >= 2,
+                   20.0, "the samples of the first 2 s")
+    assert ros.call(Trigger, n.topic("reset"), Trigger.Request()).success
     for k in range(6):
         step(ros, n, 500)
         done = 0.5 * (k + 1) - 1e-9
-        ros.spin_until(lambda: high and t(high[-1].header.stamp) >= done, 20.0, f"downhole samples to {done:.1f} s")
+        ros.spin_until(lambda: (h := since_reset(all_high)) and t(h[-1].header.stamp) >= done, 20.0,
+                       f"downhole samples to {done:.1f} s")
+    high = since_reset(all_high)
     # Taken at 0, 1, 2 s (arrived at 0.5, 1.5, 2.5 s); the one of 3 s is
     # still on its way at 3 s.
-    ros.spin_until(lambda: len(tele) >= 3, 20.0, "three telemetry samples")
+    ros.spin_until(lambda: len(since_reset(all_tele)) >= 3, 20.0, "three telemetry samples")
+    tele = since_reset(all_tele)
     assert [t(m.header.stamp) for m in tele] == [0.0, 1.0, 2.0]
     by_stamp = {t(m.header.stamp): m for m in high}
     for m in tele[1:]:
