@@ -50,7 +50,11 @@ class Ros:
 
     def collect(self, msg_type, topic, qos=QOS, matched=False):
         """Subscribes and returns the list the messages are appended to;
-        with matched=True, first waits until a publisher is matched."""
+        with matched=True, first waits until a publisher is matched.
+        That is rclpy's side only: the node may match this reader a moment
+        later, and what it writes before then is not sent here. A test that
+        needs the very first samples runs a little, waits for a sample,
+        resets and measures from there (test_rig.since_reset)."""
         got = []
         sub = self.node.create_subscription(msg_type, topic, got.append, qos)
         if matched:
