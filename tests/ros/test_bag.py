@@ -70,10 +70,13 @@ def recorded_run(ros, start_node, tmp_path, stop_signal):
     ros.spin_until(lambda: diag_value(diags, "accepted_inputs") == "3", 20.0, "the third input")
     r = ros.call(StepSimulation, n.topic("step"), StepSimulation.Request(steps=1000))
     assert r.success
-    ros.spin_until(lambda: len(bits) >= 200 and len(surf) >= 200, 20.0, "every state")
+    # The state at t = 0 is published as the node starts: a reader that
+    # matched before that has it too; it is left out on both sides.
+    after_start = lambda ms: [m for m in ms if (m.header.stamp.sec, m.header.stamp.nanosec) > (0, 0)]  # noqa: E731
+    ros.spin_until(lambda: len(after_start(bits)) >= 200 and len(after_start(surf)) >= 200, 20.0, "every state")
     n.proc.send_signal(stop_signal)
     assert n.proc.wait(timeout=30) == 0, n.proc.stderr.read()
-    return n, bag, bits, surf
+    return n, bag, after_start(bits), after_start(surf)
 
 
 @pytest.mark.parametrize("stop_signal", [signal.SIGINT, signal.SIGTERM])
@@ -81,8 +84,9 @@ def test_a_stopped_node_leaves_a_complete_bag_with_everything_it_published(ros, 
     n, bag, bits, surf = recorded_run(ros, start_node, tmp_path, stop_signal)
     assert (bag / "metadata.yaml").exists()
     topics = read_bag(bag)
-    # The bag also holds the state published at t = 0, before any
-    # subscriber matched; from then on it holds exactly what rclpy received.
+    # The bag also holds the state published at t = 0 (as the node starts,
+    # maybe before any subscriber matched); after it, exactly what rclpy
+    # received.
     rec_bits = [m for ts, raw, m in topics[n.topic("bit_state")] if ts > 0]
     rec_surf = [m for ts, raw, m in topics[n.topic("surface_state")] if ts > 0]
     assert len(rec_bits) == len(bits) == 200

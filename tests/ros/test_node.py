@@ -201,11 +201,29 @@ def fields(m):
     return [getattr(m, f) for f in m.get_fields_and_field_types() if f != "header"] + [t(m.header.stamp)]
 
 
+class BitsAfter:
+    """The messages of a live list from an index on (the list grows)."""
+
+    def __init__(self, live, start):
+        self.live, self.start = live, start
+
+    def __len__(self):
+        return len(self.live) - self.start
+
+    def __getitem__(self, i):
+        if isinstance(i, slice):
+            return self.live[self.start:][i]
+        return self.live[self.start + i] if i >= 0 else self.live[i]
+
+
 def test_pause_step_and_reset_give_bit_for_bit_repeatable_outputs(ros, start_node):
     n = start_node(overrides=["node.start_paused:=true"])
-    bits = ros.collect(BitState, n.topic("bit_state"), matched=True)
+    all_bits = ros.collect(BitState, n.topic("bit_state"), matched=True)
     ros.spin_for(1.0)
-    assert len(bits) == 0, "nothing is published while paused"
+    # Only the state at t = 0, which the node publishes as it starts (this
+    # reader has it if it matched before that), comes while paused.
+    assert all(t(m.header.stamp) == 0.0 for m in all_bits), "nothing else is published while paused"
+    bits = BitsAfter(all_bits, len(all_bits))
     r = ros.call(StepSimulation, n.topic("step"), StepSimulation.Request(steps=500))
     assert r.success and abs(r.sim_time - 0.5) < 1e-12, r
     ros.spin_until(lambda: len(bits) >= 50, 20.0, "50 states")
