@@ -132,15 +132,15 @@ fn refused(reason: String) -> GetTypeDescriptionResponse {
 /// `pkg/srv/Service`) if the crate defines it and, when the request names
 /// a hash, that hash is the type's; else a refusal that says why.
 pub fn answer(req: &GetTypeDescriptionRequest) -> GetTypeDescriptionResponse {
-    let description: Option<TypeDescription> =
-        if req.type_name.contains("/srv/") && super::SERVICES.contains(&req.type_name.as_str()) {
-            type_hash::service_description(&req.type_name)
-        } else {
-            type_hash::type_description(&req.type_name)
-        };
+    let description: Option<TypeDescription> = if super::is_service(&req.type_name) {
+        type_hash::service_description(&req.type_name)
+    } else {
+        type_hash::type_description(&req.type_name)
+    };
     let Some(d) = description else {
         return refused(format!(
-            "type `{}` is not one this node uses (its message types: pkg/msg/Type; services: {})",
+            "type `{}` is not one this node uses (its message types: pkg/msg/Type; services: {}, \
+             and rcl_interfaces' parameter services)",
             req.type_name,
             super::SERVICES.join(", ")
         ));

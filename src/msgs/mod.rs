@@ -187,13 +187,127 @@ pub mod service_msgs {
     }
 }
 
-/// The services the node serves, by full name (`pkg/srv/Service`).
+/// rcl_interfaces: the types of the endpoints ros2-client makes for every
+/// node (`/rosout`, `/parameter_events`, the parameter services). Only
+/// their descriptions are used here (for their type hashes); the
+/// definitions are rcl_interfaces' files without comments.
+pub mod rcl_interfaces {
+    /// `(full name, definition)` of each message type and of each
+    /// parameter service's request and response.
+    pub const DEFINITIONS: [(&str, &str); 21] = [
+        (
+            "rcl_interfaces/msg/Log",
+            "uint8 DEBUG=10\nuint8 INFO=20\nuint8 WARN=30\nuint8 ERROR=40\nuint8 FATAL=50\n\
+             builtin_interfaces/Time stamp\nuint8 level\nstring name\nstring msg\nstring file\n\
+             string function\nuint32 line\n",
+        ),
+        (
+            "rcl_interfaces/msg/ParameterValue",
+            "uint8 type\nbool bool_value\nint64 integer_value\nfloat64 double_value\n\
+             string string_value\nbyte[] byte_array_value\nbool[] bool_array_value\n\
+             int64[] integer_array_value\nfloat64[] double_array_value\nstring[] string_array_value\n",
+        ),
+        (
+            "rcl_interfaces/msg/Parameter",
+            "string name\nParameterValue value\n",
+        ),
+        (
+            "rcl_interfaces/msg/ParameterDescriptor",
+            "string name\nuint8 type\nstring description\nstring additional_constraints\n\
+             bool read_only false\nbool dynamic_typing false\n\
+             FloatingPointRange[<=1] floating_point_range\nIntegerRange[<=1] integer_range\n",
+        ),
+        (
+            "rcl_interfaces/msg/FloatingPointRange",
+            "float64 from_value\nfloat64 to_value\nfloat64 step\n",
+        ),
+        (
+            "rcl_interfaces/msg/IntegerRange",
+            "int64 from_value\nint64 to_value\nuint64 step\n",
+        ),
+        (
+            "rcl_interfaces/msg/SetParametersResult",
+            "bool successful\nstring reason\n",
+        ),
+        (
+            "rcl_interfaces/msg/ListParametersResult",
+            "string[] names\nstring[] prefixes\n",
+        ),
+        (
+            "rcl_interfaces/msg/ParameterEvent",
+            "builtin_interfaces/Time stamp\nstring node\nParameter[] new_parameters\n\
+             Parameter[] changed_parameters\nParameter[] deleted_parameters\n",
+        ),
+        ("rcl_interfaces/srv/DescribeParameters_Request", "string[] names\n"),
+        (
+            "rcl_interfaces/srv/DescribeParameters_Response",
+            "ParameterDescriptor[] descriptors\n",
+        ),
+        ("rcl_interfaces/srv/GetParameterTypes_Request", "string[] names\n"),
+        ("rcl_interfaces/srv/GetParameterTypes_Response", "uint8[] types\n"),
+        ("rcl_interfaces/srv/GetParameters_Request", "string[] names\n"),
+        ("rcl_interfaces/srv/GetParameters_Response", "ParameterValue[] values\n"),
+        (
+            "rcl_interfaces/srv/ListParameters_Request",
+            "uint64 DEPTH_RECURSIVE=0\nstring[] prefixes\nuint64 depth\n",
+        ),
+        (
+            "rcl_interfaces/srv/ListParameters_Response",
+            "ListParametersResult result\n",
+        ),
+        ("rcl_interfaces/srv/SetParameters_Request", "Parameter[] parameters\n"),
+        (
+            "rcl_interfaces/srv/SetParameters_Response",
+            "SetParametersResult[] results\n",
+        ),
+        (
+            "rcl_interfaces/srv/SetParametersAtomically_Request",
+            "Parameter[] parameters\n",
+        ),
+        (
+            "rcl_interfaces/srv/SetParametersAtomically_Response",
+            "SetParametersResult result\n",
+        ),
+    ];
+
+    /// The message types of `/rosout` and `/parameter_events`.
+    pub const MESSAGES: [&str; 2] = [
+        "rcl_interfaces/msg/Log",
+        "rcl_interfaces/msg/ParameterEvent",
+    ];
+
+    /// The parameter services every node serves.
+    pub const SERVICES: [&str; 6] = [
+        "rcl_interfaces/srv/DescribeParameters",
+        "rcl_interfaces/srv/GetParameterTypes",
+        "rcl_interfaces/srv/GetParameters",
+        "rcl_interfaces/srv/ListParameters",
+        "rcl_interfaces/srv/SetParameters",
+        "rcl_interfaces/srv/SetParametersAtomically",
+    ];
+
+    /// The definition of one of these types.
+    pub fn definition(type_name: &str) -> Option<&'static str> {
+        DEFINITIONS
+            .iter()
+            .find(|(name, _)| *name == type_name)
+            .map(|(_, d)| *d)
+    }
+}
+
+/// The services the node serves itself, by full name (`pkg/srv/Service`).
 pub const SERVICES: [&str; 4] = [
     "std_srvs/srv/Trigger",
     "std_srvs/srv/SetBool",
     "drillstring_sim/srv/StepSimulation",
     "drillstring_sim/srv/InjectIncident",
 ];
+
+/// Whether a full name is one of the services the node's endpoints carry
+/// (its own and the parameter services).
+pub fn is_service(name: &str) -> bool {
+    SERVICES.contains(&name) || rcl_interfaces::SERVICES.contains(&name)
+}
 
 /// The definition text of a type by its full name (`pkg/msg/Type`, or a
 /// service's `pkg/srv/Service_Request` / `_Response`).
@@ -231,7 +345,7 @@ pub fn definition(type_name: &str) -> Option<&'static str> {
         DownholeSample::TYPE_NAME => DownholeSample::DEFINITION,
         DrawworksCommand::TYPE_NAME => DrawworksCommand::DEFINITION,
         Incident::TYPE_NAME => Incident::DEFINITION,
-        _ => return None,
+        other => return rcl_interfaces::definition(other),
     })
 }
 

@@ -273,23 +273,30 @@ fn start_node(
 /// `typehash=RIHS01_<hex>;` (rmw_dds_common's encoding), which the ROS graph
 /// API reads back (`ros2 topic info -v`, `TopicEndpointInfo.topic_type_hash`)
 /// and rosbag2 records. A service's request and response topics both carry
-/// the service type's hash, as rmw does. Types the crate has no definition
-/// of (ros2-client's parameter services and rosout's
-/// `rcl_interfaces/msg/Log`) are announced without one.
+/// the service type's hash, as rmw does. The endpoints ros2-client makes
+/// for every node (`/rosout`, `/parameter_events`, the parameter services)
+/// are in the same participant and get their hashes the same way.
 fn announce_type_hashes(dp: &rustdds::DomainParticipant) {
     let announce = |dds_type: &str, hash: String| {
         dp.set_user_data_for_type(dds_type, format!("typehash={hash};").into_bytes())
     };
-    for spec in topics::ALL {
-        let (package, ty) = spec.package_and_type();
-        if let Some(hash) = msgs::type_hash::rihs01(spec.type_name) {
-            announce(
-                &ros2_client::MessageTypeName::new(package, ty).dds_msg_type(),
-                hash,
-            );
-        }
+    let messages = topics::ALL
+        .iter()
+        .map(|spec| spec.type_name)
+        .chain(msgs::rcl_interfaces::MESSAGES);
+    for type_name in messages {
+        let (Some(hash), Some((package, ty))) = (
+            msgs::type_hash::rihs01(type_name),
+            type_name.split_once("/msg/"),
+        ) else {
+            continue;
+        };
+        announce(
+            &ros2_client::MessageTypeName::new(package, ty).dds_msg_type(),
+            hash,
+        );
     }
-    for service in msgs::SERVICES {
+    for service in msgs::SERVICES.iter().chain(&msgs::rcl_interfaces::SERVICES) {
         let (Some(hash), Some((package, ty))) = (
             msgs::type_hash::service_rihs01(service),
             service.split_once("/srv/"),

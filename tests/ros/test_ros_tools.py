@@ -108,7 +108,7 @@ def test_endpoints_announce_the_type_hashes_rosidl_computes(ros, start_node):
     n = start_node()
     wait_for_service_node(ros, n)
     outputs = ["bit_state", "span_lateral_displacement", "stabilizer_reactions", "surface_state",
-               "drilling_kpis", "/clock", "/diagnostics"]
+               "drilling_kpis", "/clock", "/diagnostics", "/rosout", "/parameter_events"]
     inputs = ["surface_torque", "hook_load", "vard_command", "speed_setpoint", "drawworks_command"]
     full = lambda t: t if t.startswith("/") else n.topic(t)  # noqa: E731
 
@@ -134,6 +134,10 @@ def test_endpoints_announce_the_type_hashes_rosidl_computes(ros, start_node):
     services = {"reset": "std_srvs/srv/Trigger", "pause": "std_srvs/srv/SetBool",
                 "step": "drillstring_sim/srv/StepSimulation",
                 "inject_incident": "drillstring_sim/srv/InjectIncident"}
+    # The parameter services ros2-client makes for the node, in its name.
+    for p in ["describe_parameters", "get_parameter_types", "get_parameters", "list_parameters",
+              "set_parameters", "set_parameters_atomically"]:
+        services["drillstring_sim/" + p] = "rcl_interfaces/srv/" + "".join(w.title() for w in p.split("_"))
     base = f"{n.namespace}/"
 
     def service_endpoints(name):

@@ -253,6 +253,10 @@ fn type_hashes_equal_rosidls() {
         let ours = msgs::type_hash::rihs01(t).unwrap_or_else(|| panic!("no description of {t}"));
         assert_eq!(ours, rosidl_hash(t), "{t}");
     }
+    for t in msgs::rcl_interfaces::MESSAGES {
+        let ours = msgs::type_hash::rihs01(t).unwrap_or_else(|| panic!("no description of {t}"));
+        assert_eq!(ours, rosidl_hash(t), "{t}");
+    }
     // Every topic's type is among them.
     for topic in drillstring_sim::topics::ALL {
         assert!(types.contains(&topic.type_name), "{}", topic.type_name);
@@ -264,7 +268,7 @@ fn type_hashes_equal_rosidls() {
 /// against rosidl's files for the project's services and std_srvs.
 #[test]
 fn service_type_hashes_equal_rosidls() {
-    for service in msgs::SERVICES {
+    for service in msgs::SERVICES.iter().chain(&msgs::rcl_interfaces::SERVICES) {
         let ours = msgs::type_hash::service_rihs01(service)
             .unwrap_or_else(|| panic!("no description of {service}"));
         assert_eq!(ours, rosidl_hash(service), "{service}");
