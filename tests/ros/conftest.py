@@ -11,7 +11,13 @@ import time
 import pytest
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
-NODE = ROOT / "install" / "lib" / "drillstring_sim" / "drillstring_node"
+# The ROS prefix the tests run against: install/ (Kilted) unless an env.sh
+# of another distro's prefix is sourced (scripts/setup.sh --distro jazzy
+# writes install-jazzy/env.sh), and the venv of its wheels.
+PREFIX = pathlib.Path(os.environ.get("DRILLSTRING_PREFIX", ROOT / "install"))
+VENV = pathlib.Path(os.environ.get("VIRTUAL_ENV", ROOT / ".venv"))
+DISTRO = os.environ.get("DRILLSTRING_DISTRO", "kilted")
+NODE = PREFIX / "lib" / "drillstring_sim" / "drillstring_node"
 
 # Set before rclpy initialises: a domain of this run's own (Fast DDS accepts
 # 0..232; the process id spreads parallel runs), discovery on loopback only.
