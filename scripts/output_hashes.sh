@@ -6,7 +6,8 @@
 # and diff, or against the record taken before the core reshape (issue 9;
 # its bag lines re-recorded when bags began to carry RIHS01 type hashes
 # and again when they gained the drilling_kpis and speed_setpoint
-# channels, the CSV lines unchanged):
+# channels, and the shape_markers channel (with node.marker_rate:=0 the
+# bags are byte for byte those before it), the CSV lines unchanged):
 #   scripts/output_hashes.sh | diff - tests/output_hashes.txt
 # A change meant to change the physics re-records that file in its commit.
 # Usage: scripts/output_hashes.sh [BINARY]

@@ -10,6 +10,8 @@ use crate::inputs::InputError;
 use crate::inputs::{Inputs, VardCommand};
 use crate::msgs::convert::{stamp, MessageBuilder};
 use crate::msgs::rosgraph_msgs::Clock;
+use crate::msgs::shape_markers::ShapeMarkers;
+use crate::msgs::visualization::MarkerArray;
 use crate::msgs::{
     BitState, DownholeSample as DownholeSampleMsg, DrawworksCommand as DrawworksCommandMsg,
     DrillingKpis, HookLoad as HookLoadMsg, Incident as IncidentMsg, SensorReading,
@@ -46,6 +48,8 @@ pub enum Output {
     },
     /// A scripted incident taking effect (injected ones are inputs).
     Incident(IncidentMsg),
+    /// The deflected shape and wall contacts for RViz (`shape_markers`).
+    Markers(MarkerArray),
     Clock(Clock),
     /// An input taking effect from the step that starts at `time` (s).
     Input {
@@ -123,11 +127,15 @@ impl AppliedInput {
 /// When outputs are due: the state every `publish_every` steps, /clock every
 /// `clock_every` steps, both also at the start and after a reset; the
 /// drilling KPIs with the state, over the last `kpi_window` s of it; the
-/// surface sensors, if any, each at its own rate.
+/// surface sensors, if any, each at its own rate; the shape markers, if
+/// any, every `markers_every` steps (and with the state at the start and
+/// after a reset).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Publication {
     pub publish_every: u64,
     pub clock_every: u64,
+    /// Steps between two shape markers, and their lateral magnification.
+    pub markers: Option<(u64, f64)>,
     pub kpi_window: f64,
     pub sensors: Option<Sensors>,
     pub downhole: Option<Downhole>,
@@ -143,6 +151,12 @@ impl Publication {
             sensors: p.sensors.enabled.then_some(p.sensors),
             downhole: p.downhole.enabled.then_some(p.downhole),
             seed: p.sensors.seed,
+            markers: (p.node.marker_rate > 0.0).then(|| {
+                (
+                    steps_per_period(p.node.marker_rate, p.simulation.time_step),
+                    p.node.marker_lateral_scale,
+                )
+            }),
             ..Publication::from_rates(
                 p.simulation.time_step,
                 p.node.publish_rate,
@@ -157,6 +171,7 @@ impl Publication {
         Publication {
             publish_every: steps_per_period(publish_rate, h),
             clock_every: steps_per_period(clock_rate, h),
+            markers: None,
             kpi_window,
             sensors: None,
             downhole: None,
@@ -168,6 +183,7 @@ impl Publication {
     pub const NEVER: Publication = Publication {
         publish_every: u64::MAX,
         clock_every: u64::MAX,
+        markers: None,
         kpi_window: 0.0,
         sensors: None,
         downhole: None,
@@ -193,6 +209,7 @@ pub enum RunError {
 pub struct Runner {
     sim: Simulator,
     builder: MessageBuilder,
+    markers: Option<ShapeMarkers>,
     publication: Publication,
     inputs: Inputs,
     kpis: KpiWindow,
@@ -207,6 +224,9 @@ impl Runner {
     pub fn new(sim: Simulator, frame_id: &str, publication: Publication) -> Runner {
         let first = Sample::capture(&sim);
         let builder = MessageBuilder::new(sim.chain(), frame_id, first.bit_height);
+        let markers = publication
+            .markers
+            .map(|(_, scale)| ShapeMarkers::new(sim.chain(), frame_id, scale));
         let inputs = *sim.inputs();
         let kpis = KpiWindow::new(publication.kpi_window, sim.setup().bit_radius);
         let sensors = publication
@@ -221,6 +241,7 @@ impl Runner {
         Runner {
             sim,
             builder,
+            markers,
             publication,
             inputs,
             kpis,
@@ -268,6 +289,7 @@ impl Runner {
     pub fn publish_now(&mut self, emit: &mut impl FnMut(Output)) -> Result<Sample, RunError> {
         self.read_sensors(emit);
         let s = self.publish_state(emit)?;
+        self.publish_markers(&s, emit);
         self.publish_clock(emit);
         Ok(s)
     }
@@ -287,6 +309,22 @@ impl Runner {
         } else {
             None
         };
+        if self
+            .publication
+            .markers
+            .is_some_and(|(every, _)| k % every == 0)
+        {
+            match &published {
+                Some(s) => self.publish_markers(s, emit),
+                None => {
+                    let s = Sample::capture(&self.sim);
+                    if !s.is_finite() {
+                        return Err(RunError::NonFinite(s.time));
+                    }
+                    self.publish_markers(&s, emit);
+                }
+            }
+        }
         if k % self.publication.clock_every == 0 {
             self.publish_clock(emit);
         }
@@ -414,6 +452,12 @@ impl Runner {
         emit(Output::Surface(self.builder.surface(&s)));
         emit(Output::Kpis(kpis));
         Ok(s)
+    }
+
+    fn publish_markers(&self, s: &Sample, emit: &mut impl FnMut(Output)) {
+        if let Some(m) = &self.markers {
+            emit(Output::Markers(m.markers(s)));
+        }
     }
 
     fn publish_clock(&self, emit: &mut impl FnMut(Output)) {

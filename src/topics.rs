@@ -109,6 +109,13 @@ pub const SENSORS: [Topic; 4] = [
 ];
 /// Each incident as it takes effect (injected or scripted).
 pub const INCIDENTS: Topic = publish("incidents", msgs::Incident::TYPE_NAME, OUTPUT_DEPTH);
+/// The deflected shape and wall contacts for RViz and Foxglove (only the
+/// latest matters to a viewer: a short history).
+pub const SHAPE_MARKERS: Topic = publish(
+    "shape_markers",
+    msgs::visualization::MarkerArray::TYPE_NAME,
+    10,
+);
 pub const CLOCK: Topic = publish("/clock", msgs::rosgraph_msgs::Clock::TYPE_NAME, 1);
 pub const DIAGNOSTICS: Topic = publish(
     "/diagnostics",
@@ -123,7 +130,7 @@ pub const DRAWWORKS_COMMAND: Topic =
     subscribe("drawworks_command", msgs::DrawworksCommand::TYPE_NAME);
 
 /// Every topic of the node.
-pub const ALL: [Topic; 19] = [
+pub const ALL: [Topic; 20] = [
     BIT_STATE,
     SPANS,
     STABILIZERS,
@@ -136,6 +143,7 @@ pub const ALL: [Topic; 19] = [
     DOWNHOLE,
     TELEMETRY,
     INCIDENTS,
+    SHAPE_MARKERS,
     CLOCK,
     DIAGNOSTICS,
     SURFACE_TORQUE,

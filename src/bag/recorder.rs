@@ -36,6 +36,7 @@ pub struct Topics {
     pub speed_setpoint: String,
     pub drawworks_command: String,
     pub incidents: String,
+    pub shape_markers: String,
     pub clock: String,
     pub diagnostics: String,
     /// Every topic's full name and the history depth the node offers on it
@@ -63,6 +64,7 @@ impl Topics {
             speed_setpoint: full(table::SPEED_SETPOINT.name),
             drawworks_command: full(table::DRAWWORKS_COMMAND.name),
             incidents: full(table::INCIDENTS.name),
+            shape_markers: full(table::SHAPE_MARKERS.name),
             clock: full(table::CLOCK.name),
             diagnostics: full(table::DIAGNOSTICS.name),
             offered: table::ALL
@@ -123,6 +125,12 @@ pub fn output_record(o: &Output, t: &Topics) -> Result<RecordItem, BagError> {
         ),
         Output::Surface(m) => item(&t.surface, table::SURFACE.type_name, ns(&m.header.stamp), m),
         Output::Kpis(m) => item(&t.kpis, table::KPIS.type_name, ns(&m.header.stamp), m),
+        Output::Markers(m) => item(
+            &t.shape_markers,
+            table::SHAPE_MARKERS.type_name,
+            m.markers.first().map_or(0, |k| ns(&k.header.stamp)),
+            m,
+        ),
         Output::Downhole {
             telemetry,
             time,

@@ -11,7 +11,10 @@ mod generated {
 
 pub mod convert;
 pub mod describe_type;
+pub mod lifecycle;
+pub mod shape_markers;
 pub mod type_hash;
+pub mod visualization;
 
 pub use generated::*;
 
@@ -306,7 +309,9 @@ pub const SERVICES: [&str; 4] = [
 /// Whether a full name is one of the services the node's endpoints carry
 /// (its own and the parameter services).
 pub fn is_service(name: &str) -> bool {
-    SERVICES.contains(&name) || rcl_interfaces::SERVICES.contains(&name)
+    SERVICES.contains(&name)
+        || rcl_interfaces::SERVICES.contains(&name)
+        || lifecycle::SERVICES.contains(&name)
 }
 
 /// The definition text of a type by its full name (`pkg/msg/Type`, or a
@@ -345,7 +350,11 @@ pub fn definition(type_name: &str) -> Option<&'static str> {
         DownholeSample::TYPE_NAME => DownholeSample::DEFINITION,
         DrawworksCommand::TYPE_NAME => DrawworksCommand::DEFINITION,
         Incident::TYPE_NAME => Incident::DEFINITION,
-        other => return rcl_interfaces::definition(other),
+        other => {
+            return rcl_interfaces::definition(other)
+                .or_else(|| visualization::definition(other))
+                .or_else(|| lifecycle::definition(other))
+        }
     })
 }
 

@@ -15,6 +15,9 @@ pub struct NodeArgs {
     pub node_name: String,
     /// Print a one-line live status on stderr.
     pub status: bool,
+    /// Managed (lifecycle) mode: start unconfigured and serve the lifecycle
+    /// services.
+    pub lifecycle: bool,
     /// Topic remappings `from:=to` (of the node's own relative names).
     pub remaps: Vec<(String, String)>,
     /// The SROS2 enclave (`--enclave /name`), if given.
@@ -35,11 +38,13 @@ pub enum ArgsError {
 pub const USAGE: &str = "\
 drillstring_node: the drillstring simulator as a ROS 2 node
 
-usage: drillstring_node [--status] [--ros-args [--params-file FILE] [-p KEY:=VALUE]...
+usage: drillstring_node [--status] [--lifecycle] [--ros-args [--params-file FILE] [-p KEY:=VALUE]...
                                         [-r __ns:=/NAMESPACE] [-r __node:=NAME] [-r FROM:=TO]
                                         [--enclave /NAME]]
 
   --status            print a one-line live status on stderr
+  --lifecycle         managed node: start unconfigured, serve ~/change_state,
+                      ~/get_state, ... (configure, activate runs the sim)
   --params-file FILE  ROS 2 params YAML (section `<node name>:` or `/**:`)
   -p KEY:=VALUE       override one parameter (YAML value)
   -r __ns:=/NS        namespace (default /drillstring)
@@ -72,6 +77,7 @@ impl NodeArgs {
                 (_, "--ros-args") => ros = true,
                 (true, "--") => ros = false,
                 (false, "--status") => out.status = true,
+                (false, "--lifecycle") => out.lifecycle = true,
                 (false, "-h" | "--help") => return Err(ArgsError::Help),
                 (true, "--params-file") => {
                     out.params_files.push(value(i, a)?);

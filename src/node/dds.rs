@@ -16,7 +16,7 @@ use thiserror::Error;
 
 use super::args::NodeArgs;
 use super::diagnostics::{diagnostic_array, status_line, Rejections};
-use super::endpoints::{Factory, Publishers, Servers, Subscriptions};
+use super::endpoints::{Factory, LifecycleServers, Publishers, Servers, Subscriptions};
 use crate::bag::recorder::{output_record, RecordItem, Recorder, Topics};
 use crate::inputs::InputLimits;
 use crate::msgs;
@@ -61,6 +61,14 @@ ros_message!(
     msgs::DownholeSample,
     msgs::DrawworksCommand,
     msgs::Incident,
+    msgs::visualization::MarkerArray,
+    msgs::lifecycle::ChangeStateRequest,
+    msgs::lifecycle::ChangeStateResponse,
+    msgs::lifecycle::EmptyRequest,
+    msgs::lifecycle::GetStateResponse,
+    msgs::lifecycle::GetAvailableStatesResponse,
+    msgs::lifecycle::GetAvailableTransitionsResponse,
+    msgs::lifecycle::TransitionEvent,
     msgs::describe_type::GetTypeDescriptionRequest,
     msgs::describe_type::GetTypeDescriptionResponse,
     msgs::StepSimulationRequest,
@@ -170,13 +178,19 @@ async fn serve(
         factory.publisher::<msgs::diagnostic_msgs::DiagnosticArray>(topics::DIAGNOSTICS)?;
     let subscriptions = Subscriptions::new(&mut factory)?;
     let servers = Servers::new(&mut factory)?;
+    let managed = if args.lifecycle {
+        Some(LifecycleServers::new(&mut factory)?)
+    } else {
+        None
+    };
 
     let status = Arc::new(Mutex::new(LoopStatus::new(params.node.real_time_factor)));
     let (out_tx, out_rx) = mpsc::sync_channel::<Output>(256);
     let config = LoopConfig::new(
         Publication::of(&params),
         params.node.real_time_factor,
-        params.node.start_paused,
+        // A managed node starts unconfigured: paused until activated.
+        params.node.start_paused || args.lifecycle,
     );
     let physics = PhysicsLoop::new(sim, &params.node.frame_id, config, out_tx, status.clone());
     let topics = Topics::new(&args.namespace, |n| args.remap(n));
@@ -203,8 +217,25 @@ async fn serve(
 
     let rejected = Arc::new(Rejections::default());
     let log_handle = Arc::new(node.logging_handle());
-    super::inputs::spawn_forwarders(subscriptions, &cmd_tx, &rejected, limits, log_handle);
-    super::services::spawn(servers, &cmd_tx, params.string.length);
+    super::inputs::spawn_forwarders(
+        subscriptions,
+        &cmd_tx,
+        &rejected,
+        limits,
+        log_handle.clone(),
+    );
+    let lifecycle = managed.map(|servers| {
+        let shared = super::managed::Shared::default();
+        super::managed::spawn(
+            servers,
+            &shared,
+            &cmd_tx,
+            log_handle.clone(),
+            status.clone(),
+        );
+        shared
+    });
+    super::services::spawn(servers, &cmd_tx, params.string.length, lifecycle);
     let record = recorder.as_ref().map(|r| r.sender());
     spawn_diagnostics(&args, &params, &status, &rejected, pub_diag, record, topics);
     if args.status {
@@ -283,7 +314,8 @@ fn announce_type_hashes(dp: &rustdds::DomainParticipant) {
     let messages = topics::ALL
         .iter()
         .map(|spec| spec.type_name)
-        .chain(msgs::rcl_interfaces::MESSAGES);
+        .chain(msgs::rcl_interfaces::MESSAGES)
+        .chain([msgs::lifecycle::TransitionEvent::TYPE_NAME]);
     for type_name in messages {
         let (Some(hash), Some((package, ty))) = (
             msgs::type_hash::rihs01(type_name),
@@ -296,7 +328,11 @@ fn announce_type_hashes(dp: &rustdds::DomainParticipant) {
             hash,
         );
     }
-    for service in msgs::SERVICES.iter().chain(&msgs::rcl_interfaces::SERVICES) {
+    for service in msgs::SERVICES
+        .iter()
+        .chain(&msgs::rcl_interfaces::SERVICES)
+        .chain(&msgs::lifecycle::SERVICES)
+    {
         let (Some(hash), Some((package, ty))) = (
             msgs::type_hash::service_rihs01(service),
             service.split_once("/srv/"),

@@ -1,7 +1,8 @@
 //! The node's endpoints, made from the topic table: the output publishers
 //! (and what each output goes to), the input subscriptions and the service
-//! servers, each named in the node's namespace with its remapping and the
-//! QoS of its direction and of the user's overrides.
+//! servers (and, in managed mode, the lifecycle servers and events), each
+//! named in the node's namespace with its remapping and the QoS of its
+//! direction and of the user's overrides.
 
 use std::collections::BTreeMap;
 
@@ -13,6 +14,10 @@ use super::dds::{dds, NodeError};
 use super::qos;
 use crate::msgs;
 use crate::msgs::describe_type::{GetTypeDescriptionRequest, GetTypeDescriptionResponse};
+use crate::msgs::lifecycle::{
+    ChangeStateRequest, ChangeStateResponse, EmptyRequest, GetAvailableStatesResponse,
+    GetAvailableTransitionsResponse, GetStateResponse, TransitionEvent,
+};
 use crate::params::qos::{QosOverride, Role};
 use crate::runner::{AppliedInput, Output};
 use crate::topics::{self, fully_qualified, Direction, Topic};
@@ -112,6 +117,7 @@ pub struct Publishers {
     downhole: ros2_client::Publisher<msgs::DownholeSample>,
     telemetry: ros2_client::Publisher<msgs::DownholeSample>,
     incidents: ros2_client::Publisher<msgs::Incident>,
+    markers: ros2_client::Publisher<msgs::visualization::MarkerArray>,
     clock: ros2_client::Publisher<msgs::rosgraph_msgs::Clock>,
 }
 
@@ -130,6 +136,7 @@ impl Publishers {
             downhole: f.publisher(topics::DOWNHOLE)?,
             telemetry: f.publisher(topics::TELEMETRY)?,
             incidents: f.publisher(topics::INCIDENTS)?,
+            markers: f.publisher(topics::SHAPE_MARKERS)?,
             clock: f.publisher(topics::CLOCK)?,
         })
     }
@@ -157,6 +164,7 @@ impl Publishers {
                 None => Ok(()),
             },
             Output::Clock(m) => self.clock.publish(m).map_err(drop),
+            Output::Markers(m) => self.markers.publish(m).map_err(drop),
             // Every incident is announced: scripted, or injected (an input).
             Output::Incident(m)
             | Output::Input {
@@ -211,6 +219,53 @@ impl Servers {
                 &format!("{}/get_type_description", f.args.fully_qualified()),
                 ("type_description_interfaces", "GetTypeDescription"),
             )?,
+        })
+    }
+}
+
+/// The services and event topic of the managed (lifecycle) mode, under the
+/// node's name as rclcpp_lifecycle names them.
+pub struct LifecycleServers {
+    pub change_state: ros2_client::Server<ChangeStateRequest, ChangeStateResponse>,
+    pub get_state: ros2_client::Server<EmptyRequest, GetStateResponse>,
+    pub get_available_states: ros2_client::Server<EmptyRequest, GetAvailableStatesResponse>,
+    pub get_available_transitions:
+        ros2_client::Server<EmptyRequest, GetAvailableTransitionsResponse>,
+    pub get_transition_graph: ros2_client::Server<EmptyRequest, GetAvailableTransitionsResponse>,
+    pub transition_event: ros2_client::Publisher<TransitionEvent>,
+}
+
+impl LifecycleServers {
+    pub fn new(f: &mut Factory) -> Result<LifecycleServers, NodeError> {
+        let own = |s: &str| format!("{}/{s}", f.args.fully_qualified());
+        let (change, get, states, transitions, graph) = (
+            own("change_state"),
+            own("get_state"),
+            own("get_available_states"),
+            own("get_available_transitions"),
+            own("get_transition_graph"),
+        );
+        let event_name = own("transition_event");
+        let event_topic = f
+            .node
+            .create_topic(
+                &name(f.args, &event_name)?,
+                MessageTypeName::new("lifecycle_msgs", "TransitionEvent"),
+                &qos::reliable(10),
+            )
+            .map_err(dds("transition_event"))?;
+        Ok(LifecycleServers {
+            change_state: f.server(&change, ("lifecycle_msgs", "ChangeState"))?,
+            get_state: f.server(&get, ("lifecycle_msgs", "GetState"))?,
+            get_available_states: f.server(&states, ("lifecycle_msgs", "GetAvailableStates"))?,
+            get_available_transitions: f
+                .server(&transitions, ("lifecycle_msgs", "GetAvailableTransitions"))?,
+            get_transition_graph: f
+                .server(&graph, ("lifecycle_msgs", "GetAvailableTransitions"))?,
+            transition_event: f
+                .node
+                .create_publisher(&event_topic, None)
+                .map_err(dds("transition_event"))?,
         })
     }
 }

@@ -2,7 +2,7 @@
 //! thread, wrapped in ros2-client on RustDDS: subscriptions for the rig
 //! inputs, publications of the outputs, /clock and /diagnostics, the reset,
 //! pause and step services, parameter services, rosout warnings for refused
-//! commands, and a bag recorder when asked for.
+//! commands, a bag recorder when asked for, and a managed (lifecycle) mode.
 
 pub mod args;
 mod dds;
@@ -10,6 +10,8 @@ mod describe;
 mod diagnostics;
 mod endpoints;
 mod inputs;
+pub mod lifecycle;
+mod managed;
 mod parameters;
 mod qos;
 pub mod security;

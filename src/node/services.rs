@@ -17,8 +17,14 @@ use crate::runner::{incident_of, AppliedInput};
 const ANSWER_WAIT: Duration = Duration::from_secs(600);
 
 /// Starts the task of every server.
-/// `string_length` bounds the depth of an injected impulse.
-pub fn spawn(servers: Servers, tx: &mpsc::Sender<Command>, string_length: f64) {
+/// `string_length` bounds the depth of an injected impulse. A managed node
+/// (`lifecycle`) refuses to resume or step unless it is active.
+pub fn spawn(
+    servers: Servers,
+    tx: &mpsc::Sender<Command>,
+    string_length: f64,
+    lifecycle: Option<super::managed::Shared>,
+) {
     serve(
         servers.describe_type,
         |req: msgs::describe_type::GetTypeDescriptionRequest| async move {
@@ -39,11 +45,19 @@ pub fn spawn(servers: Servers, tx: &mpsc::Sender<Command>, string_length: f64) {
             }
         }
     });
-    let t = tx.clone();
+    let (t, gate) = (tx.clone(), lifecycle.clone());
     serve(servers.pause, move |req: msgs::std_srvs::SetBoolRequest| {
         let tx = t.clone();
+        let refused = if req.data {
+            None
+        } else {
+            super::managed::refusal(gate.as_ref())
+        };
         async move {
-            let res = ask(&tx, |rtx| Command::Pause(req.data, rtx)).await;
+            let res = match refused {
+                Some(why) => Err(why),
+                None => ask(&tx, |rtx| Command::Pause(req.data, rtx)).await,
+            };
             msgs::std_srvs::SetBoolResponse {
                 success: res.is_ok(),
                 message: match res {
@@ -56,11 +70,16 @@ pub fn spawn(servers: Servers, tx: &mpsc::Sender<Command>, string_length: f64) {
             }
         }
     });
-    let t = tx.clone();
+    let (t, gate) = (tx.clone(), lifecycle);
     serve(servers.step, move |req: msgs::StepSimulationRequest| {
         let tx = t.clone();
+        let refused = super::managed::refusal(gate.as_ref());
         async move {
-            match ask(&tx, |rtx| Command::Step(req.steps, rtx)).await {
+            let res = match refused {
+                Some(why) => Err(why),
+                None => ask(&tx, |rtx| Command::Step(req.steps, rtx)).await,
+            };
+            match res {
                 Ok(t) => msgs::StepSimulationResponse {
                     success: true,
                     message: format!("stepped {} steps", req.steps),
@@ -120,7 +139,7 @@ pub fn spawn(servers: Servers, tx: &mpsc::Sender<Command>, string_length: f64) {
 
 /// Sends the physics loop a command and waits (off the async workers) for
 /// its answer.
-async fn ask(
+pub(super) async fn ask(
     tx: &mpsc::Sender<Command>,
     make: impl FnOnce(mpsc::Sender<Result<f64, String>>) -> Command,
 ) -> Result<f64, String> {
@@ -135,7 +154,7 @@ async fn ask(
 
 /// Answers each request of a service server with `handle`, one at a time,
 /// until the node ends.
-fn serve<Req, Resp, F, Fut>(server: ros2_client::Server<Req, Resp>, handle: F)
+pub(super) fn serve<Req, Resp, F, Fut>(server: ros2_client::Server<Req, Resp>, handle: F)
 where
     Req: ros2_client::Message + Send + Sync + 'static,
     Resp: ros2_client::Message + Send + Sync + 'static,

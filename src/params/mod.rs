@@ -478,6 +478,10 @@ pub struct NodeParams {
     pub real_time_factor: f64,
     pub start_paused: bool,
     pub frame_id: String,
+    /// Rate of the shape markers (sim-time Hz); 0: none.
+    pub marker_rate: f64,
+    /// Magnification of lateral displacements in the shape markers.
+    pub marker_lateral_scale: f64,
     pub record: bool,
     pub record_path: String,
 }

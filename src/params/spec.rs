@@ -273,6 +273,8 @@ pub const SPECS: &[Spec] = &[
     spec("node.kpi_window", Kind::Float { min: 0.0, max: 1.0e4, min_open: true, max_open: false }, D::Float(20.0), "s (sim time)", "Sliding window of the drilling_kpis topic (stick-slip index, MSE, bit bounces), over the bit's published samples; longer than a stick-slip period (seconds on a long string)."),
     spec("node.start_paused", Kind::Bool, D::Bool(false), "-", "Start paused (step with the step service)."),
     spec("node.frame_id", Kind::Choice(&["hole"]), D::Str("hole"), "-", "frame_id in the headers: the inertial hole frame, Z up along the hole axis."),
+    spec("node.marker_rate", Kind::Float { min: 0.0, max: 1.0e5, min_open: false, max_open: false }, D::Float(10.0), "Hz (sim time)", "Rate of shape_markers (visualization_msgs/MarkerArray for RViz and Foxglove: the deflected string, the stabilizers red in wall contact, their reaction forces, the hole wall at each stabilizer); 0: not published."),
+    spec("node.marker_lateral_scale", Kind::Float { min: 1.0, max: 1.0e5, min_open: false, max_open: false }, D::Float(100.0), "-", "Magnification of lateral displacements (and of the hole wall's clearance) in shape_markers; depths are drawn to scale, since millimetres of deflection on tens of metres of string would not show."),
     spec("node.record", Kind::Bool, D::Bool(false), "-", "Record every input and output into a rosbag2 MCAP bag."),
     spec("node.record_path", Kind::Text, D::Str(""), "-", "Bag directory to create (empty: drillstring_<UTC time>)."),
     // --- ROS ---

@@ -861,6 +861,8 @@ fn node(set: &ParamSet) -> Result<NodeParams, ParamError> {
         real_time_factor: check_real_time_factor(set.f64("node.real_time_factor"))?,
         start_paused: set.bool("node.start_paused"),
         frame_id: set.str("node.frame_id"),
+        marker_rate: set.f64("node.marker_rate"),
+        marker_lateral_scale: set.f64("node.marker_lateral_scale"),
         record: set.bool("node.record"),
         record_path: set.str("node.record_path"),
     };

@@ -22,12 +22,12 @@ from drillstring_sim.msg import BitState, SurfaceState, SurfaceTorque, VardComma
 from drillstring_sim.srv import StepSimulation
 from std_srvs.srv import SetBool
 
-from conftest import ROOT, QOS
+from conftest import ROOT, PREFIX, VENV, QOS
 from test_node import publisher, diag_value, t
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from rcl_interfaces.msg import Log
 
-SIM = ROOT / "install" / "lib" / "drillstring_sim" / "drillstring_sim"
+SIM = PREFIX / "lib" / "drillstring_sim" / "drillstring_sim"
 
 
 def read_bag(path):
@@ -42,8 +42,8 @@ def read_bag(path):
 def rosidl_hash(type_name):
     """The RIHS01 hash rosidl generated for a type (its type description file)."""
     pkg, kind, name = type_name.split("/")
-    for prefix in ("install", ".venv"):
-        f = ROOT / prefix / "share" / pkg / kind / f"{name}.json"
+    for prefix in (PREFIX, VENV):
+        f = prefix / "share" / pkg / kind / f"{name}.json"
         if f.exists():
             hashes = json.loads(f.read_text())["type_hashes"]
             return next(h["hash_string"] for h in hashes if h["type_name"] == type_name)
@@ -105,6 +105,13 @@ def test_a_stopped_node_leaves_a_complete_bag_with_everything_it_published(ros, 
     clocks = [ts for ts, raw, m in topics["/clock"]]
     assert clocks == sorted(clocks) and clocks[-1] == 2_000_000_000
     assert "/diagnostics" in topics
+    # The shape markers for RViz / Foxglove, at node.marker_rate (10 Hz of
+    # sim time) from the state at t = 0, decoded from the bag's own schema.
+    marks = [(ts, m) for ts, raw, m in topics[n.topic("shape_markers")]]
+    assert [ts for ts, _ in marks] == [k * 100_000_000 for k in range(21)]
+    for ts, m in marks:
+        assert [k.ns for k in m.markers] == ["string", "stabilizers", "contact_forces", "hole_wall"]
+        assert len(m.markers[0].points) == 30 and len(m.markers[1].points) == 3
     # Every topic carries its type's hash, rosidl's, where rosbag2 puts it:
     # metadata.yaml and the MCAP channel's metadata.
     meta = yaml.safe_load((bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
@@ -140,7 +147,7 @@ def test_replaying_the_recorded_inputs_reproduces_the_outputs_bit_for_bit(ros, s
     assert p.returncode == 0, p.stderr
     recorded, replayed = read_bag(bag), read_bag(tmp_path / "replay")
     for name in ["bit_state", "span_lateral_displacement", "stabilizer_reactions", "surface_state",
-                 "surface_torque", "vard_command"]:
+                 "shape_markers", "surface_torque", "vard_command"]:
         topic = n.topic(name)
         a = [(ts, raw) for ts, raw, m in recorded[topic]]
         b = [(ts, raw) for ts, raw, m in replayed[topic]]

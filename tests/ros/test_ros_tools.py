@@ -5,6 +5,7 @@ topic (`ros2 topic echo /clock`, `ros2 bag record -a`), params files as
 written for rcl (use_sim_time, qos_overrides, wildcard node sections), and
 the rosout logger name."""
 
+import math
 import os
 import subprocess
 import sys
@@ -18,7 +19,7 @@ from rcl_interfaces.msg import Log, ParameterType
 from rcl_interfaces.srv import DescribeParameters, GetParameters, ListParameters, SetParameters
 from drillstring_sim.msg import BitState
 
-from conftest import NODE, ROOT, QOS
+from conftest import NODE, PREFIX, ROOT, VENV, QOS
 
 
 def wait_for_service_node(ros, n):
@@ -171,7 +172,7 @@ def test_get_type_description_answers_as_rosidl_describes(ros, start_node):
     for type_name in ["drillstring_sim/msg/BitState", "drillstring_sim/msg/SpanLateralDisplacement",
                       "drillstring_sim/srv/StepSimulation", "std_srvs/srv/Trigger"]:
         pkg, kind, name = type_name.split("/")
-        f = next(p / "share" / pkg / kind / f"{name}.json" for p in (ROOT / "install", ROOT / ".venv")
+        f = next(p / "share" / pkg / kind / f"{name}.json" for p in (PREFIX, VENV)
                  if (p / "share" / pkg / kind / f"{name}.json").exists())
         expected = json.loads(f.read_text())["type_description_msg"]
         got = ros.call(GetTypeDescription, service, GetTypeDescription.Request(
@@ -261,3 +262,144 @@ def test_rosout_logger_name_holds_the_namespace(ros, start_node):
     expected = n.namespace.strip("/").replace("/", ".") + ".drillstring_sim"
     ros.spin_until(lambda: any(m.name == expected and "running" in m.msg for m in logs), 20.0,
                    f"the running message from logger {expected}")
+
+
+def test_shape_markers_draw_the_published_shape_and_contacts_for_rviz(ros, start_node):
+    """RViz and Foxglove show `shape_markers` (visualization_msgs/MarkerArray):
+    the string through the body centres the node publishes, lateral
+    magnified by node.marker_lateral_scale, each stabilizer where the string
+    is, red exactly while its reaction says in contact, and its reaction
+    force drawn at 1 m per 10 kN, and the hole wall as a ring at each
+    stabilizer's clearance. With a 0.3 mm clearance the unbalanced collar
+    keeps the near-bit stabilizer on the wall and the other two free
+    (offline: every sample after 1 s), so both colours and a force line
+    appear."""
+    from visualization_msgs.msg import Marker, MarkerArray
+    from drillstring_sim.msg import SpanLateralDisplacement, StabilizerReactions
+    from std_srvs.srv import SetBool
+    scale = 40.0
+    n = start_node("params/thesis_unbalance.yaml",
+                   ["node.real_time_factor:=4.0", "node.publish_rate:=50.0", "node.marker_rate:=10.0",
+                    f"node.marker_lateral_scale:={scale}", "stabilizers.clearance:=0.0003",
+                    "node.start_paused:=true"])
+    markers = ros.collect(MarkerArray, n.topic("shape_markers"), matched=True)
+    spans = ros.collect(SpanLateralDisplacement, n.topic("span_lateral_displacement"), matched=True)
+    stabs = ros.collect(StabilizerReactions, n.topic("stabilizer_reactions"), matched=True)
+    assert ros.call(SetBool, n.topic("pause"), SetBool.Request(data=False)).success
+    stamp = lambda m: (m.header.stamp.sec, m.header.stamp.nanosec)  # noqa: E731
+    ros.spin_until(lambda: len(markers) >= 20, 30.0, "2 s of shape markers")
+    by_stamp = {stamp(m): m for m in spans}
+    stab_by_stamp = {stamp(m): m for m in stabs}
+    checked = 0
+    for arr in markers:
+        kinds = {m.ns: m for m in arr.markers}
+        assert set(kinds) == {"string", "stabilizers", "contact_forces", "hole_wall"}
+        string = kinds["string"]
+        assert (string.type, string.action, string.header.frame_id) == (Marker.LINE_STRIP, Marker.ADD, "hole")
+        key = stamp(string)
+        if key not in by_stamp or key not in stab_by_stamp:
+            continue
+        checked += 1
+        bodies = [(d, x, y) for sp in by_stamp[key].spans for d, x, y in zip(sp.body_depth, sp.x, sp.y)]
+        assert len(string.points) == len(bodies) == 30
+        for p, (d, x, y) in zip(string.points, bodies):
+            assert abs(p.x - x * scale) <= 1e-12 * max(1.0, abs(x * scale))
+            assert abs(p.y - y * scale) <= 1e-12 * max(1.0, abs(y * scale))
+            # Depth to scale; the axial motion of a body is well under 1 mm.
+            assert abs(p.z + d) < 1e-3, (p.z, d)
+        reactions = stab_by_stamp[key].stabilizers
+        stab = kinds["stabilizers"]
+        assert stab.type == Marker.SPHERE_LIST and len(stab.points) == len(stab.colors) == len(reactions)
+        lines = kinds["contact_forces"].points
+        assert len(lines) == 2 * sum(r.in_contact for r in reactions)
+        k = 0
+        for p, c, r in zip(stab.points, stab.colors, reactions):
+            assert abs(p.z + r.depth) < 1e-3
+            assert (c.r > 0.5 and c.g < 0.5) == r.in_contact, (r.depth, r.in_contact, c)
+            if r.in_contact:
+                a, b = lines[k], lines[k + 1]
+                k += 2
+                assert (a.x, a.y, a.z) == (p.x, p.y, p.z)
+                assert abs((b.x - a.x) - r.fx * 1e-4) < 1e-9 and abs((b.y - a.y) - r.fy * 1e-4) < 1e-9
+        wall = kinds["hole_wall"]
+        assert wall.type == Marker.LINE_LIST and len(wall.points) == 2 * 24 * len(reactions)
+        assert all(abs(math.hypot(p.x, p.y) - 0.0003 * scale) < 1e-9 for p in wall.points)
+    assert checked >= 15, checked
+    late = [m.stabilizers for m in stabs if m.header.stamp.sec >= 1 and stamp(m) != (1, 0)]
+    assert late and all([r.in_contact for r in rs] == [False, False, True] for rs in late)
+
+
+def test_a_managed_node_walks_the_lifecycle_as_ros2_lifecycle_drives_it(ros, start_node):
+    """`drillstring_node --lifecycle` is a managed node: it starts
+    unconfigured and still; `ros2 lifecycle set` (ChangeState by label)
+    configures it (inactive, still), activates it (the sim runs), deactivates
+    it (paused where it was), cleans it up (back to t = 0) and shuts it down
+    (finalized). A transition the state does not offer is refused, so is
+    resuming or stepping an inactive node; each transition publishes rcl's
+    two events."""
+    from lifecycle_msgs.msg import State, Transition, TransitionEvent
+    from lifecycle_msgs.srv import ChangeState, GetAvailableStates, GetAvailableTransitions, GetState
+    from drillstring_sim.srv import StepSimulation
+    from std_srvs.srv import SetBool
+    from test_node import t
+    n = start_node(extra=["--lifecycle"], overrides=["node.real_time_factor:=4.0"])
+    own = f"{n.namespace}/drillstring_sim"
+    events = ros.collect(TransitionEvent, f"{own}/transition_event", matched=True)
+    bits = ros.collect(BitState, n.topic("bit_state"), matched=True)
+
+    def state():
+        return ros.call(GetState, f"{own}/get_state", GetState.Request()).current_state.id
+
+    def change(label=None, id=0):
+        req = ChangeState.Request(transition=Transition(id=id, label=label or ""))
+        return ros.call(ChangeState, f"{own}/change_state", req).success
+
+    def offered():
+        r = ros.call(GetAvailableTransitions, f"{own}/get_available_transitions", GetAvailableTransitions.Request())
+        return sorted((d.transition.id, d.transition.label) for d in r.available_transitions)
+
+    def sim_time():
+        return max((t(b.header.stamp) for b in bits), default=0.0)
+
+    assert state() == State.PRIMARY_STATE_UNCONFIGURED
+    assert offered() == [(1, "configure"), (5, "shutdown")]
+    states = ros.call(GetAvailableStates, f"{own}/get_available_states", GetAvailableStates.Request())
+    assert {s.label for s in states.available_states} >= {"unconfigured", "inactive", "active", "finalized"}
+    # Not offered yet: refused, the state unchanged.
+    assert not change(id=Transition.TRANSITION_ACTIVATE)
+    assert state() == State.PRIMARY_STATE_UNCONFIGURED
+    assert change("configure")
+    assert state() == State.PRIMARY_STATE_INACTIVE
+    # Inactive: resuming and stepping are refused, nothing runs.
+    r = ros.call(SetBool, n.topic("pause"), SetBool.Request(data=False))
+    assert not r.success and "inactive" in r.message, r.message
+    r = ros.call(StepSimulation, n.topic("step"), StepSimulation.Request(steps=10))
+    assert not r.success and "inactive" in r.message, r.message
+    assert sim_time() == 0.0
+    assert change("activate")
+    assert state() == State.PRIMARY_STATE_ACTIVE
+    ros.spin_until(lambda: sim_time() >= 0.5, 20.0, "the activated sim to run 0.5 s")
+    assert change("deactivate")
+    assert state() == State.PRIMARY_STATE_INACTIVE
+    # Paused where it was: a later state is at most the one it stopped on.
+    held = sim_time()
+    deadline = time.monotonic() + 0.5
+    ros.spin_until(lambda: time.monotonic() > deadline, 2.0, "half a second")
+    stopped = sim_time()
+    assert stopped >= held and stopped - held < 0.2, (held, stopped)
+    count = len(bits)
+    assert change("cleanup")
+    assert state() == State.PRIMARY_STATE_UNCONFIGURED
+    # Back to t = 0 (the reset publishes that state once).
+    ros.spin_until(lambda: len(bits) > count and t(bits[-1].header.stamp) == 0.0, 10.0, "the t = 0 state")
+    assert change("shutdown")
+    assert state() == State.PRIMARY_STATE_FINALIZED
+    assert offered() == []
+    ros.spin_until(lambda: len(events) >= 10, 10.0, "two events per transition")
+    walk = [(e.start_state.label, e.goal_state.label) for e in events]
+    assert walk == [("unconfigured", "configuring"), ("configuring", "inactive"),
+                    ("inactive", "activating"), ("activating", "active"),
+                    ("active", "deactivating"), ("deactivating", "inactive"),
+                    ("inactive", "cleaningup"), ("cleaningup", "unconfigured"),
+                    ("unconfigured", "shuttingdown"), ("shuttingdown", "finalized")], walk
+    assert n.proc.poll() is None

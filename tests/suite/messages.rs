@@ -9,7 +9,9 @@
 
 use std::path::{Path, PathBuf};
 
-use drillstring_sim::msgs::{self, diagnostic_msgs, rosgraph_msgs, std_msgs, std_srvs};
+use drillstring_sim::msgs::{
+    self, diagnostic_msgs, rosgraph_msgs, std_msgs, std_srvs, visualization,
+};
 use serde::Serialize;
 use serde_json::Value;
 
@@ -191,6 +193,33 @@ fn the_standard_types_written_out_here_match_their_ros_packages() {
     check_own!(diagnostic_msgs::KeyValue);
     check_own!(diagnostic_msgs::DiagnosticStatus);
     check_own!(diagnostic_msgs::DiagnosticArray);
+    check_own!(visualization::Duration);
+    check_own!(visualization::ColorRgba);
+    check_own!(visualization::Point);
+    check_own!(visualization::Vector3);
+    check_own!(visualization::Quaternion);
+    check_own!(visualization::Pose);
+    check_own!(visualization::CompressedImage);
+    check_own!(visualization::UvCoordinate);
+    check_own!(visualization::MeshFile);
+    check_own!(visualization::Marker);
+    check_own!(visualization::MarkerArray);
+    use msgs::lifecycle as lc;
+    check_own!(lc::State);
+    check_own!(lc::Transition);
+    check_own!(lc::TransitionDescription);
+    check_own!(lc::TransitionEvent);
+    check_own!(lc::ChangeStateRequest);
+    check_own!(lc::ChangeStateResponse);
+    check_own!(lc::GetStateResponse);
+    check_own!(lc::GetAvailableStatesResponse);
+    check_own!(lc::GetAvailableTransitionsResponse);
+    for service in ["GetState", "GetAvailableStates", "GetAvailableTransitions"] {
+        check::<lc::EmptyRequest>(
+            &format!("lifecycle_msgs/srv/{service}_Request"),
+            lc::EmptyRequest::DEFINITION,
+        );
+    }
     check::<std_srvs::TriggerRequest>(
         "std_srvs/srv/Trigger_Request",
         "uint8 structure_needs_at_least_one_member\n",
@@ -248,6 +277,11 @@ fn type_hashes_equal_rosidls() {
         msgs::DownholeSample::TYPE_NAME,
         msgs::DrawworksCommand::TYPE_NAME,
         msgs::Incident::TYPE_NAME,
+        visualization::Marker::TYPE_NAME,
+        visualization::MarkerArray::TYPE_NAME,
+        visualization::Pose::TYPE_NAME,
+        visualization::CompressedImage::TYPE_NAME,
+        msgs::lifecycle::TransitionEvent::TYPE_NAME,
     ];
     for t in types {
         let ours = msgs::type_hash::rihs01(t).unwrap_or_else(|| panic!("no description of {t}"));
@@ -268,7 +302,11 @@ fn type_hashes_equal_rosidls() {
 /// against rosidl's files for the project's services and std_srvs.
 #[test]
 fn service_type_hashes_equal_rosidls() {
-    for service in msgs::SERVICES.iter().chain(&msgs::rcl_interfaces::SERVICES) {
+    for service in msgs::SERVICES
+        .iter()
+        .chain(&msgs::rcl_interfaces::SERVICES)
+        .chain(&msgs::lifecycle::SERVICES)
+    {
         let ours = msgs::type_hash::service_rihs01(service)
             .unwrap_or_else(|| panic!("no description of {service}"));
         assert_eq!(ours, rosidl_hash(service), "{service}");
