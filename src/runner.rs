@@ -256,6 +256,11 @@ impl Runner {
         &self.sim
     }
 
+    /// The inputs latched for the next step.
+    pub fn inputs(&self) -> &Inputs {
+        &self.inputs
+    }
+
     /// The drilling KPIs of the window so far.
     pub fn kpis(&self) -> Kpis {
         self.kpis.kpis()

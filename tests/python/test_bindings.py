@@ -150,3 +150,61 @@ def test_the_stubs_cover_what_the_module_exports():
     public = {m for m in dir(drillsim.Simulator) if not m.startswith("_")}
     assert public <= methods, public - methods
     assert drillsim.Simulator.run.__doc__ and drillsim.modes.__doc__
+
+
+def test_streams_carry_the_nodes_rig_topics_on_its_schedule_and_leave_the_physics_alone():
+    with_streams = drillsim.Simulator(DEFAULT, streams=True)
+    plain = drillsim.Simulator(DEFAULT)
+    a, b = with_streams.run(1.0, every=10), plain.run(1.0, every=10)
+    for k in b:
+        assert np.array_equal(a[k], b[k]), k
+    s = with_streams.streams()
+    # The KPIs come with the state, at node.publish_rate (100 Hz), and each
+    # surface sensor at its rate (100 Hz by default, no dropouts).
+    kpis = s["drilling_kpis"]
+    assert np.allclose(kpis["time"], np.arange(1, 101) * 0.01, rtol=0, atol=1e-12)
+    assert {"stick_slip_index", "mse", "whirl_ratio", "bit_rpm_mean", "controller"} <= set(kpis)
+    torque = s["sensors/torque"]
+    assert len(torque["time"]) == 100
+    # Its true value is the surface torque the params file applies (3000 N m);
+    # the reading is the same through a lag, with 50 N m of noise.
+    assert np.all(torque["true_value"] == 3000.0)
+    assert abs(np.mean(torque["value"][50:]) - 3000.0) < 50.0
+    assert len(s["downhole/high_rate"]["time"]) == 500  # 500 Hz
+    assert {"sensors/speed", "sensors/hook_load", "sensors/block_position"} <= set(s)
+    assert with_streams.streams() == {}  # taken
+    with pytest.raises(ValueError, match="streams=True"):
+        plain.streams()
+
+
+def test_incidents_go_in_as_the_service_takes_them_and_show_in_the_streams():
+    sim = drillsim.Simulator(DEFAULT, streams=True)
+    sim.run(0.5)
+    with pytest.raises(drillsim.InputError, match="inject_incident.kind"):
+        sim.inject_incident("earthquake")
+    sim.inject_incident("sensor_failure", sensor="torque", failure="frozen")
+    sim.run(0.5)
+    s = sim.streams()
+    (kind,), (t0,), (scripted,) = s["incidents"]["kind"], s["incidents"]["time"], s["incidents"]["scripted"]
+    assert (kind, scripted) == ("sensor_failure", False) and abs(t0 - 0.5) < 1e-9, (kind, t0, scripted)
+    # A frozen sensor repeats its last reading from then on.
+    torque = s["sensors/torque"]
+    after = torque["value"][torque["time"] > 0.5 + 1e-9]
+    assert len(after) == 50 and np.all(after == after[0])
+
+
+def test_drawworks_commands_move_the_block_as_the_topic_does():
+    with pytest.raises(drillsim.InputError, match="drawworks_command.mode"):
+        drillsim.Simulator(DEFAULT).set_inputs(block_velocity=0.05)  # no drawworks here
+    sim = drillsim.Simulator(str(ROOT / "params" / "drilling.yaml"), ["drawworks.enabled=true"], streams=True)
+    with pytest.raises(drillsim.InputError, match="drawworks_command.block_velocity"):
+        sim.set_inputs(block_velocity=100.0)  # beyond the rated 1.5 m/s
+    sim.set_inputs(drawworks_mode="velocity", block_velocity=0.05)
+    sim.run(2.0)
+    block = sim.streams()["sensors/block_position"]
+    late = block["time"] >= 1.0
+    # Off bottom after the first ~0.1 m, the string hangs at a steady
+    # tension, so its top follows the drum (the line's axial mode is
+    # overdamped: zeta ~ 3), at the commanded 0.05 m/s.
+    slope = np.polyfit(block["time"][late], block["true_value"][late], 1)[0]
+    assert abs(slope / 0.05 - 1) < 0.02, slope

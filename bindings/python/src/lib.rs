@@ -2,14 +2,18 @@
 //! with overrides (the CLI's validation and messages), inputs latched as
 //! the node's topics would latch them (the node's checks), steps and runs
 //! through the same runner as `drillstring_sim simulate` (so the same
-//! numbers, bit for bit), samples as numpy arrays, and the natural modes.
+//! numbers, bit for bit), samples as numpy arrays, the node's rig streams
+//! (KPIs, sensors, downhole, incidents) when asked for, and the natural
+//! modes.
+
+mod streams;
 
 use drillstring_sim::dynamics::solver::StepError;
 use drillstring_sim::inputs::InputLimits;
 use drillstring_sim::msgs;
 use drillstring_sim::output::Sample;
 use drillstring_sim::params::Params;
-use drillstring_sim::runner::{AppliedInput, Publication, Runner};
+use drillstring_sim::runner::{incident_of, AppliedInput, Publication, Runner};
 use drillstring_sim::Simulator as Core;
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1};
@@ -49,6 +53,8 @@ fn step_error(e: StepError) -> PyErr {
 struct Simulator {
     runner: Runner,
     limits: InputLimits,
+    /// The rig streams gathered since `streams()` last took them, when on.
+    streams: Option<streams::Streams>,
 }
 
 /// Samples gathered column by column (the CSV contract's columns).
@@ -122,15 +128,82 @@ impl Simulator {
     /// Loads `params` (a ROS 2 params YAML file) with `overrides`
     /// ("key=value", as `drillstring_sim simulate --set`), and builds the
     /// simulator in its initial state. Raises ParamsError when refused.
+    /// With `streams`, it also gathers what the node publishes besides the
+    /// state, on the node's schedule (drilling KPIs at node.publish_rate,
+    /// each surface sensor at its rate, downhole samples and telemetry,
+    /// incidents); `streams()` takes them. The physics is the same either
+    /// way.
     #[new]
-    #[pyo3(signature = (params, overrides = Vec::new()))]
-    fn new(params: &str, overrides: Vec<String>) -> PyResult<Simulator> {
+    #[pyo3(signature = (params, overrides = Vec::new(), streams = false))]
+    fn new(params: &str, overrides: Vec<String>, streams: bool) -> PyResult<Simulator> {
         let (p, _) =
             Params::load(params, &overrides).map_err(|e| ParamsError::new_err(e.to_string()))?;
         let sim = Core::new(&p).map_err(step_error)?;
         let limits = InputLimits::new(&p).with_drive(sim.model().top_drive.as_ref());
-        let runner = Runner::new(sim, &p.node.frame_id, Publication::NEVER);
-        Ok(Simulator { runner, limits })
+        let publication = if streams {
+            Publication {
+                markers: None,
+                ..Publication::of(&p)
+            }
+        } else {
+            Publication::NEVER
+        };
+        let runner = Runner::new(sim, &p.node.frame_id, publication);
+        Ok(Simulator {
+            runner,
+            limits,
+            streams: streams.then(streams::Streams::default),
+        })
+    }
+
+    /// The streams gathered since the last call, and empties them: a dict
+    /// {topic: {column: values}} keyed by the node's topic names
+    /// (`drilling_kpis`, `sensors/torque`, `sensors/speed`,
+    /// `sensors/hook_load`, `sensors/block_position`, `downhole/high_rate`,
+    /// `downhole/telemetry`, `incidents`; a topic that emitted nothing is
+    /// absent), each with `time` (s, the message's stamp) and one column per
+    /// field of its message (telemetry also `arrival_time`). Raises
+    /// ValueError unless built with `streams=True`.
+    fn streams<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        match &mut self.streams {
+            Some(s) => s.drain(py),
+            None => Err(PyValueError::new_err(
+                "streams are off: build the simulator with Simulator(params, overrides, streams=True)",
+            )),
+        }
+    }
+
+    /// Injects an incident from the next step, checked as the
+    /// inject_incident service checks it (kind: formation_change,
+    /// stuck_bit, free_bit, lateral_impulse, friction_change,
+    /// sensor_failure, sensor_repair; see docs/rig.md); raises InputError
+    /// naming the field.
+    #[pyo3(signature = (kind, value = 1.0, depth = 0.0, direction = 0.0, sensor = "torque".to_string(), failure = "frozen".to_string()))]
+    fn inject_incident(
+        &mut self,
+        kind: String,
+        value: f64,
+        depth: f64,
+        direction: f64,
+        sensor: String,
+        failure: String,
+    ) -> PyResult<()> {
+        let m = msgs::Incident {
+            kind,
+            value,
+            depth,
+            direction,
+            sensor,
+            failure,
+            ..Default::default()
+        };
+        incident_of("inject_incident", &m, self.runner.sim().chain().length())
+            .map_err(|e| InputError::new_err(e.to_string()))?;
+        let record = self.runner.latch(AppliedInput::Incident(m));
+        if let Some(s) = &mut self.streams {
+            s.take(&record);
+        }
+        Ok(())
     }
 
     /// Sim time (s).
@@ -169,7 +242,7 @@ impl Simulator {
     /// its topic (surface_torque, hook_load, speed_setpoint with its
     /// controller and ramp, vard_command); raises InputError naming the
     /// field, and then latches nothing of the call.
-    #[pyo3(signature = (*, surface_torque=None, hook_load=None, speed_setpoint=None, controller=None, acceleration=None, vard_enabled=None, vard_amplitude=0.0, vard_frequency=0.0))]
+    #[pyo3(signature = (*, surface_torque=None, hook_load=None, speed_setpoint=None, controller=None, acceleration=None, vard_enabled=None, vard_amplitude=0.0, vard_frequency=0.0, drawworks_mode=None, block_velocity=None, wob_setpoint=None, rop_limit=None))]
     #[allow(clippy::too_many_arguments)]
     fn set_inputs(
         &mut self,
@@ -181,6 +254,10 @@ impl Simulator {
         vard_enabled: Option<bool>,
         vard_amplitude: f64,
         vard_frequency: f64,
+        drawworks_mode: Option<String>,
+        block_velocity: Option<f64>,
+        wob_setpoint: Option<f64>,
+        rop_limit: Option<f64>,
     ) -> PyResult<()> {
         let refuse = |e: drillstring_sim::inputs::InputError| InputError::new_err(e.to_string());
         let mut latch = Vec::new();
@@ -237,6 +314,29 @@ impl Simulator {
                 ..Default::default()
             }));
         }
+        if drawworks_mode.is_some()
+            || block_velocity.is_some()
+            || wob_setpoint.is_some()
+            || rop_limit.is_some()
+        {
+            // What the call leaves out keeps its latched value (the topic
+            // carries all four; an empty mode keeps the current one).
+            let now = self.runner.inputs().hoist;
+            let mode = drawworks_mode.unwrap_or_default();
+            let velocity = block_velocity.unwrap_or(now.velocity);
+            let wob = wob_setpoint.unwrap_or(now.wob);
+            let rop = rop_limit.unwrap_or(now.rop);
+            self.limits
+                .drawworks("drawworks_command", &mode, velocity, wob, rop)
+                .map_err(refuse)?;
+            latch.push(AppliedInput::Drawworks(msgs::DrawworksCommand {
+                mode,
+                block_velocity: velocity,
+                wob,
+                rop,
+                ..Default::default()
+            }));
+        }
         for input in latch {
             self.runner.latch(input);
         }
@@ -246,10 +346,14 @@ impl Simulator {
     /// Takes `steps` steps.
     #[pyo3(signature = (steps = 1))]
     fn step(&mut self, py: Python<'_>, steps: u64) -> PyResult<()> {
-        let runner = &mut self.runner;
+        let (runner, streams) = (&mut self.runner, &mut self.streams);
         py.allow_threads(|| {
             for _ in 0..steps {
-                runner.step(&mut |_| {})?;
+                runner.step(&mut |o| {
+                    if let Some(s) = streams.as_mut() {
+                        s.take(&o)
+                    }
+                })?;
             }
             Ok::<_, drillstring_sim::runner::RunError>(())
         })
@@ -280,12 +384,16 @@ impl Simulator {
             return Err(PyValueError::new_err("every = 0: at least 1 step"));
         }
         let total = (duration / self.runner.sim().time_step()).round() as u64;
-        let runner = &mut self.runner;
+        let (runner, streams) = (&mut self.runner, &mut self.streams);
         let columns = py
             .allow_threads(|| {
                 let mut c = Columns::default();
                 for _ in 0..total {
-                    runner.step(&mut |_| {})?;
+                    runner.step(&mut |o| {
+                        if let Some(s) = streams.as_mut() {
+                            s.take(&o)
+                        }
+                    })?;
                     if runner.sim().state().steps % every == 0 {
                         c.push(&Sample::capture(runner.sim()));
                     }

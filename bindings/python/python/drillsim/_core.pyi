@@ -1,6 +1,6 @@
 """Typed stubs of the extension module drillsim._core."""
 
-from typing import Optional, TypedDict
+from typing import Any, Optional, TypedDict
 
 import numpy as np
 import numpy.typing as npt
@@ -46,8 +46,9 @@ class Mode(TypedDict):
 class Simulator:
     """A simulator of one params file: the string, its rig and its inputs."""
 
-    def __init__(self, params: str, overrides: list[str] = ...) -> None:
-        """Loads `params` with `overrides` ("key=value"); raises ParamsError when refused."""
+    def __init__(self, params: str, overrides: list[str] = ..., streams: bool = False) -> None:
+        """Loads `params` with `overrides` ("key=value"); raises ParamsError when refused.
+        With `streams`, also gathers the node's rig streams (see `streams`)."""
     @property
     def time(self) -> float:
         """Sim time (s)."""
@@ -74,8 +75,26 @@ class Simulator:
         vard_enabled: Optional[bool] = None,
         vard_amplitude: float = 0.0,
         vard_frequency: float = 0.0,
+        drawworks_mode: Optional[str] = None,
+        block_velocity: Optional[float] = None,
+        wob_setpoint: Optional[float] = None,
+        rop_limit: Optional[float] = None,
     ) -> None:
-        """Latches inputs for the next step, checked as the node checks its topics."""
+        """Latches inputs for the next step, checked as the node checks its topics
+        (drawworks_*: the drawworks_command topic; what is left out keeps its value)."""
+    def inject_incident(
+        self,
+        kind: str,
+        value: float = 1.0,
+        depth: float = 0.0,
+        direction: float = 0.0,
+        sensor: str = "torque",
+        failure: str = "frozen",
+    ) -> None:
+        """Injects an incident from the next step, checked as the inject_incident service checks it."""
+    def streams(self) -> dict[str, dict[str, Any]]:
+        """The rig streams since the last call, {topic: {column: values}} (numbers as
+        arrays, flags and text as lists, `time` in s); empties them. Needs streams=True."""
     def step(self, steps: int = 1) -> None:
         """Takes `steps` steps."""
     def run(self, duration: float, every: int = 1) -> Samples:
