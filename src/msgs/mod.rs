@@ -190,14 +190,25 @@ pub mod service_msgs {
     }
 }
 
-/// rcl_interfaces: the types of the endpoints ros2-client makes for every
-/// node (`/rosout`, `/parameter_events`, the parameter services). Only
-/// their descriptions are used here (for their type hashes); the
-/// definitions are rcl_interfaces' files without comments.
-pub mod rcl_interfaces {
+/// The types of the endpoints ros2-client makes for every node
+/// (`/rosout`, `/parameter_events`, the parameter services: rcl_interfaces;
+/// `ros_discovery_info`: rmw_dds_common). Only their descriptions are used
+/// here (for their type hashes); the definitions are those packages' files
+/// without comments.
+pub mod builtin_endpoints {
     /// `(full name, definition)` of each message type and of each
     /// parameter service's request and response.
-    pub const DEFINITIONS: [(&str, &str); 21] = [
+    pub const DEFINITIONS: [(&str, &str); 24] = [
+        ("rmw_dds_common/msg/Gid", "char[16] data\n"),
+        (
+            "rmw_dds_common/msg/NodeEntitiesInfo",
+            "string<=256 node_namespace\nstring<=256 node_name\nGid[] reader_gid_seq\n\
+             Gid[] writer_gid_seq\n",
+        ),
+        (
+            "rmw_dds_common/msg/ParticipantEntitiesInfo",
+            "Gid gid\nNodeEntitiesInfo[] node_entities_info_seq\n",
+        ),
         (
             "rcl_interfaces/msg/Log",
             "uint8 DEBUG=10\nuint8 INFO=20\nuint8 WARN=30\nuint8 ERROR=40\nuint8 FATAL=50\n\
@@ -273,10 +284,12 @@ pub mod rcl_interfaces {
         ),
     ];
 
-    /// The message types of `/rosout` and `/parameter_events`.
-    pub const MESSAGES: [&str; 2] = [
+    /// The message types of `/rosout`, `/parameter_events` and
+    /// `ros_discovery_info`.
+    pub const MESSAGES: [&str; 3] = [
         "rcl_interfaces/msg/Log",
         "rcl_interfaces/msg/ParameterEvent",
+        "rmw_dds_common/msg/ParticipantEntitiesInfo",
     ];
 
     /// The parameter services every node serves.
@@ -310,7 +323,7 @@ pub const SERVICES: [&str; 4] = [
 /// (its own and the parameter services).
 pub fn is_service(name: &str) -> bool {
     SERVICES.contains(&name)
-        || rcl_interfaces::SERVICES.contains(&name)
+        || builtin_endpoints::SERVICES.contains(&name)
         || lifecycle::SERVICES.contains(&name)
 }
 
@@ -351,7 +364,7 @@ pub fn definition(type_name: &str) -> Option<&'static str> {
         DrawworksCommand::TYPE_NAME => DrawworksCommand::DEFINITION,
         Incident::TYPE_NAME => Incident::DEFINITION,
         other => {
-            return rcl_interfaces::definition(other)
+            return builtin_endpoints::definition(other)
                 .or_else(|| visualization::definition(other))
                 .or_else(|| lifecycle::definition(other))
         }

@@ -314,7 +314,7 @@ fn announce_type_hashes(dp: &rustdds::DomainParticipant) {
     let messages = topics::ALL
         .iter()
         .map(|spec| spec.type_name)
-        .chain(msgs::rcl_interfaces::MESSAGES)
+        .chain(msgs::builtin_endpoints::MESSAGES)
         .chain([msgs::lifecycle::TransitionEvent::TYPE_NAME]);
     for type_name in messages {
         let (Some(hash), Some((package, ty))) = (
@@ -330,7 +330,7 @@ fn announce_type_hashes(dp: &rustdds::DomainParticipant) {
     }
     for service in msgs::SERVICES
         .iter()
-        .chain(&msgs::rcl_interfaces::SERVICES)
+        .chain(&msgs::builtin_endpoints::SERVICES)
         .chain(&msgs::lifecycle::SERVICES)
     {
         let (Some(hash), Some((package, ty))) = (

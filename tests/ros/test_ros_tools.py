@@ -104,12 +104,14 @@ def test_first_service_call_of_a_new_process_is_fast(ros, start_node):
 def test_endpoints_announce_the_type_hashes_rosidl_computes(ros, start_node):
     """Every reader and writer of the node's own message types carries the
     type's RIHS01 hash in discovery (rmw's `typehash=...;` USER_DATA), equal
-    to the hash rosidl generated; before, endpoints showed an unset hash."""
+    to the hash rosidl generated; before, endpoints showed an unset hash.
+    The node runs managed, so its lifecycle endpoints are checked too."""
     from test_bag import rosidl_hash
-    n = start_node()
+    n = start_node(extra=["--lifecycle"])
     wait_for_service_node(ros, n)
     outputs = ["bit_state", "span_lateral_displacement", "stabilizer_reactions", "surface_state",
-               "drilling_kpis", "/clock", "/diagnostics", "/rosout", "/parameter_events"]
+               "drilling_kpis", "shape_markers", "drillstring_sim/transition_event", "/clock",
+               "/diagnostics", "/rosout", "/parameter_events"]
     inputs = ["surface_torque", "hook_load", "vard_command", "speed_setpoint", "drawworks_command"]
     full = lambda t: t if t.startswith("/") else n.topic(t)  # noqa: E731
 
@@ -139,6 +141,13 @@ def test_endpoints_announce_the_type_hashes_rosidl_computes(ros, start_node):
     for p in ["describe_parameters", "get_parameter_types", "get_parameters", "list_parameters",
               "set_parameters", "set_parameters_atomically"]:
         services["drillstring_sim/" + p] = "rcl_interfaces/srv/" + "".join(w.title() for w in p.split("_"))
+    # And the lifecycle services (the transition graph has the type of the
+    # available transitions, as in rclcpp_lifecycle).
+    for p, srv in [("change_state", "ChangeState"), ("get_state", "GetState"),
+                   ("get_available_states", "GetAvailableStates"),
+                   ("get_available_transitions", "GetAvailableTransitions"),
+                   ("get_transition_graph", "GetAvailableTransitions")]:
+        services["drillstring_sim/" + p] = "lifecycle_msgs/srv/" + srv
     base = f"{n.namespace}/"
 
     def service_endpoints(name):

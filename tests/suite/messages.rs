@@ -287,7 +287,7 @@ fn type_hashes_equal_rosidls() {
         let ours = msgs::type_hash::rihs01(t).unwrap_or_else(|| panic!("no description of {t}"));
         assert_eq!(ours, rosidl_hash(t), "{t}");
     }
-    for t in msgs::rcl_interfaces::MESSAGES {
+    for t in msgs::builtin_endpoints::MESSAGES {
         let ours = msgs::type_hash::rihs01(t).unwrap_or_else(|| panic!("no description of {t}"));
         assert_eq!(ours, rosidl_hash(t), "{t}");
     }
@@ -304,7 +304,7 @@ fn type_hashes_equal_rosidls() {
 fn service_type_hashes_equal_rosidls() {
     for service in msgs::SERVICES
         .iter()
-        .chain(&msgs::rcl_interfaces::SERVICES)
+        .chain(&msgs::builtin_endpoints::SERVICES)
         .chain(&msgs::lifecycle::SERVICES)
     {
         let ours = msgs::type_hash::service_rihs01(service)
