@@ -322,10 +322,7 @@ impl Runner {
             match &published {
                 Some(s) => self.publish_markers(s, emit),
                 None => {
-                    let s = Sample::capture(&self.sim);
-                    if !s.is_finite() {
-                        return Err(RunError::NonFinite(s.time));
-                    }
+                    let s = self.finite_sample()?;
                     self.publish_markers(&s, emit);
                 }
             }
@@ -430,11 +427,18 @@ impl Runner {
         }
     }
 
-    fn publish_state(&mut self, emit: &mut impl FnMut(Output)) -> Result<Sample, RunError> {
+    /// The sample of now, or why there is none to publish.
+    fn finite_sample(&self) -> Result<Sample, RunError> {
         let s = Sample::capture(&self.sim);
-        if !s.is_finite() {
-            return Err(RunError::NonFinite(s.time));
+        if s.is_finite() {
+            Ok(s)
+        } else {
+            Err(RunError::NonFinite(s.time))
         }
+    }
+
+    fn publish_state(&mut self, emit: &mut impl FnMut(Output)) -> Result<Sample, RunError> {
+        let s = self.finite_sample()?;
         let bit = self.builder.bit_state(&s);
         self.kpis.push(BitSample {
             time: s.time,

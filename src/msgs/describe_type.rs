@@ -139,10 +139,9 @@ pub fn answer(req: &GetTypeDescriptionRequest) -> GetTypeDescriptionResponse {
     };
     let Some(d) = description else {
         return refused(format!(
-            "type `{}` is not one this node uses (its message types: pkg/msg/Type; services: {}, \
-             and rcl_interfaces' parameter services)",
+            "type `{}` is not one this node uses (its message types: pkg/msg/Type; services: {})",
             req.type_name,
-            super::SERVICES.join(", ")
+            super::all_services().collect::<Vec<_>>().join(", ")
         ));
     };
     let hash = d.rihs01();

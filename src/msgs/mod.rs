@@ -319,12 +319,18 @@ pub const SERVICES: [&str; 4] = [
     "drillstring_sim/srv/InjectIncident",
 ];
 
-/// Whether a full name is one of the services the node's endpoints carry
-/// (its own and the parameter services).
+/// Every service the node's endpoints may carry, by full name: its own,
+/// the parameter services, and the managed mode's.
+pub fn all_services() -> impl Iterator<Item = &'static str> {
+    SERVICES
+        .into_iter()
+        .chain(builtin_endpoints::SERVICES)
+        .chain(lifecycle::SERVICES)
+}
+
+/// Whether a full name is one of [`all_services`].
 pub fn is_service(name: &str) -> bool {
-    SERVICES.contains(&name)
-        || builtin_endpoints::SERVICES.contains(&name)
-        || lifecycle::SERVICES.contains(&name)
+    all_services().any(|s| s == name)
 }
 
 /// The definition text of a type by its full name (`pkg/msg/Type`, or a

@@ -328,11 +328,7 @@ fn announce_type_hashes(dp: &rustdds::DomainParticipant) {
             hash,
         );
     }
-    for service in msgs::SERVICES
-        .iter()
-        .chain(&msgs::builtin_endpoints::SERVICES)
-        .chain(&msgs::lifecycle::SERVICES)
-    {
+    for service in msgs::all_services() {
         let (Some(hash), Some((package, ty))) = (
             msgs::type_hash::service_rihs01(service),
             service.split_once("/srv/"),

@@ -237,31 +237,31 @@ pub struct LifecycleServers {
 
 impl LifecycleServers {
     pub fn new(f: &mut Factory) -> Result<LifecycleServers, NodeError> {
-        let own = |s: &str| format!("{}/{s}", f.args.fully_qualified());
-        let (change, get, states, transitions, graph) = (
-            own("change_state"),
-            own("get_state"),
-            own("get_available_states"),
-            own("get_available_transitions"),
-            own("get_transition_graph"),
-        );
-        let event_name = own("transition_event");
+        let node = f.args.fully_qualified();
         let event_topic = f
             .node
             .create_topic(
-                &name(f.args, &event_name)?,
+                &name(f.args, &format!("{node}/transition_event"))?,
                 MessageTypeName::new("lifecycle_msgs", "TransitionEvent"),
                 &qos::reliable(10),
             )
             .map_err(dds("transition_event"))?;
+        let own = |s: &str| format!("{node}/{s}");
         Ok(LifecycleServers {
-            change_state: f.server(&change, ("lifecycle_msgs", "ChangeState"))?,
-            get_state: f.server(&get, ("lifecycle_msgs", "GetState"))?,
-            get_available_states: f.server(&states, ("lifecycle_msgs", "GetAvailableStates"))?,
-            get_available_transitions: f
-                .server(&transitions, ("lifecycle_msgs", "GetAvailableTransitions"))?,
-            get_transition_graph: f
-                .server(&graph, ("lifecycle_msgs", "GetAvailableTransitions"))?,
+            change_state: f.server(&own("change_state"), ("lifecycle_msgs", "ChangeState"))?,
+            get_state: f.server(&own("get_state"), ("lifecycle_msgs", "GetState"))?,
+            get_available_states: f.server(
+                &own("get_available_states"),
+                ("lifecycle_msgs", "GetAvailableStates"),
+            )?,
+            get_available_transitions: f.server(
+                &own("get_available_transitions"),
+                ("lifecycle_msgs", "GetAvailableTransitions"),
+            )?,
+            get_transition_graph: f.server(
+                &own("get_transition_graph"),
+                ("lifecycle_msgs", "GetAvailableTransitions"),
+            )?,
             transition_event: f
                 .node
                 .create_publisher(&event_topic, None)

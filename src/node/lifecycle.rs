@@ -113,15 +113,38 @@ impl Kind {
         }
     }
 
-    /// The id of its on_*_success transition (rcl's second event).
-    fn success_id(self) -> (u8, &'static str) {
-        match self {
+    /// Its on_*_success transition, from the intermediate state to the
+    /// goal (rcl's second event).
+    fn success(self) -> Transition {
+        let (id, label) = match self {
             Kind::Configure => (10, "on_configure_success"),
             Kind::Cleanup => (20, "on_cleanup_success"),
             Kind::Activate => (30, "on_activate_success"),
             Kind::Deactivate => (40, "on_deactivate_success"),
             _ => (50, "on_shutdown_success"),
+        };
+        Transition {
+            id,
+            label: label.into(),
         }
+    }
+
+    /// Its two edges as rcl has them: the transition from its start state
+    /// into its intermediate state, then its success on to the goal.
+    fn edges(self) -> [TransitionDescription; 2] {
+        let (from, to) = self.edge();
+        [
+            TransitionDescription {
+                transition: self.msg(),
+                start_state: from.msg(),
+                goal_state: transition_state(self),
+            },
+            TransitionDescription {
+                transition: self.success(),
+                start_state: transition_state(self),
+                goal_state: to.msg(),
+            },
+        ]
     }
 
     fn msg(self) -> Transition {
@@ -219,10 +242,9 @@ impl Lifecycle {
     pub fn available_descriptions(&self) -> Vec<TransitionDescription> {
         self.available()
             .into_iter()
-            .map(|k| TransitionDescription {
-                transition: k.msg(),
-                start_state: self.state.msg(),
-                goal_state: transition_state(k),
+            .map(|k| {
+                let [into, _] = k.edges();
+                into
             })
             .collect()
     }
@@ -231,42 +253,13 @@ impl Lifecycle {
     /// intermediate state, and each intermediate state's success into the
     /// goal state.
     pub fn graph() -> Vec<TransitionDescription> {
-        let mut out = Vec::new();
-        for k in Kind::ALL {
-            let (from, to) = k.edge();
-            out.push(TransitionDescription {
-                transition: k.msg(),
-                start_state: from.msg(),
-                goal_state: transition_state(k),
-            });
-            let (id, label) = k.success_id();
-            out.push(TransitionDescription {
-                transition: Transition {
-                    id,
-                    label: label.into(),
-                },
-                start_state: transition_state(k),
-                goal_state: to.msg(),
-            });
-        }
-        out
+        Kind::ALL.into_iter().flat_map(Kind::edges).collect()
     }
 
-    /// The two events rcl publishes for a transition taken from `from`:
-    /// into the intermediate state, then on to the goal.
-    pub fn events(from: Primary, k: Kind) -> [(Transition, State, State); 2] {
-        let (id, label) = k.success_id();
-        [
-            (k.msg(), from.msg(), transition_state(k)),
-            (
-                Transition {
-                    id,
-                    label: label.into(),
-                },
-                transition_state(k),
-                k.edge().1.msg(),
-            ),
-        ]
+    /// The two events rcl publishes for a transition (from the state it
+    /// starts in): into the intermediate state, then on to the goal.
+    pub fn events(k: Kind) -> [TransitionDescription; 2] {
+        k.edges()
     }
 
     /// Every state, primary and intermediate.
@@ -326,8 +319,16 @@ mod tests {
             // Each edge joins a primary state and an intermediate one.
             assert!((d.start_state.id < 10) != (d.goal_state.id < 10), "{d:?}");
         }
-        let [a, b] = Lifecycle::events(Primary::Inactive, Kind::Activate);
-        assert_eq!((a.1.id, a.2.id, b.1.id, b.2.id), (2, 13, 13, 3));
-        assert_eq!(b.0.id, 30);
+        let [a, b] = Lifecycle::events(Kind::Activate);
+        assert_eq!(
+            (
+                a.start_state.id,
+                a.goal_state.id,
+                b.start_state.id,
+                b.goal_state.id
+            ),
+            (2, 13, 13, 3)
+        );
+        assert_eq!(b.transition.id, 30);
     }
 }

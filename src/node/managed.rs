@@ -125,12 +125,12 @@ pub fn spawn(
                 .lock()
                 .map(|s| (s.sim_time * 1e9).round().max(0.0) as u64)
                 .unwrap_or(0);
-            for (transition, start_state, goal_state) in Lifecycle::events(current.state(), kind) {
+            for e in Lifecycle::events(kind) {
                 let _ = events.publish(TransitionEvent {
                     timestamp,
-                    transition,
-                    start_state,
-                    goal_state,
+                    transition: e.transition,
+                    start_state: e.start_state,
+                    goal_state: e.goal_state,
                 });
             }
             ros2_client::rosout!(

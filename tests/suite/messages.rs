@@ -283,11 +283,7 @@ fn type_hashes_equal_rosidls() {
         visualization::CompressedImage::TYPE_NAME,
         msgs::lifecycle::TransitionEvent::TYPE_NAME,
     ];
-    for t in types {
-        let ours = msgs::type_hash::rihs01(t).unwrap_or_else(|| panic!("no description of {t}"));
-        assert_eq!(ours, rosidl_hash(t), "{t}");
-    }
-    for t in msgs::builtin_endpoints::MESSAGES {
+    for t in types.into_iter().chain(msgs::builtin_endpoints::MESSAGES) {
         let ours = msgs::type_hash::rihs01(t).unwrap_or_else(|| panic!("no description of {t}"));
         assert_eq!(ours, rosidl_hash(t), "{t}");
     }
@@ -302,11 +298,7 @@ fn type_hashes_equal_rosidls() {
 /// against rosidl's files for the project's services and std_srvs.
 #[test]
 fn service_type_hashes_equal_rosidls() {
-    for service in msgs::SERVICES
-        .iter()
-        .chain(&msgs::builtin_endpoints::SERVICES)
-        .chain(&msgs::lifecycle::SERVICES)
-    {
+    for service in msgs::all_services() {
         let ours = msgs::type_hash::service_rihs01(service)
             .unwrap_or_else(|| panic!("no description of {service}"));
         assert_eq!(ours, rosidl_hash(service), "{service}");

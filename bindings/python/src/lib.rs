@@ -200,9 +200,7 @@ impl Simulator {
         incident_of("inject_incident", &m, self.runner.sim().chain().length())
             .map_err(|e| InputError::new_err(e.to_string()))?;
         let record = self.runner.latch(AppliedInput::Incident(m));
-        if let Some(s) = &mut self.streams {
-            s.take(&record);
-        }
+        streams::sink(&mut self.streams)(record);
         Ok(())
     }
 
@@ -348,12 +346,9 @@ impl Simulator {
     fn step(&mut self, py: Python<'_>, steps: u64) -> PyResult<()> {
         let (runner, streams) = (&mut self.runner, &mut self.streams);
         py.allow_threads(|| {
+            let mut emit = streams::sink(streams);
             for _ in 0..steps {
-                runner.step(&mut |o| {
-                    if let Some(s) = streams.as_mut() {
-                        s.take(&o)
-                    }
-                })?;
+                runner.step(&mut emit)?;
             }
             Ok::<_, drillstring_sim::runner::RunError>(())
         })
@@ -388,12 +383,9 @@ impl Simulator {
         let columns = py
             .allow_threads(|| {
                 let mut c = Columns::default();
+                let mut emit = streams::sink(streams);
                 for _ in 0..total {
-                    runner.step(&mut |o| {
-                        if let Some(s) = streams.as_mut() {
-                            s.take(&o)
-                        }
-                    })?;
+                    runner.step(&mut emit)?;
                     if runner.sim().state().steps % every == 0 {
                         c.push(&Sample::capture(runner.sim()));
                     }

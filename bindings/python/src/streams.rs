@@ -76,6 +76,15 @@ fn seconds(t: &drillstring_sim::msgs::std_msgs::Time) -> f64 {
     t.nanos() as f64 * 1e-9
 }
 
+/// Where a run's outputs go: into `streams` when they are on, else nowhere.
+pub fn sink(streams: &mut Option<Streams>) -> impl FnMut(Output) + '_ {
+    move |o| {
+        if let Some(s) = streams.as_mut() {
+            s.take(&o)
+        }
+    }
+}
+
 /// The streams gathered since they were last taken.
 #[derive(Default)]
 pub struct Streams {
