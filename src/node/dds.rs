@@ -161,6 +161,10 @@ async fn serve(
     sim: Simulator,
     dp: rustdds::DomainParticipant,
 ) -> Result<(), NodeError> {
+    // The signal handlers go in before any endpoint exists: once a peer can
+    // see the node (a parameter service answers), SIGINT and SIGTERM must
+    // mean a clean stop, never the default action of dying by the signal.
+    let signals = Signals::install()?;
     let limits = InputLimits::new(&params).with_drive(sim.model().top_drive.as_ref());
     let (cmd_tx, cmd_rx) = mpsc::channel::<Command>();
     let (mut node, own) = start_node(&args, &set, dp, &cmd_tx)?;
@@ -252,7 +256,7 @@ async fn serve(
         params.node.real_time_factor
     );
 
-    let refused = wait_for_shutdown(physics_thread, &mut refuse_rx).await?;
+    let refused = wait_for_shutdown(signals, physics_thread, &mut refuse_rx).await;
     let _ = cmd_tx.send(Command::Shutdown);
     // The physics thread ends on Shutdown and drops its output queue; the
     // publisher thread then drains what is left and ends.
@@ -513,22 +517,39 @@ fn spawn_status_line(status: &Arc<Mutex<LoopStatus>>, rejected: &Arc<Rejections>
     });
 }
 
+/// SIGINT and SIGTERM, caught from the moment this is made (tokio keeps a
+/// delivery that arrives before the first `recv`).
+struct Signals {
+    interrupt: tokio::signal::unix::Signal,
+    terminate: tokio::signal::unix::Signal,
+}
+
+impl Signals {
+    fn install() -> Result<Self, NodeError> {
+        use tokio::signal::unix::{signal, SignalKind};
+        let handler =
+            |kind| signal(kind).map_err(|e| NodeError::Environment(format!("signal handler: {e}")));
+        Ok(Self {
+            interrupt: handler(SignalKind::interrupt())?,
+            terminate: handler(SignalKind::terminate())?,
+        })
+    }
+}
+
 /// Until SIGINT or SIGTERM, the physics thread ending, or a reason to
 /// refuse to run (returned).
 async fn wait_for_shutdown(
+    mut signals: Signals,
     physics: std::thread::JoinHandle<()>,
     refuse: &mut tokio::sync::mpsc::Receiver<String>,
-) -> Result<Option<String>, NodeError> {
-    let mut term = tokio::signal::unix::signal(tokio::signal::unix::SignalKind::terminate())
-        .map_err(|e| NodeError::Environment(format!("signal handler: {e}")))?;
+) -> Option<String> {
     let physics_done = tokio::task::spawn_blocking(move || {
         let _ = physics.join();
     });
-    let refused = tokio::select! {
-        _ = tokio::signal::ctrl_c() => None,
-        _ = term.recv() => None,
+    tokio::select! {
+        _ = signals.interrupt.recv() => None,
+        _ = signals.terminate.recv() => None,
         _ = physics_done => None,
         Some(why) = refuse.recv() => Some(why),
-    };
-    Ok(refused)
+    }
 }
