@@ -1,6 +1,6 @@
 //! What the simulator reports at a sample time: per-body lateral position,
 //! axial displacement, rotation and spin, hinge forces, bit and surface
-//! quantities and stabilizer reactions, plus the CSV contract of
+//! quantities, stabilizer reactions and wall contact, plus the CSV contract of
 //! `drillstring_sim simulate` (column names and order are stable).
 
 use std::fmt::Write as _;
@@ -32,6 +32,22 @@ pub struct StabilizerSample {
     pub in_contact: bool,
 }
 
+/// One body's wall contact at a sample time.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct WallSample {
+    /// Depth of the body's centre below the top of the string (m).
+    pub depth: f64,
+    /// Normal force of the wall on the string (N, >= 0).
+    pub normal: f64,
+    /// Friction force along the axis (N, up positive) and round it (N,
+    /// along Z x n for the outward contact normal n).
+    pub axial_friction: f64,
+    pub tangential_friction: f64,
+    /// Friction torque about the body's axis (N m).
+    pub friction_torque: f64,
+    pub in_contact: bool,
+}
+
 /// Everything reported at one sample time (SI units, inertial frame, Z up,
 /// bodies from 0 at the top).
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -53,6 +69,9 @@ pub struct Sample {
     /// Upward force holding the string at the top (N).
     pub hook_load: f64,
     pub stabilizers: Vec<StabilizerSample>,
+    /// Wall contact of every body, from the top (empty without
+    /// `well.wall_contact`).
+    pub wall: Vec<WallSample>,
     /// Height of the bit face (m, inertial Z) and its velocity (m/s).
     pub bit_height: f64,
     pub bit_velocity: f64,
@@ -115,6 +134,19 @@ impl Sample {
                 in_contact: f.in_contact,
             })
             .collect();
+        let wall = chain
+            .wall_contacts
+            .iter()
+            .zip(&eval.wall)
+            .map(|(c, w)| WallSample {
+                depth: c.depth,
+                normal: w.normal,
+                axial_friction: w.axial_friction,
+                tangential_friction: w.tangential_friction,
+                friction_torque: w.friction_torque,
+                in_contact: w.in_contact,
+            })
+            .collect();
         let (top_arm, _) = chain.bodies[0].hinge_arms();
         let (_, bot_arm) = chain.bodies[n - 1].hinge_arms();
         let top = &state.bodies[0];
@@ -136,6 +168,7 @@ impl Sample {
             surface_torque: truth.torque,
             hook_load: truth.hook_load,
             stabilizers,
+            wall,
             bit_height: bit.position.z + bot_arm_w.z,
             bit_velocity: bit.velocity.z + bit_w.cross(&bot_arm_w).z,
             hole_depth: -state.hole_bottom,
@@ -171,11 +204,32 @@ impl Sample {
                 .stabilizers
                 .iter()
                 .all(|s| s.fx.is_finite() && s.fy.is_finite())
+            && self.wall.iter().all(|w| {
+                [
+                    w.normal,
+                    w.axial_friction,
+                    w.tangential_friction,
+                    w.friction_torque,
+                ]
+                .iter()
+                .all(|x| x.is_finite())
+            })
+    }
+
+    /// The wall's friction torque on the whole string about its axis, and
+    /// its axial friction force (the drag; N m, N): what the surface torque
+    /// and hook load carry for the wall.
+    pub fn wall_totals(&self) -> (f64, f64) {
+        self.wall.iter().fold((0.0, 0.0), |(t, f), w| {
+            (t + w.friction_torque, f + w.axial_friction)
+        })
     }
 }
 
-/// The CSV header for `bodies` bodies and `stabilizers` stabilizers.
-pub fn csv_header(bodies: usize, stabilizers: usize) -> String {
+/// The CSV header for `bodies` bodies, `stabilizers` stabilizers and
+/// `walls` wall contacts (0, or one per body with `well.wall_contact`: the
+/// columns of a run without wall contact are the thesis's).
+pub fn csv_header(bodies: usize, stabilizers: usize, walls: usize) -> String {
     let mut cols = vec!["time".to_string()];
     for i in 0..bodies {
         for q in ["x", "y", "z", "phi", "omega"] {
@@ -192,6 +246,16 @@ pub fn csv_header(bodies: usize, stabilizers: usize) -> String {
     for k in 0..stabilizers {
         cols.push(format!("stab_{k}_fx"));
         cols.push(format!("stab_{k}_fy"));
+    }
+    for i in 0..walls {
+        for q in [
+            "normal",
+            "axial_friction",
+            "tangential_friction",
+            "friction_torque",
+        ] {
+            cols.push(format!("wall_{i}_{q}"));
+        }
     }
     cols.join(",")
 }
@@ -241,6 +305,17 @@ impl Sample {
             fmt_num(&mut s, st.fx);
             s.push(',');
             fmt_num(&mut s, st.fy);
+        }
+        for w in &self.wall {
+            for v in [
+                w.normal,
+                w.axial_friction,
+                w.tangential_friction,
+                w.friction_torque,
+            ] {
+                s.push(',');
+                fmt_num(&mut s, v);
+            }
         }
         s
     }

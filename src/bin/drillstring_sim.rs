@@ -541,7 +541,11 @@ fn simulate(
         writeln!(
             out,
             "{}",
-            csv_header(chain.body_count(), chain.stabilizers.len())
+            csv_header(
+                chain.body_count(),
+                chain.stabilizers.len(),
+                chain.wall_contacts.len(),
+            )
         )?;
         writeln!(out, "{}", Sample::capture(&sim).csv_row())?;
         let mut io_error = None;

@@ -8,7 +8,7 @@ use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 
 use crate::inputs::Inputs;
 use crate::loads::rock::{thesis_torque, BitRockState};
-use crate::model::{Chain, Joint, LoadSetup};
+use crate::model::{Chain, Joint, LoadSetup, Support};
 use crate::params::BitAxial;
 use crate::rig::IncidentState;
 
@@ -66,6 +66,20 @@ pub struct StabilizerForce {
     pub in_contact: bool,
 }
 
+/// Wall contact of one body (or a stabilizer's friction).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct WallForce {
+    /// Normal force of the wall on the string (N, >= 0, towards the axis).
+    pub normal: f64,
+    /// Friction force: along the string axis (inertial Z, N, up positive)
+    /// and round it (along Z x n for the outward normal n, N).
+    pub axial_friction: f64,
+    pub tangential_friction: f64,
+    /// Torque of the friction about the body's axis (N m).
+    pub friction_torque: f64,
+    pub in_contact: bool,
+}
+
 /// Forces of one evaluation, and the by-products the outputs report.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ForceEval {
@@ -80,6 +94,8 @@ pub struct ForceEval {
     /// Torque transmitted by each hinge to the body below (N m).
     pub hinge_torque: Vec<f64>,
     pub stabilizers: Vec<StabilizerForce>,
+    /// Wall contact of each body (empty without wall contact).
+    pub wall: Vec<WallForce>,
     pub bit: BitRockState,
     /// Torque on bit from the thesis's resistant torque (N m) and its slope.
     pub thesis_tob: f64,
@@ -109,6 +125,7 @@ impl ForceEval {
             hinge_compression: vec![0.0; n - 1],
             hinge_torque: vec![0.0; n - 1],
             stabilizers: vec![StabilizerForce::default(); chain.stabilizers.len()],
+            wall: vec![WallForce::default(); chain.wall_contacts.len()],
             bit: BitRockState::default(),
             thesis_tob: 0.0,
             thesis_tob_slope: 0.0,
@@ -120,6 +137,15 @@ impl ForceEval {
             surface_torque: 0.0,
             stuck_torque: 0.0,
         }
+    }
+
+    /// Whether each support pushes: the stabilizers, then the bodies' wall
+    /// contacts (the order of the iteration matrix's links).
+    pub fn contacts(&self) -> impl Iterator<Item = bool> + '_ {
+        self.stabilizers
+            .iter()
+            .map(|s| s.in_contact)
+            .chain(self.wall.iter().map(|w| w.in_contact))
     }
 
     /// Total torque on bit (N m).
@@ -310,6 +336,7 @@ impl Forces {
         self.vard(chain, inputs, ctx);
         self.scripted_loads(chain, setup, ctx);
         self.stabilizers(chain, cfg);
+        self.wall_contacts(chain, cfg);
         self.incidents(chain, ctx, cfg);
     }
 
@@ -530,32 +557,77 @@ impl Forces {
     }
 
     /// Supports: lateral spring-dampers to the hole axis beyond their
-    /// clearance.
+    /// clearance, with friction on the wall if they have it.
     fn stabilizers(&mut self, chain: &Chain, cfg: &Config) {
         for (s, sup) in chain.stabilizers.iter().enumerate() {
-            let i = sup.body;
-            let local = Vector3::new(0.0, 0.0, sup.axial_offset) - chain.bodies[i].cg_offset;
-            let arm = self.eval.rotation[i] * local;
-            let p = cfg.position[i] + arm;
-            let u = cfg.velocity[i] + self.omega_world[i].cross(&arm);
-            let (k, c, gap) = (sup.stiffness, sup.damping, sup.clearance);
-            let (fx, fy, in_contact) = if gap == 0.0 {
-                (-(k * p.x + c * u.x), -(k * p.y + c * u.y), true)
-            } else {
-                let r = p.x.hypot(p.y);
-                if r > gap {
-                    let (nx, ny) = (p.x / r, p.y / r);
-                    let push = (k * (r - gap) + c * (nx * u.x + ny * u.y)).max(0.0);
-                    (-push * nx, -push * ny, push > 0.0)
-                } else {
-                    (0.0, 0.0, false)
-                }
+            let w = self.support(chain, sup, cfg);
+            self.eval.stabilizers[s] = StabilizerForce {
+                fx: w.0.x,
+                fy: w.0.y,
+                in_contact: w.1.in_contact,
             };
-            let f = Vector3::new(fx, fy, 0.0);
+        }
+    }
+
+    /// Every body's contact with the hole wall.
+    fn wall_contacts(&mut self, chain: &Chain, cfg: &Config) {
+        for (k, sup) in chain.wall_contacts.iter().enumerate() {
+            self.eval.wall[k] = self.support(chain, sup, cfg).1;
+        }
+    }
+
+    /// One support's force on its body, added to the body: the radial push
+    /// (lateral, inertial x and y) and the wall contact it makes. Friction
+    /// acts at the point of the body's surface on the wall (radius out from
+    /// the support point along the outward normal), against that point's
+    /// sliding velocity (its velocity less the radial part).
+    fn support(&mut self, chain: &Chain, sup: &Support, cfg: &Config) -> (Vector3<f64>, WallForce) {
+        let i = sup.body;
+        let local = Vector3::new(0.0, 0.0, sup.axial_offset) - chain.bodies[i].cg_offset;
+        let arm = self.eval.rotation[i] * local;
+        let p = cfg.position[i] + arm;
+        let u = cfg.velocity[i] + self.omega_world[i].cross(&arm);
+        let (k, c, gap) = (sup.stiffness, sup.damping, sup.clearance);
+        if gap == 0.0 {
+            let f = Vector3::new(-(k * p.x + c * u.x), -(k * p.y + c * u.y), 0.0);
             self.eval.force[i] += f;
             self.eval.torque[i] += arm.cross(&f);
-            self.eval.stabilizers[s] = StabilizerForce { fx, fy, in_contact };
+            let wall = WallForce {
+                in_contact: true,
+                ..WallForce::default()
+            };
+            return (f, wall);
         }
+        let r = p.x.hypot(p.y);
+        if r <= gap {
+            return (Vector3::zeros(), WallForce::default());
+        }
+        let n = Vector3::new(p.x / r, p.y / r, 0.0);
+        let push = (k * (r - gap) + c * n.dot(&u)).max(0.0);
+        if push <= 0.0 {
+            return (Vector3::zeros(), WallForce::default());
+        }
+        let f = -n * push;
+        self.eval.force[i] += f;
+        self.eval.torque[i] += arm.cross(&f);
+        let mut wall = WallForce {
+            normal: push,
+            in_contact: true,
+            ..WallForce::default()
+        };
+        if let Some(law) = &sup.friction {
+            let q = arm + n * sup.radius;
+            let v = cfg.velocity[i] + self.omega_world[i].cross(&q);
+            let slide = v - n * n.dot(&v);
+            let ff = law.force(push, &slide);
+            self.eval.force[i] += ff;
+            let t = q.cross(&ff);
+            self.eval.torque[i] += t;
+            wall.axial_friction = ff.z;
+            wall.tangential_friction = Vector3::z().cross(&n).dot(&ff);
+            wall.friction_torque = t.dot(&self.axis[i]);
+        }
+        (f, wall)
     }
 
     fn apply_joint(&mut self, a: usize, b: Option<usize>, out: &JointOut) {
@@ -629,7 +701,7 @@ pub fn energy(chain: &Chain, setup: &LoadSetup, cfg: &Config, hole_bottom: f64) 
         let g = Side::ground(Vector3::new(0.0, 0.0, -chain.length()));
         e += joint_energy(&chain.bottom_anchor, &f.side(cfg, n - 1, false), &g);
     }
-    for sup in &chain.stabilizers {
+    for sup in chain.stabilizers.iter().chain(&chain.wall_contacts) {
         let i = sup.body;
         let local = Vector3::new(0.0, 0.0, sup.axial_offset) - chain.bodies[i].cg_offset;
         let p = cfg.position[i] + f.eval.rotation[i] * local;

@@ -369,9 +369,12 @@ impl IterationMatrix {
             Some(pre) => add_preload(chain, c, pre, &mut lat),
             None => (0.0, 0.0),
         };
+        // The stabilizers, then every body's wall contact: the same radial
+        // spring-damper as the matrix sees it.
         let stabilizers: Vec<StabilizerLink> = chain
             .stabilizers
             .iter()
+            .chain(&chain.wall_contacts)
             .map(|s| StabilizerLink {
                 body: s.body,
                 axial_offset: s.axial_offset,

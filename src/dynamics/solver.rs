@@ -506,7 +506,7 @@ impl StepSolver {
             .evaluate(&model.chain, &model.setup, inputs, ctx, &sc.config());
         let eval = &self.forces.eval;
         let matrix = &mut self.matrices[depth];
-        matrix.set_stabilizer_contacts(eval.stabilizers.iter().map(|s| s.in_contact))?;
+        matrix.set_stabilizer_contacts(eval.contacts())?;
         matrix.set_bit_state(BitState {
             rotation: eval.rotation[n - 1],
             rotation_above: eval.rotation[n - 2],

@@ -87,7 +87,7 @@ pub fn equilibrium(
         // in the matrix and the iteration diverges.
         let preload = preload(model, &static_setup, &inputs, &forces.eval);
         let mut matrix = IterationMatrix::with_preload(chain, scales, Some(&preload))?;
-        matrix.set_stabilizer_contacts(forces.eval.stabilizers.iter().map(|s| s.in_contact))?;
+        matrix.set_stabilizer_contacts(forces.eval.contacts())?;
         matrix.set_bit_state(BitState {
             rotation: forces.eval.rotation[n - 1],
             rotation_above: forces.eval.rotation[n - 2],

@@ -139,6 +139,12 @@ pub struct Support {
     pub damping: f64,
     /// Radial clearance to the hole wall (m); 0: always in contact.
     pub clearance: f64,
+    /// Distance from the string's axis to the surface that touches the wall
+    /// (m): the arm of the friction force round the axis.
+    pub radius: f64,
+    /// Friction on the wall while in contact; `None`: frictionless (the
+    /// thesis's stabilizers).
+    pub friction: Option<super::FrictionLaw>,
 }
 
 /// A run of equal bodies cut from one stretch of tube: where it starts and
@@ -182,6 +188,9 @@ pub struct Chain {
     /// Anchor from the ground point (0, 0, -L) to the bottom hinge of body N-1.
     pub bottom_anchor: Joint,
     pub stabilizers: Vec<Support>,
+    /// Wall contact of every body, at its geometric centre, from the top
+    /// down (empty unless `well.wall_contact`).
+    pub wall_contacts: Vec<Support>,
     /// Length of the string L (m).
     pub length: f64,
     /// Hydraulic end forces (N): down at the top, up at the bit, each normal
@@ -291,6 +300,7 @@ impl Chain {
             stretches,
             bodies,
             stabilizers: Vec::new(),
+            wall_contacts: Vec::new(),
             hydraulic_top,
             hydraulic_bottom,
             hydraulic_steps: steps,
@@ -311,9 +321,36 @@ impl Chain {
                     stiffness: p.stabilizers.stiffness,
                     damping: p.stabilizers.damping,
                     clearance: p.stabilizers.clearance,
+                    // The blades reach the wall across the clearance.
+                    radius: (p.well.hole.diameter(depth) / 2.0 - p.stabilizers.clearance).max(0.0),
+                    friction: p
+                        .well
+                        .wall
+                        .filter(|_| p.stabilizers.clearance > 0.0)
+                        .map(|w| w.friction),
                 }
             })
             .collect();
+        if let Some(w) = p.well.wall {
+            chain.wall_contacts = chain
+                .bodies
+                .iter()
+                .enumerate()
+                .map(|(body, b)| {
+                    let radius = b.section.contact_radius;
+                    Support {
+                        depth: b.centre_depth,
+                        body,
+                        axial_offset: 0.0,
+                        stiffness: w.stiffness,
+                        damping: w.damping,
+                        clearance: p.well.hole.diameter(b.centre_depth) / 2.0 - radius,
+                        radius,
+                        friction: Some(w.friction),
+                    }
+                })
+                .collect();
+        }
         chain
     }
 

@@ -2,10 +2,12 @@
 //! loads, built once from validated parameters and never changed by a run.
 
 pub mod chain;
+pub mod friction;
 pub mod section;
 pub mod setup;
 
 pub use chain::{Body, Chain, Joint, Restraint, Stretch, Support};
+pub use friction::FrictionLaw;
 pub use section::{Section, Segment};
 pub use setup::LoadSetup;
 

@@ -75,6 +75,16 @@ pub struct Well {
     pub survey: crate::well::Survey,
     pub hole: crate::well::Hole,
     pub friction: f64,
+    /// Wall contact of every body, if on.
+    pub wall: Option<WallContact>,
+}
+
+/// Wall contact of the bodies: the radial law and the friction law.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WallContact {
+    pub stiffness: f64,
+    pub damping: f64,
+    pub friction: crate::model::FrictionLaw,
 }
 
 /// One section: a length of uniform tube cut into equal bodies.

@@ -323,10 +323,36 @@ fn well(set: &ParamSet, string: &StringParams) -> Result<Well, ParamError> {
         }
         top += s.length;
     }
+    let friction = set.f64("well.friction");
+    let wall = if set.bool("well.wall_contact") {
+        let stat = set.f64("well.static_friction");
+        if stat != 0.0 && stat < friction {
+            return Err(ParamError::Invalid {
+                key: "well.static_friction".into(),
+                value: Value::Float(stat).to_string(),
+                reason: format!(
+                    "is below the dynamic coefficient well.friction ({friction:?}): allowed are 0 (the same) or a value of at least it"
+                ),
+            });
+        }
+        Some(WallContact {
+            stiffness: set.f64("well.wall_stiffness"),
+            damping: set.f64("well.wall_damping"),
+            friction: crate::model::FrictionLaw {
+                dynamic: friction,
+                static_: if stat == 0.0 { friction } else { stat },
+                stribeck_velocity: set.f64("well.stribeck_velocity"),
+                regularisation: set.f64("well.friction_velocity"),
+            },
+        })
+    } else {
+        None
+    };
     Ok(Well {
         survey,
         hole,
-        friction: set.f64("well.friction"),
+        friction,
+        wall,
     })
 }
 

@@ -122,7 +122,7 @@ fn figures_are_drawn_from_a_csv_and_from_a_bag() {
     let csv = tmp("plotcsv").with_extension("csv");
     let p = scenario("thesis_vard", &[]);
     let mut sim = Simulator::new(&p).unwrap();
-    let mut text = drillstring_sim::output::csv_header(30, 3) + "\n";
+    let mut text = drillstring_sim::output::csv_header(30, 3, 0) + "\n";
     for _ in 0..400 {
         sim.step().unwrap();
         text += &drillstring_sim::output::Sample::capture(&sim).csv_row();
@@ -159,7 +159,7 @@ fn kpis_computed_from_a_csv_are_the_nodes_own_on_the_same_samples() {
     let p = scenario("default", &[]);
     let mut sim = Simulator::new(&p).unwrap();
     let (n, sk) = (sim.chain().body_count(), sim.chain().stabilizers.len());
-    let mut text = drillstring_sim::output::csv_header(n, sk) + "\n";
+    let mut text = drillstring_sim::output::csv_header(n, sk, 0) + "\n";
     text += &drillstring_sim::output::Sample::capture(&sim).csv_row();
     text += "\n";
     for k in 1..=1500 {

@@ -26,3 +26,4 @@ mod sweep;
 mod textbook;
 mod thesis_results;
 mod top_drive;
+mod wall_contact;

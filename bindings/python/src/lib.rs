@@ -66,12 +66,19 @@ struct Columns {
     hinge: [Vec<f64>; 2],
     ends: [Vec<f64>; 5],
     stabilizer: [Vec<f64>; 2],
+    wall: [Vec<f64>; 4],
 }
 
 const BODY: [&str; 5] = ["x", "y", "z", "phi", "omega"];
 const HINGE: [&str; 2] = ["axial_force", "torque"];
 const ENDS: [&str; 5] = ["wob", "tob", "rop", "surface_torque", "hook_load"];
 const STABILIZER: [&str; 2] = ["stabilizer_fx", "stabilizer_fy"];
+const WALL: [&str; 4] = [
+    "wall_normal",
+    "wall_axial_friction",
+    "wall_tangential_friction",
+    "wall_friction_torque",
+];
 
 impl Columns {
     fn push(&mut self, s: &Sample) {
@@ -95,6 +102,17 @@ impl Columns {
             self.stabilizer[0].push(st.fx);
             self.stabilizer[1].push(st.fy);
         }
+        for w in &s.wall {
+            let values = [
+                w.normal,
+                w.axial_friction,
+                w.tangential_friction,
+                w.friction_torque,
+            ];
+            for (col, v) in self.wall.iter_mut().zip(values) {
+                col.push(v);
+            }
+        }
     }
 
     fn into_dict(self, py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
@@ -117,6 +135,9 @@ impl Columns {
             d.set_item(*name, PyArray1::from_vec(py, v))?;
         }
         for (name, v) in STABILIZER.iter().zip(self.stabilizer) {
+            d.set_item(*name, matrix(v)?)?;
+        }
+        for (name, v) in WALL.iter().zip(self.wall) {
             d.set_item(*name, matrix(v)?)?;
         }
         Ok(d)

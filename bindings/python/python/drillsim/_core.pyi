@@ -34,6 +34,11 @@ class Samples(TypedDict):
     hook_load: Array  # (n,) N
     stabilizer_fx: Array  # (n, stabilizers) N
     stabilizer_fy: Array  # (n, stabilizers) N
+    # Wall contact per body (well.wall_contact; otherwise (n, 0)):
+    wall_normal: Array  # (n, bodies) N, normal force of the wall, >= 0
+    wall_axial_friction: Array  # (n, bodies) N, along the axis, up positive
+    wall_tangential_friction: Array  # (n, bodies) N, round the axis (Z x n)
+    wall_friction_torque: Array  # (n, bodies) N m, about the body's axis
 
 class Mode(TypedDict):
     frequency_hz: float

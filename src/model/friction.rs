@@ -1,0 +1,92 @@
+//! The friction law of wall contact: Coulomb friction with a Stribeck decay
+//! from the static to the dynamic coefficient, regularised at small sliding
+//! speed so that the implicit step sees a smooth force.
+//!
+//! F = -mu(v) N v / sqrt(v^2 + v_r^2), mu(v) = mu_d + (mu_s - mu_d) exp(-(v/v_s)^2),
+//! with v the sliding velocity of the contact point (a vector in the wall's
+//! tangent plane), N >= 0 the normal force, v_r the regularisation speed.
+//! Below v_r sticking is a stiff viscous law (slope mu_s N / v_r); above it
+//! the force is Coulomb's to within (v_r/v)^2 / 2. A set-valued (exact)
+//! stick would need a complementarity solve in every Newton iteration; the
+//! regularised law keeps the quasi-Newton iteration of `dynamics::solver`
+//! smooth, and at the default v_r = 0.02 m/s its slope stays well inside
+//! what a 1 ms step resolves (docs/model.md, "Wall contact").
+
+use nalgebra::Vector3;
+
+/// Coefficients of the law.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FrictionLaw {
+    /// Sliding (dynamic) and static coefficients (static >= dynamic).
+    pub dynamic: f64,
+    pub static_: f64,
+    /// Speed over which mu falls from static to dynamic (m/s).
+    pub stribeck_velocity: f64,
+    /// Regularisation speed v_r (m/s).
+    pub regularisation: f64,
+}
+
+impl FrictionLaw {
+    /// The coefficient at sliding speed `v` (m/s, >= 0).
+    pub fn coefficient(&self, v: f64) -> f64 {
+        let r = v / self.stribeck_velocity;
+        self.dynamic + (self.static_ - self.dynamic) * (-r * r).exp()
+    }
+
+    /// The friction force for normal force `normal` (N, >= 0) and sliding
+    /// velocity `slide` (m/s).
+    pub fn force(&self, normal: f64, slide: &Vector3<f64>) -> Vector3<f64> {
+        let v = slide.norm();
+        if normal <= 0.0 || v == 0.0 {
+            return Vector3::zeros();
+        }
+        let vr = self.regularisation;
+        -slide * (self.coefficient(v) * normal / (v * v + vr * vr).sqrt())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn law() -> FrictionLaw {
+        FrictionLaw {
+            dynamic: 0.2,
+            static_: 0.3,
+            stribeck_velocity: 0.1,
+            regularisation: 0.01,
+        }
+    }
+
+    #[test]
+    fn fast_sliding_is_coulomb_with_the_dynamic_coefficient_against_the_motion() {
+        let f = law().force(1000.0, &Vector3::new(2.0, 0.0, 0.0));
+        // (v_r/v)^2/2 = 1.25e-5 of regularisation, exp(-400) of Stribeck.
+        assert!((f.x + 200.0).abs() < 200.0 * 2e-5, "{f:?}");
+        assert_eq!((f.y, f.z), (0.0, 0.0));
+    }
+
+    #[test]
+    fn near_zero_speed_it_is_a_viscous_law_of_the_static_slope_and_never_pushes_without_contact() {
+        let v = 1e-6;
+        let f = law().force(1000.0, &Vector3::new(0.0, v, 0.0));
+        let slope = 0.3 * 1000.0 / 0.01;
+        assert!((f.y + slope * v).abs() < 1e-6 * slope * v, "{f:?}");
+        assert_eq!(
+            law().force(0.0, &Vector3::new(1.0, 0.0, 0.0)),
+            Vector3::zeros()
+        );
+        assert_eq!(
+            law().force(-5.0, &Vector3::new(1.0, 0.0, 0.0)),
+            Vector3::zeros()
+        );
+    }
+
+    #[test]
+    fn the_coefficient_falls_from_static_to_dynamic() {
+        let l = law();
+        assert_eq!(l.coefficient(0.0), 0.3);
+        assert!((l.coefficient(0.1) - (0.2 + 0.1 * (-1.0f64).exp())).abs() < 1e-15);
+        assert!(l.coefficient(0.05) > l.coefficient(0.1));
+    }
+}

@@ -1,0 +1,137 @@
+//! Wall contact and friction on every body: a collar pressed on the wall
+//! by its own whirl rolls backwards at Omega r / (R - r) when friction
+//! grips, and does not without friction; the friction law's coefficients
+//! that cannot be right are refused naming the key.
+
+use crate::common;
+
+use common::{rel, run, scenario, window};
+use drillstring_sim::output::Sample;
+use drillstring_sim::Params;
+
+/// The thesis collar (0.2 m OD) pinned at both ends, no gravity, spinning
+/// freely at 10 rad/s in the default 0.3 m hole (clearance 0.05 m), kicked
+/// sideways at mid-span onto the wall.
+fn rolling_collar(friction: &str) -> Params {
+    scenario(
+        "thesis_spin_up",
+        &[
+            "gravity.enabled=false",
+            "top.torsional=free",
+            "bit.lateral=pinned",
+            "initial.angular_velocity=10.0",
+            "loads.names=[kick]",
+            "loads.kick.depth=30.0",
+            "loads.kick.magnitude=30000.0",
+            "loads.kick.duration=0.02",
+            "well.wall_contact=true",
+            "well.wall_damping=1.0e5",
+            friction,
+        ],
+    )
+}
+
+/// Whirl rate of body `i`'s centre about the hole axis (rad/s, positive
+/// with the spin) by least squares on its unwrapped angle, and its mean
+/// spin over the same samples.
+fn whirl(samples: &[Sample], i: usize) -> (f64, f64) {
+    use std::f64::consts::TAU;
+    let mut angle: Vec<f64> = Vec::with_capacity(samples.len());
+    let mut prev = 0.0_f64;
+    for s in samples {
+        let a = s.bodies[i].y.atan2(s.bodies[i].x);
+        let next = match angle.last() {
+            // The step between samples is well under half a turn.
+            Some(last) => last + (a - prev) - TAU * ((a - prev) / TAU).round(),
+            None => a,
+        };
+        angle.push(next);
+        prev = a;
+    }
+    let n = samples.len() as f64;
+    let t: Vec<f64> = samples.iter().map(|s| s.time).collect();
+    let (mt, ma) = (t.iter().sum::<f64>() / n, angle.iter().sum::<f64>() / n);
+    let (mut num, mut den) = (0.0, 0.0);
+    for (x, y) in t.iter().zip(&angle) {
+        num += (x - mt) * (y - ma);
+        den += (x - mt) * (x - mt);
+    }
+    let spin = samples.iter().map(|s| s.bodies[i].omega).sum::<f64>() / n;
+    (num / den, spin)
+}
+
+#[test]
+fn a_collar_rolling_on_the_wall_whirls_backwards_at_omega_r_over_the_clearance() {
+    let samples = run(&rolling_collar("well.friction=0.4"), 10.0, 2);
+    let late = window(&samples, 6.0, 10.0);
+    // Rolling without slip: the contact point is at rest, so the centre's
+    // orbit (radius c = R - r) turns at -Omega r / c = -2 Omega. The
+    // contact's own compliance (N / k, about 0.1 mm here against c = 50 mm)
+    // and the regularised friction's creep shift it by well under 1 %.
+    let expected = -0.1 / 0.05;
+    for i in [10, 15, 20] {
+        let (w, spin) = whirl(&late, i);
+        eprintln!(
+            "body {i}: whirl {w:.4} rad/s, spin {spin:.4} rad/s, ratio {:.4}",
+            w / spin
+        );
+        assert!(
+            rel(w / spin, expected) < 0.05,
+            "body {i}: whirl/spin {}",
+            w / spin
+        );
+        assert!(
+            late.iter()
+                .all(|s| s.wall[i].in_contact && s.wall[i].normal > 0.0),
+            "body {i} leaves the wall while rolling"
+        );
+    }
+    // The wall's friction is what turns the spin into whirl: the spin fell
+    // from 10 rad/s as the whirl took its energy.
+    assert!(late[0].bodies[15].omega < 9.0);
+}
+
+#[test]
+fn without_friction_the_collar_does_not_whirl_backwards() {
+    let samples = run(&rolling_collar("well.friction=0.0"), 10.0, 2);
+    let late = window(&samples, 6.0, 10.0);
+    let (w, spin) = whirl(&late, 15);
+    eprintln!("frictionless: whirl {w:.4} rad/s, spin {spin:.4} rad/s");
+    // Bouncing on a frictionless wall leaves the spin untouched and the
+    // orbit drifting forward (internal damping), never at -2 Omega.
+    assert!(w / spin > -0.1, "whirl/spin {}", w / spin);
+    assert!(rel(spin, 10.0) < 0.01, "spin {spin}");
+    assert!(late
+        .iter()
+        .all(|s| s.wall.iter().all(|c| c.axial_friction == 0.0)));
+}
+
+#[test]
+fn wall_contact_adds_its_columns_and_without_it_the_thesis_columns_stay() {
+    let on = run(&rolling_collar("well.friction=0.4"), 0.1, 10);
+    let header = drillstring_sim::output::csv_header(30, 0, 30);
+    assert_eq!(
+        header.split(',').count(),
+        on[1].csv_row().split(',').count()
+    );
+    assert!(header.ends_with("wall_29_friction_torque"));
+    let off = run(&scenario("thesis_spin_up", &[]), 0.01, 10);
+    assert!(off[1].wall.is_empty());
+}
+
+#[test]
+fn static_friction_below_the_dynamic_is_refused_naming_both() {
+    let sets = [
+        "well.wall_contact=true".to_string(),
+        "well.friction=0.3".to_string(),
+        "well.static_friction=0.2".to_string(),
+    ];
+    let e = match Params::load("params/thesis_spin_up.yaml", &sets) {
+        Ok(_) => panic!("static friction below the dynamic accepted"),
+        Err(e) => e.to_string(),
+    };
+    assert!(
+        e.contains("well.static_friction") && e.contains("0.2") && e.contains("well.friction"),
+        "{e}"
+    );
+}
