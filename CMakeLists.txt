@@ -22,6 +22,8 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/SpeedSetpoint.msg"
   "msg/StabilizerReaction.msg"
   "msg/StabilizerReactions.msg"
+  "msg/WallContact.msg"
+  "msg/WallContacts.msg"
   "msg/SurfaceState.msg"
   "msg/SurfaceTorque.msg"
   "msg/VardCommand.msg"

@@ -16,7 +16,7 @@ use crate::msgs::{
     BitState, DownholeSample as DownholeSampleMsg, DrawworksCommand as DrawworksCommandMsg,
     DrillingKpis, HookLoad as HookLoadMsg, Incident as IncidentMsg, SensorReading,
     SpanLateralDisplacement, SpeedSetpoint as SpeedSetpointMsg, StabilizerReactions, SurfaceState,
-    SurfaceTorque as SurfaceTorqueMsg, VardCommand as VardCommandMsg,
+    SurfaceTorque as SurfaceTorqueMsg, VardCommand as VardCommandMsg, WallContacts,
 };
 use crate::output::Sample;
 use crate::params::{Downhole, DriveController, HoistMode, Params, ScriptedIncident, Sensors};
@@ -32,6 +32,8 @@ pub enum Output {
     BitState(BitState),
     Spans(SpanLateralDisplacement),
     Stabilizers(StabilizerReactions),
+    /// Wall contact along the string (with `well.wall_contact`).
+    Wall(WallContacts),
     Surface(SurfaceState),
     Kpis(DrillingKpis),
     /// A surface sensor's reading; `channel` indexes `Sensors::NAMES`.
@@ -458,6 +460,9 @@ impl Runner {
         emit(Output::BitState(bit));
         emit(Output::Spans(self.builder.spans(&s)));
         emit(Output::Stabilizers(self.builder.stabilizers(&s)));
+        if let Some(w) = self.builder.wall(&s) {
+            emit(Output::Wall(w));
+        }
         emit(Output::Surface(self.builder.surface(&s)));
         emit(Output::Kpis(kpis));
         Ok(s)

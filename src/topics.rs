@@ -72,6 +72,9 @@ pub const STABILIZERS: Topic = publish(
     msgs::StabilizerReactions::TYPE_NAME,
     OUTPUT_DEPTH,
 );
+/// Wall contact along the string (published with `well.wall_contact`).
+pub const WALL_CONTACT: Topic =
+    publish("wall_contact", msgs::WallContacts::TYPE_NAME, OUTPUT_DEPTH);
 pub const SURFACE: Topic = publish("surface_state", msgs::SurfaceState::TYPE_NAME, OUTPUT_DEPTH);
 pub const KPIS: Topic = publish("drilling_kpis", msgs::DrillingKpis::TYPE_NAME, OUTPUT_DEPTH);
 pub const DOWNHOLE: Topic = publish(
@@ -130,10 +133,11 @@ pub const DRAWWORKS_COMMAND: Topic =
     subscribe("drawworks_command", msgs::DrawworksCommand::TYPE_NAME);
 
 /// Every topic of the node.
-pub const ALL: [Topic; 20] = [
+pub const ALL: [Topic; 21] = [
     BIT_STATE,
     SPANS,
     STABILIZERS,
+    WALL_CONTACT,
     SURFACE,
     KPIS,
     SENSORS[0],

@@ -37,6 +37,7 @@ pub struct Topics {
     pub drawworks_command: String,
     pub incidents: String,
     pub shape_markers: String,
+    pub wall_contact: String,
     pub clock: String,
     pub diagnostics: String,
     /// Every topic's full name and the history depth the node offers on it
@@ -65,6 +66,7 @@ impl Topics {
             drawworks_command: full(table::DRAWWORKS_COMMAND.name),
             incidents: full(table::INCIDENTS.name),
             shape_markers: full(table::SHAPE_MARKERS.name),
+            wall_contact: full(table::WALL_CONTACT.name),
             clock: full(table::CLOCK.name),
             diagnostics: full(table::DIAGNOSTICS.name),
             offered: table::ALL
@@ -120,6 +122,12 @@ pub fn output_record(o: &Output, t: &Topics) -> Result<RecordItem, BagError> {
         Output::Stabilizers(m) => item(
             &t.stabilizers,
             table::STABILIZERS.type_name,
+            ns(&m.header.stamp),
+            m,
+        ),
+        Output::Wall(m) => item(
+            &t.wall_contact,
+            table::WALL_CONTACT.type_name,
             ns(&m.header.stamp),
             m,
         ),

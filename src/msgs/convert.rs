@@ -6,7 +6,7 @@
 use super::std_msgs::{Header, Time};
 use super::{
     BitState, DownholeSample, DrillingKpis, SensorReading, SpanLateral, SpanLateralDisplacement,
-    StabilizerReaction, StabilizerReactions, SurfaceState,
+    StabilizerReaction, StabilizerReactions, SurfaceState, WallContact, WallContacts,
 };
 use crate::model::Chain;
 use crate::output::Sample;
@@ -119,6 +119,31 @@ impl MessageBuilder {
             header: self.header(s),
             spans,
         }
+    }
+
+    /// The wall contact along the string, if the model has it.
+    pub fn wall(&self, s: &Sample) -> Option<WallContacts> {
+        if s.wall.is_empty() {
+            return None;
+        }
+        let (torque, axial) = s.wall_totals();
+        Some(WallContacts {
+            header: self.header(s),
+            contacts: s
+                .wall
+                .iter()
+                .map(|w| WallContact {
+                    depth: w.depth,
+                    normal_force: w.normal,
+                    axial_friction: w.axial_friction,
+                    tangential_friction: w.tangential_friction,
+                    friction_torque: w.friction_torque,
+                    in_contact: w.in_contact,
+                })
+                .collect(),
+            total_friction_torque: torque,
+            total_axial_friction: axial,
+        })
     }
 
     pub fn stabilizers(&self, s: &Sample) -> StabilizerReactions {

@@ -359,6 +359,8 @@ pub fn definition(type_name: &str) -> Option<&'static str> {
         SpanLateralDisplacement::TYPE_NAME => SpanLateralDisplacement::DEFINITION,
         StabilizerReaction::TYPE_NAME => StabilizerReaction::DEFINITION,
         StabilizerReactions::TYPE_NAME => StabilizerReactions::DEFINITION,
+        WallContact::TYPE_NAME => WallContact::DEFINITION,
+        WallContacts::TYPE_NAME => WallContacts::DEFINITION,
         SurfaceState::TYPE_NAME => SurfaceState::DEFINITION,
         SurfaceTorque::TYPE_NAME => SurfaceTorque::DEFINITION,
         HookLoad::TYPE_NAME => HookLoad::DEFINITION,

@@ -15,7 +15,10 @@
 //!   stabilizer touches the wall);
 //! - `hole_wall` (LINE_LIST): at each stabilizer with a clearance, the circle
 //!   its centre touches the wall on (radius = clearance, magnified as the
-//!   displacements are), so contact shows as a sphere on its ring.
+//!   displacements are), so contact shows as a sphere on its ring;
+//! - with `well.wall_contact`, a fifth, `wall_contacts` (SPHERE_LIST): each
+//!   body pressed on the wall, red at its centre; its lateral force (normal
+//!   and tangential friction) joins `contact_forces`.
 
 use super::convert::stamp;
 use super::std_msgs::Header;
@@ -51,6 +54,8 @@ pub struct ShapeMarkers {
     supports: Vec<Support>,
     /// Width of the drawn string and diameter of the stabilizer spheres (m).
     width: f64,
+    /// Whether the bodies have wall contact (the fifth marker).
+    wall_contact: bool,
 }
 
 impl ShapeMarkers {
@@ -74,6 +79,7 @@ impl ShapeMarkers {
                 })
                 .collect(),
             width,
+            wall_contact: !chain.wall_contacts.is_empty(),
         }
     }
 
@@ -184,9 +190,33 @@ impl ShapeMarkers {
                 }
             }
         }
-        MarkerArray {
-            markers: vec![string, stabilizers, forces, wall],
+        let mut markers = vec![string, stabilizers, forces, wall];
+        if self.wall_contact {
+            let mut bodies = self.marker(s, "wall_contacts", 4, Marker::SPHERE_LIST, self.width);
+            bodies.color = IN_CONTACT;
+            for (i, c) in s.wall.iter().enumerate().take(n) {
+                if !c.in_contact {
+                    continue;
+                }
+                let p = self.body_point(s, i);
+                bodies.points.push(p);
+                let (x, y) = (s.bodies[i].x, s.bodies[i].y);
+                let r = x.hypot(y);
+                if r > 0.0 {
+                    let (nx, ny) = (x / r, y / r);
+                    let fx = -c.normal * nx - c.tangential_friction * ny;
+                    let fy = -c.normal * ny + c.tangential_friction * nx;
+                    markers[2].points.push(p);
+                    markers[2].points.push(Point {
+                        x: p.x + fx * FORCE_SCALE,
+                        y: p.y + fy * FORCE_SCALE,
+                        z: p.z,
+                    });
+                }
+            }
+            markers.push(bodies);
         }
+        MarkerArray { markers }
     }
 }
 

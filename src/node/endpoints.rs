@@ -111,6 +111,7 @@ pub struct Publishers {
     bit: ros2_client::Publisher<msgs::BitState>,
     spans: ros2_client::Publisher<msgs::SpanLateralDisplacement>,
     stabilizers: ros2_client::Publisher<msgs::StabilizerReactions>,
+    wall: ros2_client::Publisher<msgs::WallContacts>,
     surface: ros2_client::Publisher<msgs::SurfaceState>,
     kpis: ros2_client::Publisher<msgs::DrillingKpis>,
     sensors: Vec<ros2_client::Publisher<msgs::SensorReading>>,
@@ -127,6 +128,7 @@ impl Publishers {
             bit: f.publisher(topics::BIT_STATE)?,
             spans: f.publisher(topics::SPANS)?,
             stabilizers: f.publisher(topics::STABILIZERS)?,
+            wall: f.publisher(topics::WALL_CONTACT)?,
             surface: f.publisher(topics::SURFACE)?,
             kpis: f.publisher(topics::KPIS)?,
             sensors: topics::SENSORS
@@ -149,6 +151,7 @@ impl Publishers {
             Output::BitState(m) => self.bit.publish(m).map_err(drop),
             Output::Spans(m) => self.spans.publish(m).map_err(drop),
             Output::Stabilizers(m) => self.stabilizers.publish(m).map_err(drop),
+            Output::Wall(m) => self.wall.publish(m).map_err(drop),
             Output::Surface(m) => self.surface.publish(m).map_err(drop),
             Output::Kpis(m) => self.kpis.publish(m).map_err(drop),
             Output::Downhole {

@@ -272,7 +272,7 @@ pub const SPECS: &[Spec] = &[
     spec("simulation.max_iterations", Kind::Int { min: 1, max: 50 }, D::Int(8), "-", "Largest number of Newton iterations per step."),
     spec("simulation.tolerance", pos(1.0), D::Float(1.0e-9), "m/s, rad/s", "Newton iterations stop when the largest velocity correction is below this."),
     // --- ROS node ---
-    spec("node.publish_rate", Kind::Float { min: 0.0, max: 1.0e5, min_open: true, max_open: false }, D::Float(100.0), "Hz (sim time)", "Rate of bit_state, span_lateral_displacement, stabilizer_reactions and surface_state."),
+    spec("node.publish_rate", Kind::Float { min: 0.0, max: 1.0e5, min_open: true, max_open: false }, D::Float(100.0), "Hz (sim time)", "Rate of bit_state, span_lateral_displacement, stabilizer_reactions, wall_contact (with well.wall_contact) and surface_state."),
     spec("node.clock_rate", Kind::Float { min: 0.0, max: 1.0e5, min_open: true, max_open: false }, D::Float(100.0), "Hz (sim time)", "Rate of /clock."),
     spec("node.diagnostics_rate", Kind::Float { min: 0.0, max: 1.0e3, min_open: true, max_open: false }, D::Float(1.0), "Hz (wall time)", "Rate of /diagnostics."),
     spec("node.real_time_factor", nonneg(1.0e6), D::Float(1.0), "-", "Sim seconds per wall second: 1 paces to the wall clock, 0 runs as fast as possible; a positive value must be at least 1e-6 (one sim second per 11.6 wall days). Can be changed while running."),

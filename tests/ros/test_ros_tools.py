@@ -12,6 +12,8 @@ import sys
 import textwrap
 import time
 
+import pytest
+
 import rclpy
 from rclpy.parameter import Parameter
 
@@ -412,3 +414,54 @@ def test_a_managed_node_walks_the_lifecycle_as_ros2_lifecycle_drives_it(ros, sta
                     ("inactive", "cleaningup"), ("cleaningup", "unconfigured"),
                     ("unconfigured", "shuttingdown"), ("shuttingdown", "finalized")], walk
     assert n.proc.poll() is None
+
+
+def test_wall_contact_is_published_per_body_and_drawn_for_rviz(ros, start_node):
+    """With well.wall_contact the node publishes `wall_contact`
+    (drillstring_sim/WallContacts): one contact per body at its depth, in
+    contact exactly when the wall pushes, and only where the body's centre
+    is at least its clearance off the axis (0.05 m: the 0.2 m collar in the
+    0.3 m hole; the contact's own give is well under a millimetre); the
+    totals are the sums. `shape_markers` gains `wall_contacts`, a sphere at
+    every body in contact. The collar is kicked onto the wall at mid-span
+    and rolls on it (tests/suite/wall_contact.rs)."""
+    from visualization_msgs.msg import MarkerArray
+    from drillstring_sim.msg import SpanLateralDisplacement, WallContacts
+    from std_srvs.srv import SetBool
+    n = start_node("params/backward_whirl.yaml",
+                   ["node.real_time_factor:=4.0", "node.publish_rate:=50.0", "node.marker_rate:=10.0",
+                    "node.start_paused:=true"])
+    walls = ros.collect(WallContacts, n.topic("wall_contact"), matched=True)
+    spans = ros.collect(SpanLateralDisplacement, n.topic("span_lateral_displacement"), matched=True)
+    markers = ros.collect(MarkerArray, n.topic("shape_markers"), matched=True)
+    assert ros.call(SetBool, n.topic("pause"), SetBool.Request(data=False)).success
+    ros.spin_until(lambda: len(markers) >= 30, 30.0, "3 s of wall contact")
+    stamp = lambda m: (m.header.stamp.sec, m.header.stamp.nanosec)  # noqa: E731
+    wall_by_stamp = {stamp(m): m for m in walls}
+    touching = 0
+    for sp in spans:
+        w = wall_by_stamp.get(stamp(sp))
+        if w is None:
+            continue
+        bodies = [(d, x, y) for s in sp.spans for d, x, y in zip(s.body_depth, s.x, s.y)]
+        assert len(w.contacts) == len(bodies) == 30
+        for c, (d, x, y) in zip(w.contacts, bodies):
+            assert c.depth == d
+            assert c.in_contact == (c.normal_force > 0.0)
+            if c.in_contact:
+                touching += 1
+                assert math.hypot(x, y) > 0.05 - 1e-12, (d, math.hypot(x, y))
+                assert math.hypot(x, y) < 0.05 + 1e-3
+        assert w.total_friction_torque == pytest.approx(sum(c.friction_torque for c in w.contacts), rel=1e-12, abs=1e-9)
+        assert w.total_axial_friction == pytest.approx(sum(c.axial_friction for c in w.contacts), rel=1e-12, abs=1e-9)
+    assert touching > 100, touching
+    checked = 0
+    for arr in markers:
+        kinds = {m.ns: m for m in arr.markers}
+        assert set(kinds) == {"string", "stabilizers", "contact_forces", "hole_wall", "wall_contacts"}
+        w = wall_by_stamp.get(stamp(kinds["string"]))
+        if w is None:
+            continue
+        checked += 1
+        assert len(kinds["wall_contacts"].points) == sum(c.in_contact for c in w.contacts)
+    assert checked >= 20, checked

@@ -169,6 +169,8 @@ fn every_message_type_matches_rosidl() {
     check_own!(SpanLateralDisplacement);
     check_own!(StabilizerReaction);
     check_own!(StabilizerReactions);
+    check_own!(WallContact);
+    check_own!(WallContacts);
     check_own!(SurfaceState);
     check_own!(SurfaceTorque);
     check_own!(HookLoad);
@@ -267,6 +269,8 @@ fn type_hashes_equal_rosidls() {
         msgs::SpanLateralDisplacement::TYPE_NAME,
         msgs::StabilizerReaction::TYPE_NAME,
         msgs::StabilizerReactions::TYPE_NAME,
+        msgs::WallContact::TYPE_NAME,
+        msgs::WallContacts::TYPE_NAME,
         msgs::SurfaceState::TYPE_NAME,
         msgs::SurfaceTorque::TYPE_NAME,
         msgs::HookLoad::TYPE_NAME,

@@ -9,26 +9,11 @@ use common::{rel, run, scenario, window};
 use drillstring_sim::output::Sample;
 use drillstring_sim::Params;
 
-/// The thesis collar (0.2 m OD) pinned at both ends, no gravity, spinning
-/// freely at 10 rad/s in the default 0.3 m hole (clearance 0.05 m), kicked
-/// sideways at mid-span onto the wall.
+/// `params/backward_whirl.yaml`: the thesis collar (0.2 m OD) pinned at
+/// both ends, no gravity, spinning freely at 10 rad/s in the default 0.3 m
+/// hole (clearance 0.05 m), kicked sideways at mid-span onto the wall.
 fn rolling_collar(friction: &str) -> Params {
-    scenario(
-        "thesis_spin_up",
-        &[
-            "gravity.enabled=false",
-            "top.torsional=free",
-            "bit.lateral=pinned",
-            "initial.angular_velocity=10.0",
-            "loads.names=[kick]",
-            "loads.kick.depth=30.0",
-            "loads.kick.magnitude=30000.0",
-            "loads.kick.duration=0.02",
-            "well.wall_contact=true",
-            "well.wall_damping=1.0e5",
-            friction,
-        ],
-    )
+    scenario("backward_whirl", &[friction])
 }
 
 /// Whirl rate of body `i`'s centre about the hole axis (rad/s, positive
@@ -134,4 +119,39 @@ fn static_friction_below_the_dynamic_is_refused_naming_both() {
         e.contains("well.static_friction") && e.contains("0.2") && e.contains("well.friction"),
         "{e}"
     );
+}
+
+#[test]
+fn the_runner_publishes_the_wall_contact_of_its_samples_and_none_without_it() {
+    use drillstring_sim::runner::{Output, Publication, Runner};
+    let count = |p: &Params| -> (usize, usize) {
+        let sim = drillstring_sim::Simulator::new(p).expect("simulator");
+        let mut runner = Runner::new(sim, "hole", Publication::of(p));
+        let (mut walls, mut states) = (0, 0);
+        for _ in 0..200 {
+            runner
+                .step(&mut |o| match o {
+                    Output::Wall(w) => {
+                        assert_eq!(w.contacts.len(), 30);
+                        let sum: f64 = w.contacts.iter().map(|c| c.friction_torque).sum();
+                        assert_eq!(w.total_friction_torque, sum);
+                        assert!(w
+                            .contacts
+                            .iter()
+                            .all(|c| c.in_contact == (c.normal_force > 0.0)));
+                        walls += 1;
+                    }
+                    Output::BitState(_) => states += 1,
+                    _ => {}
+                })
+                .expect("step");
+        }
+        (walls, states)
+    };
+    let (walls, states) = count(&rolling_collar("well.friction=0.4"));
+    assert!(
+        states > 0 && walls == states,
+        "{walls} wall messages, {states} states"
+    );
+    assert_eq!(count(&scenario("thesis_spin_up", &[])).0, 0);
 }
