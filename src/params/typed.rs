@@ -25,6 +25,7 @@ impl Params {
         let bit = bit(set, &string)?;
         let rock = rock(set)?;
         let stabilizers = stabilizers(set, &string)?;
+        stabilizers_in_hole(&stabilizers, &string, &well)?;
         let simulation = numerics(set)?;
         let vard = vard(set, &string, &simulation)?;
         let loads = loads(set, &string)?;
@@ -700,6 +701,41 @@ fn rock(set: &ParamSet) -> Result<Rock, ParamError> {
         contact_damping: set.f64("rock.contact_damping"),
     };
     Ok(rock)
+}
+
+/// With wall contact, a stabilizer with clearance must reach nearer the
+/// wall than the tube it sits on (else the tube touches first and the
+/// stabilizer is larger than the hole allows it to act).
+fn stabilizers_in_hole(
+    s: &Stabilizers,
+    string: &StringParams,
+    well: &Well,
+) -> Result<(), ParamError> {
+    if well.wall.is_none() || s.clearance == 0.0 {
+        return Ok(());
+    }
+    for &d in &s.depths {
+        let mut top = 0.0;
+        let section = string.sections.iter().find(|sec| {
+            top += sec.length;
+            d <= top
+        });
+        let Some(sec) = section else { continue };
+        let contact = sec.tool_joint_diameter.unwrap_or(sec.outer_diameter);
+        let hole = well.hole.diameter(d);
+        let tube = (hole - contact) / 2.0;
+        if s.clearance >= tube {
+            return Err(ParamError::Invalid {
+                key: "stabilizers.clearance".into(),
+                value: Value::Float(s.clearance).to_string(),
+                reason: format!(
+                    "is not below the clearance of section `{}` itself at the stabilizer at {d:?} m ({tube:?} m: hole {hole:?} m, contact diameter {contact:?} m), so its blades would not reach the wall before the tube does; allowed with well.wall_contact: below {tube:?} m",
+                    sec.name
+                ),
+            });
+        }
+    }
+    Ok(())
 }
 
 /// The stabilizers: where, how stiff, what clearance.

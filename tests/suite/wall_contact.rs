@@ -155,3 +155,24 @@ fn the_runner_publishes_the_wall_contact_of_its_samples_and_none_without_it() {
     );
     assert_eq!(count(&scenario("thesis_spin_up", &[])).0, 0);
 }
+
+#[test]
+fn a_stabilizer_that_would_not_reach_the_wall_before_its_tube_is_refused() {
+    // The 0.2 m collar in the 0.3 m hole: the tube's clearance is 0.05 m.
+    let sets = |c: &str| {
+        vec![
+            "well.wall_contact=true".to_string(),
+            "stabilizers.depths=[20.0]".to_string(),
+            format!("stabilizers.clearance={c}"),
+        ]
+    };
+    let e = match Params::load("params/thesis_spin_up.yaml", &sets("0.05")) {
+        Ok(_) => panic!("a stabilizer as small as its tube accepted"),
+        Err(e) => e.to_string(),
+    };
+    assert!(
+        e.contains("stabilizers.clearance") && e.contains("0.05") && e.contains("20.0"),
+        "{e}"
+    );
+    assert!(Params::load("params/thesis_spin_up.yaml", &sets("0.01")).is_ok());
+}
