@@ -176,3 +176,76 @@ fn a_stabilizer_that_would_not_reach_the_wall_before_its_tube_is_refused() {
     );
     assert!(Params::load("params/thesis_spin_up.yaml", &sets("0.01")).is_ok());
 }
+
+/// The collar turned at 5 rad/s by a speed-controlled top drive, pinned at
+/// the bit, no gravity, pressed onto the wall at mid-span by a constant
+/// 30 kN sideways (+x) with mu = 0.3: it slides round on the wall.
+fn pressed_collar() -> Params {
+    scenario(
+        "thesis_spin_up",
+        &[
+            "gravity.enabled=false",
+            "bit.lateral=pinned",
+            "top_drive.enabled=true",
+            "top_drive.speed_setpoint=5.0",
+            "initial.angular_velocity=5.0",
+            "loads.names=[press]",
+            "loads.press.profile=step",
+            "loads.press.magnitude=30000.0",
+            "loads.press.depth=30.0",
+            "well.wall_contact=true",
+            "well.wall_damping=1.0e5",
+            "well.friction=0.3",
+        ],
+    )
+}
+
+#[test]
+fn a_collar_pressed_on_the_wall_slides_with_coulomb_friction_whose_torque_the_surface_carries() {
+    let samples = run(&pressed_collar(), 10.0, 2);
+    let late = window(&samples, 2.0, 10.0);
+    let n = late.len() as f64;
+    let (mut fx, mut fy, mut torque, mut surface) = (0.0, 0.0, 0.0, 0.0);
+    let mut contacts = 0;
+    for s in &late {
+        for (b, c) in s.bodies.iter().zip(&s.wall) {
+            if !c.in_contact {
+                continue;
+            }
+            contacts += 1;
+            // Sliding at about Omega r = 0.5 m/s (the centre's own slow
+            // motion on the wall changes it by tenths) against v_r = 0.02
+            // m/s: the regularised law is mu (1 - (v_r/v)^2 / 2), within
+            // 5e-3 of mu for any v above 0.2 m/s, never above it, against
+            // the rotation (the surface moves along +Z x n).
+            let ratio = c.tangential_friction / c.normal;
+            assert!(
+                ratio >= -0.3 && rel(ratio, -0.3) < 5e-3,
+                "friction/normal {ratio} at {} m",
+                c.depth
+            );
+            let r = b.x.hypot(b.y);
+            let (nx, ny) = (b.x / r, b.y / r);
+            fx += -c.normal * nx - c.tangential_friction * ny;
+            fy += -c.normal * ny + c.tangential_friction * nx;
+        }
+        torque += s.wall_totals().0;
+        surface += s.surface_torque;
+    }
+    assert!(
+        contacts > late.len(),
+        "mostly off the wall: {contacts} contacts"
+    );
+    let (fx, fy, torque, surface) = (fx / n, fy / n, torque / n, surface / n);
+    eprintln!("mean wall force ({fx:.0}, {fy:.0}) N, friction torque {torque:.1} N m, surface torque {surface:.1} N m");
+    // On average the wall carries the press (the pinned ends, 30 m away on
+    // a flexible collar, take a small share): within 2 % of 30 kN.
+    assert!((fx + 30000.0).hypot(fy) < 0.02 * 30000.0, "({fx}, {fy})");
+    // No mud drag here: what the drive puts in at the top is what the wall
+    // takes out, to the change of the string's angular momentum over 8 s
+    // (72 kg m^2 times a few hundredths of a rad/s: well under 1 N m).
+    assert!(
+        torque < 0.0 && rel(surface, -torque) < 0.01,
+        "{surface} vs {torque}"
+    );
+}
