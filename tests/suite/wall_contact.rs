@@ -249,3 +249,72 @@ fn a_collar_pressed_on_the_wall_slides_with_coulomb_friction_whose_torque_the_su
         "{surface} vs {torque}"
     );
 }
+
+/// The collar hung from the drawworks and lowered at 0.1 m/s, pressed onto
+/// the wall at mid-span by 30 kN, turned at `speed` rad/s by the top drive
+/// (0: not turning).
+fn tripped_collar(speed: f64) -> Params {
+    let sets = [
+        "bit.lateral=pinned".to_string(),
+        "bit.axial=free".to_string(),
+        "top.axial=hook_load".to_string(),
+        "drawworks.enabled=true".to_string(),
+        "drawworks.block_velocity=-0.1".to_string(),
+        "top_drive.enabled=true".to_string(),
+        format!("top_drive.speed_setpoint={speed:?}"),
+        format!("initial.angular_velocity={speed:?}"),
+        "loads.names=[press]".to_string(),
+        "loads.press.profile=step".to_string(),
+        "loads.press.magnitude=30000.0".to_string(),
+        "loads.press.depth=30.0".to_string(),
+        "well.wall_contact=true".to_string(),
+        "well.wall_damping=1.0e5".to_string(),
+        "well.friction=0.3".to_string(),
+    ];
+    let refs: Vec<&str> = sets.iter().map(String::as_str).collect();
+    scenario("thesis_spin_up", &refs)
+}
+
+/// Means over the samples: the wall's normal force, its axial friction
+/// (up positive) and the hook load (N).
+fn trip_means(samples: &[Sample]) -> (f64, f64, f64) {
+    let n = samples.len() as f64;
+    let (mut normal, mut axial, mut hook) = (0.0, 0.0, 0.0);
+    for s in samples {
+        normal += s.wall.iter().map(|c| c.normal).sum::<f64>();
+        axial += s.wall_totals().1;
+        hook += s.hook_load;
+    }
+    (normal / n, axial / n, hook / n)
+}
+
+#[test]
+fn tripping_in_the_wall_drags_the_string_and_rotating_it_cuts_the_drag() {
+    // The collar's weight: 60 m of 207.2 kg/m steel.
+    let area = std::f64::consts::PI / 4.0 * (0.2_f64.powi(2) - 0.08_f64.powi(2));
+    let weight = 7850.0 * area * 60.0 * 9.81;
+    for speed in [0.0_f64, 5.0] {
+        // Sliding at v = 0.1 m/s down and Omega r round, the regularised
+        // law puts v / sqrt(v^2 + (Omega r)^2 + v_r^2) of mu N along the
+        // axis: 0.981 not turning, 0.196 at 5 rad/s (r = 0.1 m).
+        let expected = 0.1 / (0.01_f64 + (speed * 0.1).powi(2) + 0.02_f64.powi(2)).sqrt();
+        let samples = run(&tripped_collar(speed), 8.0, 2);
+        let late = window(&samples, 2.0, 8.0);
+        let (normal, axial, hook) = trip_means(&late);
+        let share = axial / (0.3 * normal);
+        eprintln!(
+            "{speed} rad/s: normal {normal:.0} N, axial friction {axial:.0} N ({share:.3} of mu N; sliding direction gives {expected:.3}), hook load {hook:.0} N, weight {weight:.0} N"
+        );
+        // Lowered at a steady 0.1 m/s, no mud: the hook and the wall's drag
+        // carry the weight, to the line's axial ringing (a few hundred N
+        // in the mean over 6 s).
+        assert!(
+            rel(hook + axial, weight) < 0.01,
+            "{hook} + {axial} vs {weight}"
+        );
+        // The friction acts along the contact point's sliding velocity, so
+        // turning the string tilts it round and cuts the drag (the body's
+        // own motion on the wall moves the share by under a hundredth).
+        assert!((share - expected).abs() < 0.02, "{share} vs {expected}");
+    }
+}
