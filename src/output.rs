@@ -48,6 +48,28 @@ pub struct WallSample {
     pub in_contact: bool,
 }
 
+impl WallSample {
+    /// Names of the reported quantities, in the order of
+    /// [`values`](Self::values): the CSV's `wall_<i>_<name>` columns and the
+    /// bindings' `wall_<name>` arrays.
+    pub const QUANTITIES: [&'static str; 4] = [
+        "normal",
+        "axial_friction",
+        "tangential_friction",
+        "friction_torque",
+    ];
+
+    /// The reported quantities, in the order of [`QUANTITIES`](Self::QUANTITIES).
+    pub fn values(&self) -> [f64; 4] {
+        [
+            self.normal,
+            self.axial_friction,
+            self.tangential_friction,
+            self.friction_torque,
+        ]
+    }
+}
+
 /// Everything reported at one sample time (SI units, inertial frame, Z up,
 /// bodies from 0 at the top).
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -204,16 +226,10 @@ impl Sample {
                 .stabilizers
                 .iter()
                 .all(|s| s.fx.is_finite() && s.fy.is_finite())
-            && self.wall.iter().all(|w| {
-                [
-                    w.normal,
-                    w.axial_friction,
-                    w.tangential_friction,
-                    w.friction_torque,
-                ]
+            && self
+                .wall
                 .iter()
-                .all(|x| x.is_finite())
-            })
+                .all(|w| w.values().iter().all(|x| x.is_finite()))
     }
 
     /// The wall's friction torque on the whole string about its axis, and
@@ -248,12 +264,7 @@ pub fn csv_header(bodies: usize, stabilizers: usize, walls: usize) -> String {
         cols.push(format!("stab_{k}_fy"));
     }
     for i in 0..walls {
-        for q in [
-            "normal",
-            "axial_friction",
-            "tangential_friction",
-            "friction_torque",
-        ] {
+        for q in WallSample::QUANTITIES {
             cols.push(format!("wall_{i}_{q}"));
         }
     }
@@ -307,12 +318,7 @@ impl Sample {
             fmt_num(&mut s, st.fy);
         }
         for w in &self.wall {
-            for v in [
-                w.normal,
-                w.axial_friction,
-                w.tangential_friction,
-                w.friction_torque,
-            ] {
+            for v in w.values() {
                 s.push(',');
                 fmt_num(&mut s, v);
             }

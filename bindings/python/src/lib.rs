@@ -11,7 +11,7 @@ mod streams;
 use drillstring_sim::dynamics::solver::StepError;
 use drillstring_sim::inputs::InputLimits;
 use drillstring_sim::msgs;
-use drillstring_sim::output::Sample;
+use drillstring_sim::output::{Sample, WallSample};
 use drillstring_sim::params::Params;
 use drillstring_sim::runner::{incident_of, AppliedInput, Publication, Runner};
 use drillstring_sim::Simulator as Core;
@@ -73,12 +73,6 @@ const BODY: [&str; 5] = ["x", "y", "z", "phi", "omega"];
 const HINGE: [&str; 2] = ["axial_force", "torque"];
 const ENDS: [&str; 5] = ["wob", "tob", "rop", "surface_torque", "hook_load"];
 const STABILIZER: [&str; 2] = ["stabilizer_fx", "stabilizer_fy"];
-const WALL: [&str; 4] = [
-    "wall_normal",
-    "wall_axial_friction",
-    "wall_tangential_friction",
-    "wall_friction_torque",
-];
 
 impl Columns {
     fn push(&mut self, s: &Sample) {
@@ -103,13 +97,7 @@ impl Columns {
             self.stabilizer[1].push(st.fy);
         }
         for w in &s.wall {
-            let values = [
-                w.normal,
-                w.axial_friction,
-                w.tangential_friction,
-                w.friction_torque,
-            ];
-            for (col, v) in self.wall.iter_mut().zip(values) {
+            for (col, v) in self.wall.iter_mut().zip(w.values()) {
                 col.push(v);
             }
         }
@@ -137,8 +125,8 @@ impl Columns {
         for (name, v) in STABILIZER.iter().zip(self.stabilizer) {
             d.set_item(*name, matrix(v)?)?;
         }
-        for (name, v) in WALL.iter().zip(self.wall) {
-            d.set_item(*name, matrix(v)?)?;
+        for (name, v) in WallSample::QUANTITIES.iter().zip(self.wall) {
+            d.set_item(format!("wall_{name}"), matrix(v)?)?;
         }
         Ok(d)
     }
