@@ -27,4 +27,5 @@ done
 CARGO_TARGET_DIR="$work/target" cargo test --manifest-path "$work/src/rustdds/Cargo.toml" --lib -- \
   inline_qos_is_written_without_an_option_tag \
   data_that_came_before_its_writer_matched_is_delivered_on_the_match \
-  user_data_is_announced_and_read_back_as_its_octets
+  user_data_is_announced_and_read_back_as_its_octets \
+  a_dispose_by_key_carries_the_key_hash_fast_dds_reads

@@ -170,6 +170,33 @@ def test_more_stabilizers_than_bodies_are_refused():
     assert p.returncode == 2 and "stabilizers.depths" in p.stderr and "at most 30" in p.stderr, p.stderr
 
 
+def in_graph(ros, ns):
+    """What an rclpy peer's graph still holds of the node in ns: its name,
+    its surface_torque subscription, its pause service."""
+    node = ros.node
+    return {
+        "node name": ("drillstring_sim", ns) in node.get_node_names_and_namespaces(),
+        "subscription": node.count_subscribers(f"{ns}/surface_torque") > 0,
+        "service": any(name == f"{ns}/pause" for name, _ in node.get_service_names_and_types()),
+    }
+
+
+def test_a_stopped_node_leaves_the_ros_graph_at_once(ros, start_node):
+    """On a clean stop the node disposes its DDS participant; peers drop it
+    and all its endpoints at once. Without a key hash in that dispose (a
+    RustDDS bug, vendor/README.md) Fast DDS ignored it and kept the stopped
+    node in `ros2 node list`, `topic list` and `service list` until its
+    lease ran out (50 s). 5 s is far above the loopback delivery of the
+    dispose and far below the lease."""
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        n = start_node()
+        ros.spin_until(lambda: all(in_graph(ros, n.namespace).values()), 20.0, "the node in the graph")
+        n.proc.send_signal(sig)
+        assert n.proc.wait(timeout=10) == 0, n.proc.stderr.read()
+        ros.spin_until(lambda: not any(in_graph(ros, n.namespace).values()), 5.0,
+                       f"the node stopped by {sig.name} to leave the graph")
+
+
 def test_a_second_node_of_the_same_name_refuses_to_start_and_the_first_runs_on(ros, start_node):
     """Two nodes of one full name would both publish /clock (interleaved, so
     going backwards) and answer the same services. The newcomer finds the
@@ -195,6 +222,10 @@ def test_a_second_node_of_the_same_name_refuses_to_start_and_the_first_runs_on(r
     print(f"the second node exited with {rc} after {took:.2f} s")
     assert rc != 0, err
     assert "already running" in err and f"{ns}/drillstring_sim" in err, err
+    # The refused node disposed its participant: peers dropped its endpoints,
+    # so none of the first node's services is left unmatched (a reply
+    # writer of the refused node announced and its request reader not, say).
+    # It once lingered for the 50 s lease and a new client waited for it.
     # The first runs on: still publishing, still answering.
     assert first.proc.poll() is None
     n0 = len(bits)
