@@ -98,7 +98,9 @@ pub fn load_params(args: &NodeArgs) -> Result<(Params, ParamSet), NodeError> {
 }
 
 /// The domain and interfaces ROS users expect from the environment.
-fn participant() -> Result<rustdds::DomainParticipant, NodeError> {
+/// With `enclave`, the participant is secured by RustDDS's DDS Security
+/// plugins with the files rmw reads from that enclave directory.
+fn participant(enclave: Option<&std::path::Path>) -> Result<rustdds::DomainParticipant, NodeError> {
     let domain = match std::env::var("ROS_DOMAIN_ID") {
         Ok(s) if !s.trim().is_empty() => s
             .trim()
@@ -127,7 +129,22 @@ fn participant() -> Result<rustdds::DomainParticipant, NodeError> {
             )))
         }
     }
-    b.build().map_err(dds("creating the DDS participant"))
+    if let Some(dir) = enclave {
+        // sros2 writes the enclave's key unencrypted: no password.
+        b = b.builtin_security(
+            rustdds::DomainParticipantSecurityConfigFiles::with_ros_default_names(
+                dir,
+                String::new(),
+            ),
+        );
+    }
+    b.build().map_err(|e| match enclave {
+        Some(dir) => NodeError::Environment(format!(
+            "security: the DDS Security plugins refused the enclave in {}: {e}",
+            dir.display()
+        )),
+        None => dds("creating the DDS participant")(e),
+    })
 }
 
 /// Runs the node until SIGINT or SIGTERM. Parameters are loaded and checked
@@ -143,7 +160,7 @@ pub fn run(args: NodeArgs) -> Result<(), NodeError> {
     {
         eprintln!("warning: {warning}");
     }
-    let dp = participant()?;
+    let dp = participant(security.enclave_dir().as_deref())?;
     let runtime = tokio::runtime::Builder::new_multi_thread()
         .worker_threads(2)
         .enable_all()

@@ -10,10 +10,10 @@
 //! else `/`; its files are under `$ROS_SECURITY_KEYSTORE/enclaves<enclave>`.
 //! The files rmw needs there are [`ENCLAVE_FILES`].
 //!
-//! This build's DDS library runs without the DDS Security plugins (see
-//! docs/reliability.md, "Security"), so a complete enclave is refused under
-//! `Enforce` too: it would otherwise run unsecured beside peers that trust
-//! the keystore.
+//! A complete enclave secures the node with RustDDS's DDS Security plugins
+//! (authentication, access control, encryption: [`Security::enclave_dir`]
+//! gives the directory to load); what the plugins make of its files is
+//! checked when the participant is built (docs/reliability.md, "Security").
 
 use std::path::{Path, PathBuf};
 
@@ -84,7 +84,9 @@ impl Security {
         if !self.enabled {
             return Ok(None);
         }
-        let problem = self.why_unsecured();
+        let Some(problem) = self.why_unsecured() else {
+            return Ok(None);
+        };
         match self.strategy {
             Strategy::Enforce => Err(SecurityError(problem)),
             Strategy::Permissive => Ok(Some(format!(
@@ -93,44 +95,48 @@ impl Security {
         }
     }
 
+    /// The enclave directory to secure the node with: security on and an
+    /// enclave with every file rmw reads.
+    pub fn enclave_dir(&self) -> Option<PathBuf> {
+        let keystore = self.keystore.as_ref()?;
+        (self.enabled && self.why_unsecured().is_none())
+            .then(|| enclave_dir(keystore, &self.enclave))
+    }
+
     /// The first reason this node cannot be secured, as a user fixes them:
-    /// the keystore, the enclave, its files, then this build.
-    fn why_unsecured(&self) -> String {
+    /// the keystore, the enclave, then its files; `None` when it can be.
+    fn why_unsecured(&self) -> Option<String> {
         let Some(keystore) = &self.keystore else {
-            return "ROS_SECURITY_KEYSTORE is not set".to_string();
+            return Some("ROS_SECURITY_KEYSTORE is not set".to_string());
         };
         if !self.enclave.starts_with('/') || self.enclave.contains("//") {
-            return format!(
+            return Some(format!(
                 "enclave {:?} is not an absolute ROS name (e.g. / or /rig/sim)",
                 self.enclave
-            );
+            ));
         }
         let dir = enclave_dir(keystore, &self.enclave);
         if !dir.is_dir() {
-            return format!(
+            return Some(format!(
                 "no enclave {} in keystore {}: {} is not a directory",
                 self.enclave,
                 keystore.display(),
                 dir.display()
-            );
+            ));
         }
         let missing: Vec<&str> = ENCLAVE_FILES
             .iter()
             .copied()
             .filter(|f| !dir.join(f).is_file())
             .collect();
-        if !missing.is_empty() {
-            return format!(
+        (!missing.is_empty()).then(|| {
+            format!(
                 "enclave {} lacks {} (in {})",
                 self.enclave,
                 missing.join(", "),
                 dir.display()
-            );
-        }
-        format!(
-            "the enclave {} is complete, but this build of the node has no DDS Security support (authentication, access control, encryption)",
-            self.enclave
-        )
+            )
+        })
     }
 }
 
@@ -203,11 +209,11 @@ mod tests {
         for f in &ENCLAVE_FILES[4..] {
             std::fs::write(dir.join(f), "x").unwrap();
         }
-        let e = with(&vars, Some("/rig/sim"))
-            .check()
-            .unwrap_err()
-            .to_string();
-        assert!(e.contains("no DDS Security support"), "{e}");
+        // Complete: the node is secured with it (whether the files are
+        // good is for the DDS Security plugins to say).
+        let complete = with(&vars, Some("/rig/sim"));
+        assert_eq!(complete.check(), Ok(None));
+        assert_eq!(complete.enclave_dir(), Some(dir.clone()));
         // The override wins over the argument, as in rcl.
         vars.push(("ROS_SECURITY_ENCLAVE_OVERRIDE", "/other"));
         let e = with(&vars, Some("/rig/sim"))

@@ -9,6 +9,7 @@ import os
 import signal
 import subprocess
 import sys
+import threading
 import time
 
 import pytest
@@ -252,9 +253,8 @@ def test_under_enforce_a_node_that_cannot_secure_itself_refuses_to_start_as_rcl_
     assert p.returncode == 2, (p.returncode, p.stderr)
     assert "Enforce" in p.stderr and "no enclave / in keystore /nonexistent" in p.stderr, p.stderr
     # An enclave in the shape sros2 writes, but incomplete: the missing
-    # files are named. Complete: refused still, since this build cannot
-    # encrypt or authenticate (it would otherwise run open beside peers
-    # that trust the keystore).
+    # files are named. Complete but not certificates: the DDS Security
+    # plugins refuse it, and the node says which file they could not read.
     enclave = tmp_path / "keystore" / "enclaves" / "rig" / "sim"
     enclave.mkdir(parents=True)
     for f in ("identity_ca.cert.pem", "cert.pem", "key.pem", "permissions_ca.cert.pem"):
@@ -265,7 +265,54 @@ def test_under_enforce_a_node_that_cannot_secure_itself_refuses_to_start_as_rcl_
     for f in ("governance.p7s", "permissions.p7s"):
         (enclave / f).write_text("-")
     p = subprocess.run(cmd + ["--enclave", "/rig/sim"], env=env, capture_output=True, text=True, timeout=30)
-    assert p.returncode == 2 and "no DDS Security support" in p.stderr, p.stderr
+    assert p.returncode == 2 and "the DDS Security plugins refused the enclave" in p.stderr \
+        and "Cannot read X.509 Certificate" in p.stderr, p.stderr
+
+
+def test_a_secured_node_is_invisible_and_deaf_to_an_unsecured_rclpy_peer(ros, tmp_path):
+    """The node secured by an enclave of a keystore made as sros2 makes it
+    (its governance admits authenticated participants only). An rclpy peer
+    without security, as every rclpy here is (docs/reliability.md), sees
+    none of its endpoints, gets none of its data, and what it publishes
+    never reaches it: NaN torques it sends would each be counted as
+    rejected. The node runs all along (its --status line moves). That it
+    does talk to a secured peer is tests/secure_node.rs. 5 s is many times
+    the loopback discovery (~0.1 s) and the first secured sample (~1 s)."""
+    ns = "/t_secured"
+    ks = tmp_path / "keystore"
+    made = subprocess.run([str(ROOT / "scripts/make_keystore.sh"), str(ks), "/rig/sim", "node", ns],
+                          capture_output=True, text=True, timeout=60)
+    assert made.returncode == 0, made.stderr
+    env = secured_env(ROS_SECURITY_ENABLE="true", ROS_SECURITY_STRATEGY="Enforce", ROS_SECURITY_KEYSTORE=str(ks))
+    proc = subprocess.Popen([str(NODE), "--status", "--ros-args", "--enclave", "/rig/sim", "--params-file",
+                             str(ROOT / "params/default.yaml"), "-r", f"__ns:={ns}"],
+                            env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    err = bytearray()
+    reader = threading.Thread(target=lambda: [err.extend(c) for c in iter(lambda: proc.stderr.read1(4096), b"")],
+                              daemon=True)
+    reader.start()
+    try:
+        bits = ros.collect(BitState, f"{ns}/bit_state")
+        torque = ros.node.create_publisher(SurfaceTorque, f"{ns}/surface_torque", 10)
+        deadline = time.monotonic() + 5.0
+        while time.monotonic() < deadline:
+            torque.publish(SurfaceTorque(torque=float("nan")))
+            ros.spin_for(0.1)
+        assert proc.poll() is None, bytes(err).decode(errors="replace")
+        assert not bits, f"{len(bits)} bit states reached an unauthenticated peer"
+        assert ros.node.count_publishers(f"{ns}/bit_state") == 0
+        assert torque.get_subscription_count() == 0
+        assert ("drillstring_sim", ns) not in ros.node.get_node_names_and_namespaces()
+    finally:
+        proc.send_signal(signal.SIGINT)
+        proc.wait(timeout=15)
+        reader.join(timeout=5)
+    assert proc.returncode == 0, bytes(err).decode(errors="replace")
+    lines = [line for line in bytes(err).decode(errors="replace").split("\r") if line.startswith("t ")]
+    assert lines, bytes(err).decode(errors="replace")
+    last = lines[-1]
+    assert float(last.split()[1]) > 2.0, last
+    assert "rejected 0 " in last, last
 
 
 def test_under_permissive_the_node_runs_unsecured_and_says_so(ros, tmp_path):
