@@ -49,6 +49,11 @@ for p in python3.11 python3; do
   fi
 done
 [ -n "$python" ] || { echo "setup: Python 3.11 is required (the ROS 2 Kilted and Jazzy wheels are cp311)" >&2; exit 1; }
+# The node's DDS Security (SROS2) links OpenSSL (the openssl crate).
+if ! pkg-config --exists openssl 2>/dev/null; then
+  echo "setup: OpenSSL's development files are required for the node's DDS Security (Debian: apt install libssl-dev pkg-config)" >&2
+  exit 1
+fi
 
 # 1. venv and wheels.
 req_hash="$(cat "$requirements" "$constraints" | sha256sum | cut -c1-16)"
