@@ -34,6 +34,12 @@ ks="$(cd "$ks" && pwd)"
 not_before="$(date -u +%Y-%m-%dT%H:%M:%S)"
 not_after="$(date -u -d '+10 years' +%Y-%m-%dT%H:%M:%S)"
 
+# The domains both documents cover (sros2's: 0..230), indented by $1.
+domains() {
+  printf '%s<domains>\n%s  <id_range>\n%s    <min>0</min>\n%s    <max>230</max>\n%s  </id_range>\n%s</domains>\n' \
+    "$1" "$1" "$1" "$1" "$1" "$1"
+}
+
 if [ ! -f "$ks/private/ca.key.pem" ]; then
   openssl genpkey -algorithm EC -pkeyopt ec_paramgen_curve:prime256v1 -out "$ks/private/ca.key.pem" 2>/dev/null
   openssl req -x509 -new -key "$ks/private/ca.key.pem" -out "$ks/public/ca.cert.pem" -days 3650 \
@@ -42,17 +48,12 @@ if [ ! -f "$ks/private/ca.key.pem" ]; then
     ln -sf ca.cert.pem "$ks/public/$f.cert.pem"
     ln -sf ca.key.pem "$ks/private/$f.key.pem"
   done
-  cat >"$ks/enclaves/governance.xml" <<'EOF'
+  cat >"$ks/enclaves/governance.xml" <<EOF
 <?xml version="1.0" encoding="UTF-8"?>
 <dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_governance.xsd">
   <domain_access_rules>
     <domain_rule>
-      <domains>
-        <id_range>
-          <min>0</min>
-          <max>230</max>
-        </id_range>
-      </domains>
+$(domains "      ")
       <allow_unauthenticated_participants>false</allow_unauthenticated_participants>
       <enable_join_access_control>true</enable_join_access_control>
       <discovery_protection_kind>ENCRYPT</discovery_protection_kind>
@@ -111,12 +112,7 @@ cat >"$dir/permissions.xml" <<EOF
         <not_after>$not_after</not_after>
       </validity>
       <allow_rule>
-        <domains>
-          <id_range>
-            <min>0</min>
-            <max>230</max>
-          </id_range>
-        </domains>
+$(domains "        ")
         <publish>
           <topics>
 $(topics "${publish[@]}")
