@@ -187,6 +187,11 @@ async fn serve(
     let (mut node, own) = start_node(&args, &set, dp, &cmd_tx)?;
     let (refuse_tx, mut refuse_rx) = tokio::sync::mpsc::channel::<String>(1);
     watch_for_duplicates(&node, own, args.fully_qualified(), refuse_tx);
+    // The simulation (and with it /clock and every output) starts only once
+    // the window in which this node yields to a running one of its name has
+    // passed: a newcomer that refuses never puts a /clock of its own beside
+    // the running node's, which would go backwards at every subscriber.
+    let hold_until = tokio::time::Instant::now() + DUPLICATE_WINDOW;
     let log = node.logging_handle();
     let overrides = set.qos_overrides()?;
     let mut factory = Factory {
@@ -221,7 +226,14 @@ async fn serve(
         node.logging_handle(),
         &offered_depths(&topics, &overrides),
     )?;
-    let physics_thread = spawn_thread("physics", move || physics.run(cmd_rx))?;
+    // The physics thread runs once `go` is sent, and ends without a step if
+    // its sender is dropped first (a refusal or a signal during the hold).
+    let (go, go_rx) = mpsc::channel::<()>();
+    let physics_thread = spawn_thread("physics", move || {
+        if go_rx.recv().is_ok() {
+            physics.run(cmd_rx);
+        }
+    })?;
     let record = recorder.as_ref().map(|r| r.sender());
     let topics_out = topics.clone();
     let publisher_thread = spawn_thread("publisher", move || {
@@ -273,7 +285,8 @@ async fn serve(
         params.node.real_time_factor
     );
 
-    let refused = wait_for_shutdown(signals, physics_thread, &mut refuse_rx).await;
+    let refused =
+        wait_for_shutdown(signals, physics_thread, &mut refuse_rx, (hold_until, go)).await;
     let _ = cmd_tx.send(Command::Shutdown);
     // The physics thread ends on Shutdown and drops its output queue; the
     // publisher thread then drains what is left and ends.
@@ -554,19 +567,33 @@ impl Signals {
 }
 
 /// Until SIGINT or SIGTERM, the physics thread ending, or a reason to
-/// refuse to run (returned).
+/// refuse to run (returned). At `start.0` the physics thread is let go
+/// (`start.1`); returning before then drops the sender, and the thread ends
+/// without a step.
 async fn wait_for_shutdown(
     mut signals: Signals,
     physics: std::thread::JoinHandle<()>,
     refuse: &mut tokio::sync::mpsc::Receiver<String>,
+    start: (tokio::time::Instant, mpsc::Sender<()>),
 ) -> Option<String> {
     let physics_done = tokio::task::spawn_blocking(move || {
         let _ = physics.join();
     });
-    tokio::select! {
-        _ = signals.interrupt.recv() => None,
-        _ = signals.terminate.recv() => None,
-        _ = physics_done => None,
-        Some(why) = refuse.recv() => Some(why),
+    tokio::pin!(physics_done);
+    let hold = tokio::time::sleep_until(start.0);
+    tokio::pin!(hold);
+    let mut go = Some(start.1);
+    loop {
+        tokio::select! {
+            _ = signals.interrupt.recv() => return None,
+            _ = signals.terminate.recv() => return None,
+            _ = &mut physics_done => return None,
+            Some(why) = refuse.recv() => return Some(why),
+            _ = &mut hold, if go.is_some() => {
+                if let Some(go) = go.take() {
+                    let _ = go.send(());
+                }
+            }
+        }
     }
 }

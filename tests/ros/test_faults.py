@@ -13,6 +13,7 @@ import threading
 import time
 
 import pytest
+from rosbags.highlevel import AnyReader
 
 from diagnostic_msgs.msg import DiagnosticArray
 from drillstring_sim.msg import SurfaceTorque, BitState
@@ -198,7 +199,7 @@ def test_a_stopped_node_leaves_the_ros_graph_at_once(ros, start_node):
                        f"the node stopped by {sig.name} to leave the graph")
 
 
-def test_a_second_node_of_the_same_name_refuses_to_start_and_the_first_runs_on(ros, start_node):
+def test_a_second_node_of_the_same_name_refuses_to_start_and_the_first_runs_on(ros, start_node, tmp_path):
     """Two nodes of one full name would both publish /clock (interleaved, so
     going backwards) and answer the same services. The newcomer finds the
     running one in the ROS graph, exits non-zero naming it; the first is
@@ -212,7 +213,11 @@ def test_a_second_node_of_the_same_name_refuses_to_start_and_the_first_runs_on(r
     ns = first.namespace
     ros.spin_until(lambda: ("drillstring_sim", ns) in ros.node.get_node_names_and_namespaces(),
                    20.0, "the first node in the ROS graph")
-    second = start_node(namespace=ns)
+    clocks = ros.collect(Clock, "/clock", matched=True)
+    # The newcomer records what it publishes: its bag shows what it put out
+    # before it refused (every output and /clock go through the recorder).
+    bag = tmp_path / "second_bag"
+    second = start_node(namespace=ns, overrides=["node.record:=true", f"node.record_path:={bag}"])
     t0 = time.monotonic()
     try:
         rc = second.proc.wait(timeout=30)
@@ -233,6 +238,18 @@ def test_a_second_node_of_the_same_name_refuses_to_start_and_the_first_runs_on(r
     ros.spin_until(lambda: len(bits) > n0 + 20, 20.0, "the first node still publishing")
     r = ros.call(SetBool, first.topic("pause"), SetBool.Request(data=True))
     assert r.success, r.message
+    # The newcomer refused within its start window, before its simulation
+    # started: it published no /clock and no output (it once ran ~0.2 s,
+    # a /clock from 0 beside the first node's, which goes backwards at any
+    # subscriber that got it), only its own /diagnostics status, and /clock
+    # here never went backwards.
+    with AnyReader([bag]) as reader:
+        published = [(conn.topic, stamp) for conn, stamp, _ in reader.messages() if conn.topic != "/diagnostics"]
+    assert not published, published[:5]
+    stamps = [t(c.clock) for c in clocks]
+    assert len(stamps) > 20, len(stamps)
+    backwards = [(a, b) for a, b in zip(stamps, stamps[1:]) if b < a]
+    assert not backwards, backwards[:5]
 
 
 def secured_env(**settings):
