@@ -154,13 +154,19 @@ pub fn run(args: NodeArgs) -> Result<(), NodeError> {
     let sim = Simulator::new(&params).map_err(|e| NodeError::Simulator(e.to_string()))?;
     let security =
         super::security::Security::from_env(|k| std::env::var(k).ok(), args.enclave.as_deref());
-    if let Some(warning) = security
+    use super::security::Setup;
+    let enclave = match security
         .check()
         .map_err(|e| NodeError::Environment(e.to_string()))?
     {
-        eprintln!("warning: {warning}");
-    }
-    let dp = participant(security.enclave_dir().as_deref())?;
+        Setup::Open => None,
+        Setup::Secured(dir) => Some(dir),
+        Setup::Unsecured(warning) => {
+            eprintln!("warning: {warning}");
+            None
+        }
+    };
+    let dp = participant(enclave.as_deref())?;
     let runtime = tokio::runtime::Builder::new_multi_thread()
         .worker_threads(2)
         .enable_all()
@@ -186,12 +192,13 @@ async fn serve(
     let (cmd_tx, cmd_rx) = mpsc::channel::<Command>();
     let (mut node, own) = start_node(&args, &set, dp, &cmd_tx)?;
     let (refuse_tx, mut refuse_rx) = tokio::sync::mpsc::channel::<String>(1);
-    watch_for_duplicates(&node, own, args.fully_qualified(), refuse_tx);
+    let started = std::time::Instant::now();
+    watch_for_duplicates(&node, own, args.fully_qualified(), started, refuse_tx);
     // The simulation (and with it /clock and every output) starts only once
     // the window in which this node yields to a running one of its name has
     // passed: a newcomer that refuses never puts a /clock of its own beside
     // the running node's, which would go backwards at every subscriber.
-    let hold_until = tokio::time::Instant::now() + DUPLICATE_WINDOW;
+    let hold_until = tokio::time::Instant::from_std(started + DUPLICATE_WINDOW);
     let log = node.logging_handle();
     let overrides = set.qos_overrides()?;
     let mut factory = Factory {
@@ -385,7 +392,7 @@ fn announce_type_hashes(dp: &rustdds::DomainParticipant) {
 const DUPLICATE_WINDOW: Duration = Duration::from_secs(1);
 
 /// Watches the ROS graph for another node of this node's full name. Within
-/// [`DUPLICATE_WINDOW`] of the start this node is the newcomer: it logs an
+/// [`DUPLICATE_WINDOW`] of `started` this node is the newcomer: it logs an
 /// error and sends the reason on `refuse` (two would both publish `/clock`,
 /// interleaved and so going backwards, and answer the same services).
 /// Later, a newcomer is warned about once per participant.
@@ -393,13 +400,13 @@ fn watch_for_duplicates(
     node: &Node,
     own: ros2_client::Gid,
     fq: String,
+    started: std::time::Instant,
     refuse: tokio::sync::mpsc::Sender<String>,
 ) {
     let Some(events) = node.status_receiver() else {
         return;
     };
     let log = node.logging_handle();
-    let started = std::time::Instant::now();
     tokio::spawn(async move {
         let mut warned = std::collections::BTreeSet::new();
         while let Ok(event) = events.recv().await {

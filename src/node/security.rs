@@ -11,8 +11,8 @@
 //! The files rmw needs there are [`ENCLAVE_FILES`].
 //!
 //! A complete enclave secures the node with RustDDS's DDS Security plugins
-//! (authentication, access control, encryption: [`Security::enclave_dir`]
-//! gives the directory to load); what the plugins make of its files is
+//! (authentication, access control, encryption: [`Setup::Secured`] gives
+//! the directory to load); what the plugins make of its files is
 //! checked when the participant is built (docs/reliability.md, "Security").
 
 use std::path::{Path, PathBuf};
@@ -48,6 +48,18 @@ pub struct Security {
     pub enclave: String,
 }
 
+/// How the node runs, as its security settings decide.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Setup {
+    /// Security is off.
+    Open,
+    /// Secured with the files of this enclave directory.
+    Secured(PathBuf),
+    /// Security is on but cannot be had; running open under `Permissive`,
+    /// with this warning.
+    Unsecured(String),
+}
+
 /// Why the node refuses to start.
 #[derive(Debug, Error, Clone, PartialEq)]
 #[error(
@@ -77,47 +89,39 @@ impl Security {
         }
     }
 
-    /// Whether the node may run: `Ok(None)` with security off, `Ok(Some(warning))`
-    /// when it runs unsecured under `Permissive`, an error naming the cause
-    /// under `Enforce`.
-    pub fn check(&self) -> Result<Option<String>, SecurityError> {
+    /// How the node runs: [`Setup::Open`] with security off,
+    /// [`Setup::Secured`] with a complete enclave, [`Setup::Unsecured`] (a
+    /// warning) when it cannot be secured under `Permissive`; an error
+    /// naming the cause under `Enforce`.
+    pub fn check(&self) -> Result<Setup, SecurityError> {
         if !self.enabled {
-            return Ok(None);
+            return Ok(Setup::Open);
         }
-        let Some(problem) = self.why_unsecured() else {
-            return Ok(None);
-        };
-        match self.strategy {
-            Strategy::Enforce => Err(SecurityError(problem)),
-            Strategy::Permissive => Ok(Some(format!(
+        match (self.enclave(), self.strategy) {
+            (Ok(dir), _) => Ok(Setup::Secured(dir)),
+            (Err(problem), Strategy::Enforce) => Err(SecurityError(problem)),
+            (Err(problem), Strategy::Permissive) => Ok(Setup::Unsecured(format!(
                 "security is enabled but {problem}; running unsecured (ROS_SECURITY_STRATEGY is not Enforce)"
             ))),
         }
     }
 
-    /// The enclave directory to secure the node with: security on and an
-    /// enclave with every file rmw reads.
-    pub fn enclave_dir(&self) -> Option<PathBuf> {
-        let keystore = self.keystore.as_ref()?;
-        (self.enabled && self.why_unsecured().is_none())
-            .then(|| enclave_dir(keystore, &self.enclave))
-    }
-
-    /// The first reason this node cannot be secured, as a user fixes them:
-    /// the keystore, the enclave, then its files; `None` when it can be.
-    fn why_unsecured(&self) -> Option<String> {
+    /// The enclave directory with every file rmw reads, or the first reason
+    /// there is none, as a user fixes them: the keystore, the enclave, then
+    /// its files.
+    fn enclave(&self) -> Result<PathBuf, String> {
         let Some(keystore) = &self.keystore else {
-            return Some("ROS_SECURITY_KEYSTORE is not set".to_string());
+            return Err("ROS_SECURITY_KEYSTORE is not set".to_string());
         };
         if !self.enclave.starts_with('/') || self.enclave.contains("//") {
-            return Some(format!(
+            return Err(format!(
                 "enclave {:?} is not an absolute ROS name (e.g. / or /rig/sim)",
                 self.enclave
             ));
         }
         let dir = enclave_dir(keystore, &self.enclave);
         if !dir.is_dir() {
-            return Some(format!(
+            return Err(format!(
                 "no enclave {} in keystore {}: {} is not a directory",
                 self.enclave,
                 keystore.display(),
@@ -129,14 +133,15 @@ impl Security {
             .copied()
             .filter(|f| !dir.join(f).is_file())
             .collect();
-        (!missing.is_empty()).then(|| {
-            format!(
+        if !missing.is_empty() {
+            return Err(format!(
                 "enclave {} lacks {} (in {})",
                 self.enclave,
                 missing.join(", "),
                 dir.display()
-            )
-        })
+            ));
+        }
+        Ok(dir)
     }
 }
 
@@ -169,7 +174,7 @@ mod tests {
         for v in ["", "1", "TRUE", "yes"] {
             assert!(!with(&[("ROS_SECURITY_ENABLE", v)], None).enabled, "{v}");
         }
-        assert_eq!(with(&[], None).check(), Ok(None));
+        assert_eq!(with(&[], None).check(), Ok(Setup::Open));
     }
 
     #[test]
@@ -212,8 +217,7 @@ mod tests {
         // Complete: the node is secured with it (whether the files are
         // good is for the DDS Security plugins to say).
         let complete = with(&vars, Some("/rig/sim"));
-        assert_eq!(complete.check(), Ok(None));
-        assert_eq!(complete.enclave_dir(), Some(dir.clone()));
+        assert_eq!(complete.check(), Ok(Setup::Secured(dir.clone())));
         // The override wins over the argument, as in rcl.
         vars.push(("ROS_SECURITY_ENCLAVE_OVERRIDE", "/other"));
         let e = with(&vars, Some("/rig/sim"))
@@ -234,7 +238,9 @@ mod tests {
             ],
             None,
         );
-        let w = s.check().unwrap().unwrap();
+        let Ok(Setup::Unsecured(w)) = s.check() else {
+            panic!("not unsecured: {:?}", s.check());
+        };
         assert!(
             w.contains("running unsecured") && w.contains("/nonexistent"),
             "{w}"
