@@ -124,6 +124,19 @@ impl SurfaceTruth {
     }
 }
 
+/// The bit's coordinate along the hole (m, up positive): inertial z in
+/// the vertical hole; in a curved one, -L plus the distance up the hole's
+/// tangent at the string's reference bottom (the bit-rock law's).
+fn along_hole(chain: &crate::model::Chain, p: &nalgebra::Vector3<f64>) -> f64 {
+    match &chain.hole {
+        Some(h) => {
+            let l = chain.length();
+            -l - h.tangent(l).dot(&(p - h.point(l)))
+        }
+        None => p.z,
+    }
+}
+
 impl Sample {
     /// Captures the simulator's current state (forces from its last step).
     pub fn capture(sim: &Simulator) -> Sample {
@@ -136,12 +149,29 @@ impl Sample {
             .map(|i| {
                 let c = state.centre(chain, i);
                 let c0 = initial.centre(chain, i);
-                BodySample {
-                    x: c.x,
-                    y: c.y,
-                    z: c.z - c0.z,
-                    phi: state.spin_angle(i),
-                    omega: state.bodies[i].omega.z,
+                match &chain.hole {
+                    // In a curved hole: across the axis at the foot of the
+                    // perpendicular from the centre, in the hole's
+                    // high-side frame there; along the hole, up.
+                    Some(h) => {
+                        let foot = h.project(&c, chain.body_depth(i));
+                        let [high, right, up] = h.high_side_frame(foot.md);
+                        let e = foot.across(&(c - foot.point));
+                        BodySample {
+                            x: e.dot(&high),
+                            y: e.dot(&right),
+                            z: (c - c0).dot(&up),
+                            phi: state.spin_angle(chain, i),
+                            omega: state.bodies[i].omega.z,
+                        }
+                    }
+                    None => BodySample {
+                        x: c.x,
+                        y: c.y,
+                        z: c.z - c0.z,
+                        phi: state.spin_angle(chain, i),
+                        omega: state.bodies[i].omega.z,
+                    },
                 }
             })
             .collect();
@@ -149,11 +179,21 @@ impl Sample {
             .stabilizers
             .iter()
             .zip(&eval.stabilizers)
-            .map(|(a, f)| StabilizerSample {
-                depth: a.depth,
-                fx: f.fx,
-                fy: f.fy,
-                in_contact: f.in_contact,
+            .map(|(a, f)| {
+                let (fx, fy) = match &chain.hole {
+                    Some(h) => {
+                        let [high, right, _] = h.high_side_frame(a.depth);
+                        let v = nalgebra::Vector3::new(f.fx, f.fy, f.fz);
+                        (v.dot(&high), v.dot(&right))
+                    }
+                    None => (f.fx, f.fy),
+                };
+                StabilizerSample {
+                    depth: a.depth,
+                    fx,
+                    fy,
+                    in_contact: f.in_contact,
+                }
             })
             .collect();
         let wall = chain
@@ -191,8 +231,13 @@ impl Sample {
             hook_load: truth.hook_load,
             stabilizers,
             wall,
-            bit_height: bit.position.z + bot_arm_w.z,
-            bit_velocity: bit.velocity.z + bit_w.cross(&bot_arm_w).z,
+            bit_height: along_hole(chain, &(bit.position + bot_arm_w)),
+            bit_velocity: match &chain.hole {
+                Some(h) => -h
+                    .tangent(chain.length())
+                    .dot(&(bit.velocity + bit_w.cross(&bot_arm_w))),
+                None => bit.velocity.z + bit_w.cross(&bot_arm_w).z,
+            },
             hole_depth: -state.hole_bottom,
             top_height: truth.block_position,
             top_velocity: top.velocity.z + top_w.cross(&top_arm_w).z,

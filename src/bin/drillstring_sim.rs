@@ -362,16 +362,16 @@ fn drag(
     frictions.sort_by(f64::total_cmp);
     frictions.dedup();
     let d = study(&params, &frictions, BitLoad { wob, tob }, 40);
-    // The model's own statics: hung off bottom, not rotating (its hole is
-    // vertical for now, where the soft string's friction plays no part).
-    let model_hook = if params.well.survey.is_vertical() {
+    // The model's own statics: hung off bottom, not rotating (friction
+    // plays no part at rest); in a curved hole it needs the wall.
+    let model_hook = if params.well.survey.is_vertical() || params.well.wall.is_some() {
         let mut quiet = params.clone();
         quiet.initial.static_equilibrium = true;
         Simulator::new(&quiet)
             .map(|s| format!("{:.1} kN", s.last_forces().top_axial_force / 1e3))
             .unwrap_or_else(|e| format!("({e})"))
     } else {
-        "n/a (curved hole: wall contact to come)".into()
+        "n/a (in a curved hole the string needs the wall: well.wall_contact:=true)".into()
     };
     println!(
         "string {:.0} m in {} sections; hook loads kN, torques kN m; on bottom: WOB {:.0} kN, TOB {:.1} kN m",

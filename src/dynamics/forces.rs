@@ -8,7 +8,7 @@ use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 
 use crate::inputs::Inputs;
 use crate::loads::rock::{thesis_torque, BitRockState};
-use crate::model::{Chain, Joint, LoadSetup, Support};
+use crate::model::{AxisFrame, Chain, Joint, LoadSetup, Support};
 use crate::params::BitAxial;
 use crate::rig::IncidentState;
 
@@ -60,9 +60,11 @@ impl StepContext {
 /// Reaction of one stabilizer.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct StabilizerForce {
-    /// Force of the stabilizer on the string (N, inertial x and y).
+    /// Force of the stabilizer on the string (N, inertial x, y and z; z
+    /// is zero in the vertical hole).
     pub fx: f64,
     pub fy: f64,
+    pub fz: f64,
     pub in_contact: bool,
 }
 
@@ -176,6 +178,17 @@ struct Side {
 }
 
 impl Side {
+    /// A ground point holding the string in the orientation `q`.
+    fn held(p: Vector3<f64>, q: UnitQuaternion<f64>) -> Side {
+        Side {
+            p,
+            u: Vector3::zeros(),
+            n: q * Vector3::z(),
+            q,
+            w: Vector3::zeros(),
+        }
+    }
+
     fn ground(p: Vector3<f64>) -> Side {
         Side {
             p,
@@ -270,17 +283,102 @@ pub struct Forces {
     axis: Vec<Vector3<f64>>,
     arm_top: Vec<Vector3<f64>>,
     arm_bot: Vec<Vector3<f64>>,
+    /// In a curved hole (empty in the vertical one): each support's frame
+    /// of the axis at its reference depth, where its projection starts,
+    /// and the frame at the foot of the perpendicular from its contact
+    /// point (stabilizers, then wall contacts).
+    reference_frames: Vec<AxisFrame>,
+    frames: Vec<AxisFrame>,
+    /// Whether `frames` are held (a step's, from its start) or found anew
+    /// from each evaluated configuration.
+    frozen: bool,
+    /// The hole's frames at the top and at the bottom of the string in its
+    /// reference configuration, and the anchors' reference orientations.
+    ends: Option<Ends>,
+}
+
+/// Where a curved hole's string is anchored and what its bit drills along.
+#[derive(Debug, Clone, Copy)]
+struct Ends {
+    top: AxisFrame,
+    bottom: AxisFrame,
+    top_orientation: UnitQuaternion<f64>,
+    bottom_orientation: UnitQuaternion<f64>,
+}
+
+impl Ends {
+    /// The bit's coordinate along the hole at its bottom (m, up positive,
+    /// -L at the reference bottom: the vertical hole's z), and its rate.
+    fn bit_coordinate(&self, p: &Vector3<f64>, u: &Vector3<f64>) -> (f64, f64) {
+        let up = -self.bottom.tangent;
+        (-self.bottom.md + up.dot(&(p - self.bottom.point)), up.dot(u))
+    }
 }
 
 impl Forces {
     pub fn new(chain: &Chain) -> Forces {
         let n = chain.body_count();
+        let (reference_frames, ends) = match &chain.hole {
+            Some(h) => (
+                chain
+                    .stabilizers
+                    .iter()
+                    .chain(&chain.wall_contacts)
+                    .map(|s| h.frame(s.depth))
+                    .collect(),
+                Some(Ends {
+                    top: h.frame(0.0),
+                    bottom: h.frame(chain.length()),
+                    top_orientation: chain.reference_orientation(0),
+                    bottom_orientation: chain.reference_orientation(n - 1),
+                }),
+            ),
+            None => (Vec::new(), None),
+        };
         Forces {
             eval: ForceEval::new(chain),
             omega_world: vec![Vector3::zeros(); n],
             axis: vec![Vector3::z(); n],
             arm_top: vec![Vector3::zeros(); n],
             arm_bot: vec![Vector3::zeros(); n],
+            frames: reference_frames.clone(),
+            reference_frames,
+            frozen: false,
+            ends,
+        }
+    }
+
+    /// In a curved hole, finds each support's frame of the axis (the foot
+    /// of the perpendicular from its contact point) for the bodies at
+    /// `body(i)` (position of the centre of gravity, orientation) and
+    /// holds them until [`thaw`](Self::thaw): a step's contact is measured
+    /// from the axis's tangent line at the foot found at its start, which
+    /// differs from the arc by the curvature times the square of the
+    /// step's axial travel (1e-9 m at 1 mm). A pure function of the state.
+    pub fn freeze(
+        &mut self,
+        chain: &Chain,
+        body: impl Fn(usize) -> (Vector3<f64>, UnitQuaternion<f64>),
+    ) {
+        self.locate(chain, body);
+        self.frozen = self.ends.is_some();
+    }
+
+    /// Lets each evaluation find its supports' frames again.
+    pub fn thaw(&mut self) {
+        self.frozen = false;
+    }
+
+    fn locate(&mut self, chain: &Chain, body: impl Fn(usize) -> (Vector3<f64>, UnitQuaternion<f64>)) {
+        let Some(hole) = &chain.hole else {
+            return;
+        };
+        let supports = chain.stabilizers.iter().chain(&chain.wall_contacts);
+        for ((sup, r), f) in supports.zip(&self.reference_frames).zip(self.frames.iter_mut()) {
+            let (x, q) = body(sup.body);
+            let local = Vector3::new(0.0, 0.0, sup.axial_offset) - chain.bodies[sup.body].cg_offset;
+            let p = x + q * local;
+            *f = hole.project(&p, r.md + r.tangent.dot(&(p - r.point)));
         }
     }
 
@@ -326,6 +424,9 @@ impl Forces {
         ctx: &StepContext,
         cfg: &Config,
     ) {
+        if self.ends.is_some() && !self.frozen {
+            self.locate(chain, |i| (cfg.position[i], cfg.orientation[i]));
+        }
         self.kinematics(chain, cfg);
         self.gravity_and_drag(chain, setup, cfg);
         self.hinges(chain, cfg);
@@ -342,6 +443,18 @@ impl Forces {
 
     /// Starts every body's force and torque with its weight and mud drag.
     fn gravity_and_drag(&mut self, chain: &Chain, setup: &LoadSetup, cfg: &Config) {
+        if self.ends.is_some() {
+            // In a curved hole the drag splits along each body's own axis.
+            for (i, body) in chain.bodies.iter().enumerate() {
+                let (a, v, w) = (self.axis[i], cfg.velocity[i], self.omega_world[i]);
+                let va = a.dot(&v);
+                self.eval.force[i] = -(v - a * va) * body.drag_lateral
+                    - a * (body.drag_axial * va)
+                    - Vector3::z() * (body.segment.mass * setup.gravity);
+                self.eval.torque[i] = -a * (body.drag_torsional * a.dot(&w));
+            }
+            return;
+        }
         for (i, body) in chain.bodies.iter().enumerate() {
             let w = self.omega_world[i];
             let v = cfg.velocity[i];
@@ -372,8 +485,18 @@ impl Forces {
         self.eval.top_axial_force = 0.0;
         self.eval.bottom_axial_force = 0.0;
         self.eval.top_anchor_torque = 0.0;
+        let (top_ground, bottom_ground) = match &self.ends {
+            Some(e) => (
+                Side::held(e.top.point, e.top_orientation),
+                Side::held(e.bottom.point, e.bottom_orientation),
+            ),
+            None => (
+                Side::ground(Vector3::zeros()),
+                Side::ground(Vector3::new(0.0, 0.0, -chain.length())),
+            ),
+        };
         if !chain.top_anchor.is_empty() {
-            let a = Side::ground(Vector3::zeros());
+            let a = top_ground;
             let b = self.side(cfg, 0, true);
             let out = joint(&chain.top_anchor, &a, &b);
             let arm = self.arm_top[0];
@@ -385,12 +508,15 @@ impl Forces {
         }
         if !chain.bottom_anchor.is_empty() {
             let a = self.side(cfg, n - 1, false);
-            let b = Side::ground(Vector3::new(0.0, 0.0, -chain.length()));
+            let b = bottom_ground;
             let out = joint(&chain.bottom_anchor, &a, &b);
             let arm = self.arm_bot[n - 1];
             self.eval.force[n - 1] -= out.f_b;
             self.eval.torque[n - 1] += arm.cross(&(-out.f_b)) + out.t_a;
-            self.eval.bottom_axial_force = -out.f_b.z;
+            self.eval.bottom_axial_force = match &self.ends {
+                Some(e) => -out.f_b.dot(&-e.bottom.tangent),
+                None => -out.f_b.z,
+            };
             self.eval.bottom_anchor_compression = out.compression;
         }
     }
@@ -405,6 +531,13 @@ impl Forces {
             self.point_force(0, true, n0 * -chain.hydraulic_top);
             let nb = self.eval.rotation[n - 1].column(2).into_owned();
             self.point_force(n - 1, false, nb * chain.hydraulic_bottom);
+        }
+        for (j, pa) in chain.hinge_pressure_area.iter().enumerate() {
+            // The cut faces at a bend of a curved hole's string: their net
+            // force, across the mean axis, half on each side's hinge point.
+            let kink = (self.axis[j] - self.axis[j + 1]) * (0.5 * pa);
+            self.point_force(j, false, kink);
+            self.point_force(j + 1, true, kink);
         }
         for step in &chain.hydraulic_steps {
             let axis = self.eval.rotation[step.body].column(2).into_owned();
@@ -440,7 +573,11 @@ impl Forces {
         } else {
             0.0
         };
-        self.eval.torque[0].z += self.eval.surface_torque;
+        if self.ends.is_some() {
+            self.eval.torque[0] += self.axis[0] * self.eval.surface_torque;
+        } else {
+            self.eval.torque[0].z += self.eval.surface_torque;
+        }
     }
 
     /// Boundary loads at the bit: a dead load, the bit-rock law, the
@@ -455,8 +592,16 @@ impl Forces {
         self.eval.bit = match &setup.bit_rock {
             Some(law) => {
                 let arm = self.arm_bot[n - 1];
-                let z_bit = cfg.position[n - 1].z + arm.z;
-                let v_bit = cfg.velocity[n - 1].z + self.omega_world[n - 1].cross(&arm).z;
+                let (z_bit, v_bit) = match &self.ends {
+                    Some(e) => e.bit_coordinate(
+                        &(cfg.position[n - 1] + arm),
+                        &(cfg.velocity[n - 1] + self.omega_world[n - 1].cross(&arm)),
+                    ),
+                    None => (
+                        cfg.position[n - 1].z + arm.z,
+                        cfg.velocity[n - 1].z + self.omega_world[n - 1].cross(&arm).z,
+                    ),
+                };
                 let inc = &ctx.incidents;
                 if inc.rock_strength != 1.0 || inc.bit_friction != 1.0 {
                     law.scaled(inc.rock_strength, inc.bit_friction).evaluate(
@@ -473,7 +618,11 @@ impl Forces {
             None => BitRockState::default(),
         };
         bit_force += self.eval.bit.wob;
-        self.point_force(n - 1, false, Vector3::new(0.0, 0.0, bit_force));
+        let f = match &self.ends {
+            Some(e) => -e.bottom.tangent * bit_force,
+            None => Vector3::new(0.0, 0.0, bit_force),
+        };
+        self.point_force(n - 1, false, f);
         let (tt, tt_slope) = match &setup.thesis_torque {
             Some(tt) => thesis_torque(
                 tt,
@@ -486,7 +635,11 @@ impl Forces {
         };
         self.eval.thesis_tob = tt;
         self.eval.thesis_tob_slope = tt_slope;
-        self.eval.torque[n - 1].z -= self.eval.bit.tob + tt;
+        if self.ends.is_some() {
+            self.eval.torque[n - 1] -= self.axis[n - 1] * (self.eval.bit.tob + tt);
+        } else {
+            self.eval.torque[n - 1].z -= self.eval.bit.tob + tt;
+        }
     }
 
     /// The VARD tool: an axial force along its body's axis.
@@ -560,10 +713,11 @@ impl Forces {
     /// clearance, with friction on the wall if they have it.
     fn stabilizers(&mut self, chain: &Chain, cfg: &Config) {
         for (s, sup) in chain.stabilizers.iter().enumerate() {
-            let w = self.support(chain, sup, cfg);
+            let w = self.support(chain, sup, s, cfg);
             self.eval.stabilizers[s] = StabilizerForce {
                 fx: w.0.x,
                 fy: w.0.y,
+                fz: w.0.z,
                 in_contact: w.1.in_contact,
             };
         }
@@ -571,8 +725,9 @@ impl Forces {
 
     /// Every body's contact with the hole wall.
     fn wall_contacts(&mut self, chain: &Chain, cfg: &Config) {
+        let first = chain.stabilizers.len();
         for (k, sup) in chain.wall_contacts.iter().enumerate() {
-            self.eval.wall[k] = self.support(chain, sup, cfg).1;
+            self.eval.wall[k] = self.support(chain, sup, first + k, cfg).1;
         }
     }
 
@@ -581,12 +736,21 @@ impl Forces {
     /// acts at the point of the body's surface on the wall (radius out from
     /// the support point along the outward normal), against that point's
     /// sliding velocity (its velocity less the radial part).
-    fn support(&mut self, chain: &Chain, sup: &Support, cfg: &Config) -> (Vector3<f64>, WallForce) {
+    fn support(
+        &mut self,
+        chain: &Chain,
+        sup: &Support,
+        index: usize,
+        cfg: &Config,
+    ) -> (Vector3<f64>, WallForce) {
         let i = sup.body;
         let local = Vector3::new(0.0, 0.0, sup.axial_offset) - chain.bodies[i].cg_offset;
         let arm = self.eval.rotation[i] * local;
         let p = cfg.position[i] + arm;
         let u = cfg.velocity[i] + self.omega_world[i].cross(&arm);
+        if let Some(frame) = self.frames.get(index).copied() {
+            return self.curved_support(sup, &frame, i, arm, p, u, cfg);
+        }
         let (k, c, gap) = (sup.stiffness, sup.damping, sup.clearance);
         if gap == 0.0 {
             let f = Vector3::new(-(k * p.x + c * u.x), -(k * p.y + c * u.y), 0.0);
@@ -625,6 +789,65 @@ impl Forces {
             self.eval.torque[i] += t;
             wall.axial_friction = ff.z;
             wall.tangential_friction = Vector3::z().cross(&n).dot(&ff);
+            wall.friction_torque = t.dot(&self.axis[i]);
+        }
+        (f, wall)
+    }
+
+    /// [`support`](Self::support) in a curved hole: the offset, the push
+    /// and the sliding velocity measured across the axis's tangent at the
+    /// support's frame; axial friction is along the hole, up positive.
+    #[allow(clippy::too_many_arguments)]
+    fn curved_support(
+        &mut self,
+        sup: &Support,
+        frame: &AxisFrame,
+        i: usize,
+        arm: Vector3<f64>,
+        p: Vector3<f64>,
+        u: Vector3<f64>,
+        cfg: &Config,
+    ) -> (Vector3<f64>, WallForce) {
+        let (k, c, gap) = (sup.stiffness, sup.damping, sup.clearance);
+        let e = frame.across(&(p - frame.point));
+        if gap == 0.0 {
+            let f = -(e * k + frame.across(&u) * c);
+            self.eval.force[i] += f;
+            self.eval.torque[i] += arm.cross(&f);
+            let wall = WallForce {
+                in_contact: true,
+                ..WallForce::default()
+            };
+            return (f, wall);
+        }
+        let r = e.norm();
+        if r <= gap {
+            return (Vector3::zeros(), WallForce::default());
+        }
+        let n = e / r;
+        let push = (k * (r - gap) + c * n.dot(&u)).max(0.0);
+        if push <= 0.0 {
+            return (Vector3::zeros(), WallForce::default());
+        }
+        let f = -n * push;
+        self.eval.force[i] += f;
+        self.eval.torque[i] += arm.cross(&f);
+        let mut wall = WallForce {
+            normal: push,
+            in_contact: true,
+            ..WallForce::default()
+        };
+        if let Some(law) = &sup.friction {
+            let q = arm + n * sup.radius;
+            let v = cfg.velocity[i] + self.omega_world[i].cross(&q);
+            let slide = v - n * n.dot(&v);
+            let ff = law.force(push, &slide);
+            self.eval.force[i] += ff;
+            let t = q.cross(&ff);
+            self.eval.torque[i] += t;
+            let up = -frame.tangent;
+            wall.axial_friction = ff.dot(&up);
+            wall.tangential_friction = up.cross(&n).dot(&ff);
             wall.friction_torque = t.dot(&self.axis[i]);
         }
         (f, wall)
@@ -677,6 +900,17 @@ pub fn energy(chain: &Chain, setup: &LoadSetup, cfg: &Config, hole_bottom: f64) 
     let n = chain.body_count();
     let mut f = Forces::new(chain);
     f.kinematics(chain, cfg);
+    f.locate(chain, |i| (cfg.position[i], cfg.orientation[i]));
+    let (top_ground, bottom_ground) = match &f.ends {
+        Some(e) => (
+            Side::held(e.top.point, e.top_orientation),
+            Side::held(e.bottom.point, e.bottom_orientation),
+        ),
+        None => (
+            Side::ground(Vector3::zeros()),
+            Side::ground(Vector3::new(0.0, 0.0, -chain.length())),
+        ),
+    };
     let mut e = 0.0;
     for (i, body) in chain.bodies.iter().enumerate() {
         let seg = &body.segment;
@@ -691,35 +925,45 @@ pub fn energy(chain: &Chain, setup: &LoadSetup, cfg: &Config, hole_bottom: f64) 
         e += joint_energy(hinge, &f.side(cfg, j, false), &f.side(cfg, j + 1, true));
     }
     if !chain.top_anchor.is_empty() {
-        e += joint_energy(
-            &chain.top_anchor,
-            &Side::ground(Vector3::zeros()),
-            &f.side(cfg, 0, true),
-        );
+        e += joint_energy(&chain.top_anchor, &top_ground, &f.side(cfg, 0, true));
     }
     if !chain.bottom_anchor.is_empty() {
-        let g = Side::ground(Vector3::new(0.0, 0.0, -chain.length()));
-        e += joint_energy(&chain.bottom_anchor, &f.side(cfg, n - 1, false), &g);
+        e += joint_energy(&chain.bottom_anchor, &f.side(cfg, n - 1, false), &bottom_ground);
     }
-    for sup in chain.stabilizers.iter().chain(&chain.wall_contacts) {
+    for (k, sup) in chain.stabilizers.iter().chain(&chain.wall_contacts).enumerate() {
         let i = sup.body;
         let local = Vector3::new(0.0, 0.0, sup.axial_offset) - chain.bodies[i].cg_offset;
         let p = cfg.position[i] + f.eval.rotation[i] * local;
-        let r = p.x.hypot(p.y);
+        let r = match f.frames.get(k) {
+            Some(frame) => frame.across(&(p - frame.point)).norm(),
+            None => p.x.hypot(p.y),
+        };
         let over = (r - sup.clearance).max(0.0);
         e += 0.5 * sup.stiffness * over * over;
     }
     if let Some(law) = &setup.bit_rock {
-        let z_bit = cfg.position[n - 1].z + f.arm_bot[n - 1].z;
+        let bottom = cfg.position[n - 1] + f.arm_bot[n - 1];
+        let z_bit = match &f.ends {
+            Some(e) => e.bit_coordinate(&bottom, &Vector3::zeros()).0,
+            None => bottom.z,
+        };
         let pen = (hole_bottom - z_bit).max(0.0);
         e += 0.5 * law.contact_stiffness * pen * pen;
     }
     // A constant vertical end force has potential -F z. (Mud pressure is
     // left out: the lumped lateral-surface pressure is conservative only to
     // second order in the hinge angles.)
-    let bot_z = cfg.position[n - 1].z + f.arm_bot[n - 1].z;
+    let bot_z = match &f.ends {
+        Some(e) => e.bit_coordinate(&bottom_point(cfg, &f), &Vector3::zeros()).0,
+        None => cfg.position[n - 1].z + f.arm_bot[n - 1].z,
+    };
     if setup.bit_axial == BitAxial::Load {
         e -= setup.bit_load * bot_z;
     }
     e
+}
+
+fn bottom_point(cfg: &Config, f: &Forces) -> Vector3<f64> {
+    let n = cfg.position.len();
+    cfg.position[n - 1] + f.arm_bot[n - 1]
 }

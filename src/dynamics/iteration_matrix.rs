@@ -79,6 +79,15 @@ pub struct BitState {
 }
 
 impl BitState {
+    /// True when the bit's contact and torque terms of `s` are within 5 %
+    /// of these.
+    pub fn is_near_terms(&self, s: &BitState) -> bool {
+        let near = |a: f64, b: f64| (a - b).abs() <= 0.05 * a.abs().max(b.abs());
+        near(s.contact_stiffness, self.contact_stiffness)
+            && near(s.contact_damping, self.contact_damping)
+            && near(s.torque_slope, self.torque_slope)
+    }
+
     /// True when S built for `self` still serves `s`.
     fn is_near(&self, s: &BitState) -> bool {
         let near = |a: f64, b: f64| (a - b).abs() <= 0.05 * a.abs().max(b.abs());

@@ -4,6 +4,7 @@
 
 pub mod anderson;
 pub mod banded;
+pub mod curved_matrix;
 pub mod forces;
 pub mod iteration_matrix;
 pub mod predictor;
@@ -12,6 +13,7 @@ pub mod simulator;
 pub mod solver;
 pub mod state;
 pub mod statics;
+pub mod step_matrix;
 
 pub use simulator::Simulator;
 pub use solver::{SolverSettings, SolverStats, StepError, StepSolver};

@@ -36,11 +36,6 @@ impl Simulator {
     /// may have altered (a study's variant, a gain `Model::new` would
     /// refuse): what `Model::new` checks is then the caller's to keep.
     pub fn with_model(params: &Params, model: Model) -> Result<Simulator, StepError> {
-        if !params.well.survey.is_vertical() {
-            return Err(StepError::Unsupported(
-                "well.survey: the dynamic model's hole is vertical for now (wall contact along a curved hole is still to come); an inclined survey is used by `drillstring_sim drag`".into(),
-            ));
-        }
         let settings = SolverSettings::new(params);
         let solver = StepSolver::new(&model, settings)?;
         let mut state = State::initial(&model.chain, 0.0);

@@ -24,7 +24,8 @@ use thiserror::Error;
 
 use super::anderson::{self, Anderson};
 use super::forces::{Config, ForceEval, Forces, StepContext};
-use super::iteration_matrix::{BitState, IterationMatrix, Scales, Singular};
+use super::iteration_matrix::{BitState, Scales, Singular};
+use super::step_matrix::StepMatrix;
 use super::rotation::expmap;
 use super::state::{count_wraps, State};
 use crate::inputs::Inputs;
@@ -141,7 +142,7 @@ pub struct StepSolver {
     settings: SolverSettings,
     forces: Forces,
     /// Iteration matrices for the step and its halvings (built on demand).
-    matrices: Vec<IterationMatrix>,
+    matrices: Vec<StepMatrix>,
     substeps_taken: u64,
     stats: SolverStats,
     scratch: Scratch,
@@ -149,8 +150,8 @@ pub struct StepSolver {
 }
 
 /// The iteration matrix of a midpoint step of length `h`.
-fn iteration_matrix(chain: &Chain, h: f64) -> Result<IterationMatrix, Singular> {
-    IterationMatrix::new(chain, Scales::midpoint(h))
+fn iteration_matrix(chain: &Chain, h: f64) -> Result<StepMatrix, Singular> {
+    StepMatrix::new(chain, Scales::midpoint(h), None)
 }
 
 /// Mass weights of the Newton unknowns (m for velocities, the principal
@@ -230,7 +231,7 @@ impl StepSolver {
             h: self.settings.time_step,
             vard_phase: state.vard_phase,
             hole_bottom: state.hole_bottom,
-            bit_angle: state.spin_angle(n - 1),
+            bit_angle: state.spin_angle(&model.chain, n - 1),
             drum: model
                 .drawworks
                 .as_ref()
@@ -315,7 +316,7 @@ impl StepSolver {
             h,
             vard_phase: phase_mid,
             hole_bottom: state.hole_bottom,
-            bit_angle: state.spin_angle(n - 1) + 0.5 * h * state.bodies[n - 1].omega.z,
+            bit_angle: state.spin_angle(&model.chain, n - 1) + 0.5 * h * state.bodies[n - 1].omega.z,
             // The drum moves at the step's velocity from the step's start
             // (state.time; t0 is a sub-step's start).
             drum: model.drawworks.as_ref().map(|_| {
@@ -325,7 +326,12 @@ impl StepSolver {
             incidents: state.incidents,
         };
         self.predict(state, h);
-        let it = self.iterate(model, inputs, state, &ctx, depth)?;
+        self.forces.freeze(&model.chain, |i| {
+            (state.bodies[i].position, state.bodies[i].orientation)
+        });
+        let it = self.iterate(model, inputs, state, &ctx, depth);
+        self.forces.thaw();
+        let it = it?;
         if it.rate > 0.0 {
             state.newton_rate = it.rate.min(1.0);
         } else {
@@ -350,7 +356,7 @@ impl StepSolver {
                 step: state.steps,
             });
         }
-        self.commit(state, h, phase_end);
+        self.commit(&model.chain, state, h, phase_end);
         if !it.converged {
             self.stats.unconverged_steps += 1;
             self.stats.worst_correction = self.stats.worst_correction.max(it.correction);
@@ -506,15 +512,15 @@ impl StepSolver {
             .evaluate(&model.chain, &model.setup, inputs, ctx, &sc.config());
         let eval = &self.forces.eval;
         let matrix = &mut self.matrices[depth];
-        matrix.set_stabilizer_contacts(eval.contacts())?;
-        matrix.set_bit_state(BitState {
+        let bit = BitState {
             rotation: eval.rotation[n - 1],
             rotation_above: eval.rotation[n - 2],
             omega: eval.rotation[n - 1] * sc.wm[n - 1],
             contact_stiffness: eval.bit.contact_stiffness,
             contact_damping: eval.bit.contact_damping,
             torque_slope: eval.bit.tob_slope + eval.thesis_tob_slope,
-        })?;
+        };
+        matrix.update(&model.chain, &eval.rotation, eval.contacts(), bit, None)?;
         // Residuals in inertial components: R (J dw + h wm x J wm) - h T.
         let it = state
             .bodies
@@ -539,7 +545,7 @@ impl StepSolver {
     /// Writes the converged end velocities into the state:
     /// x1 = x + h vm, q1 = q exp(h wm) (= qm exp(h wm / 2)), the predictor
     /// history, the hole bottom and the VARD phase.
-    fn commit(&mut self, state: &mut State, h: f64, phase_end: f64) {
+    fn commit(&mut self, chain: &Chain, state: &mut State, h: f64, phase_end: f64) {
         let sc = &self.scratch;
         let st = &mut *state;
         let it = st
@@ -548,7 +554,7 @@ impl StepSolver {
             .zip(sc.v1.iter().zip(&sc.w1))
             .zip(st.half_turn_wraps.iter_mut())
             .zip(st.history_v.iter_mut().zip(st.history_w.iter_mut()));
-        for (((b, (v1, w1)), wraps), (hv, hw)) in it {
+        for (i, (((b, (v1, w1)), wraps), (hv, hw))) in it.enumerate() {
             let vm = (b.velocity + v1) * 0.5;
             let wm = (b.omega + w1) * 0.5;
             let q1 = (b.orientation * expmap(wm * h)).into_inner();
@@ -556,7 +562,15 @@ impl StepSolver {
             // off by e ~ 1e-16, and q (3 - |q|^2) / 2 has norm 1 - O(e^2),
             // without the square root and division of a full normalisation.
             let q1 = UnitQuaternion::new_unchecked(q1 * (0.5 * (3.0 - q1.norm_squared())));
-            count_wraps(b.orientation.quaternion(), q1.quaternion(), wraps);
+            if chain.reference.is_empty() {
+                count_wraps(b.orientation.quaternion(), q1.quaternion(), wraps);
+            } else {
+                let (old, new) = (
+                    chain.spin_quaternion(i, &b.orientation),
+                    chain.spin_quaternion(i, &q1),
+                );
+                count_wraps(old.quaternion(), new.quaternion(), wraps);
+            }
             hv.push(v1 - b.velocity);
             hw.push(w1 - b.omega);
             b.position += vm * h;
@@ -591,11 +605,36 @@ mod tests {
         }
     }
 
+    /// In a curved hole the coupled block matrix inverts the step's
+    /// Jacobian for every body's unknowns, not only the bit's.
+    #[test]
+    fn the_curved_holes_matrix_inverts_the_step_jacobian() {
+        let set: Vec<String> = [
+            "well.survey.md=[0.0, 20.0, 60.0]",
+            "well.survey.inclination=[0.0, 0.0, 40.0]",
+            "well.survey.azimuth=[0.0, 0.0, 30.0]",
+            "well.max_dogleg_severity=60.0",
+            "initial.static_equilibrium=false",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+        for body in [0, 7, 15, 29] {
+            jacobian_check_with(&set, 0.3, body, 0.05);
+        }
+    }
+
     fn jacobian_check(segments: usize, bound: f64) {
         let set = [format!("string.segments={segments}")];
-        let (p, _) = Params::load("params/default.yaml", &set).unwrap();
+        jacobian_check_with(&set, 2.0, usize::MAX, bound);
+    }
+
+    /// Checks -S^-1 J e_k = e_k for the six unknowns of `body` (the bit's
+    /// for usize::MAX) after running `until` seconds.
+    fn jacobian_check_with(set: &[String], until: f64, body: usize, bound: f64) {
+        let (p, _) = Params::load("params/default.yaml", set).unwrap();
         let mut sim = Simulator::new(&p).unwrap();
-        sim.run_until(2.0).unwrap();
+        sim.run_until(until).unwrap();
         let (model, state, inputs) = (sim.model().clone(), sim.state().clone(), *sim.inputs());
         let mut solver = StepSolver::new(&model, SolverSettings::new(&p)).unwrap();
         let n = model.chain.body_count();
@@ -605,7 +644,7 @@ mod tests {
             h,
             vard_phase: 0.0,
             hole_bottom: state.hole_bottom,
-            bit_angle: state.spin_angle(n - 1),
+            bit_angle: state.spin_angle(&model.chain, n - 1),
             drum: None,
             incidents: state.incidents,
         };
@@ -613,16 +652,20 @@ mod tests {
             solver.scratch.v1[i] = state.bodies[i].velocity + state.history_v[i].last();
             solver.scratch.w1[i] = state.bodies[i].omega + state.history_w[i].last();
         }
+        let k = body.min(n - 1);
+        solver.forces.freeze(&model.chain, |i| {
+            (state.bodies[i].position, state.bodies[i].orientation)
+        });
         solver.residual(&model, &inputs, &state, &ctx, 0).unwrap();
         let (r0v, r0w) = (solver.scratch.rv.clone(), solver.scratch.rw.clone());
-        let r = solver.forces.eval.rotation[n - 1];
+        let r = solver.forces.eval.rotation[k];
         for dof in 0..6 {
             // Perturb one unknown by eps (rotations in the inertial frame).
             let eps = 1e-6;
             let mut unit = [Vector3::zeros(), Vector3::zeros()];
             unit[dof / 3][dof % 3] = 1.0;
-            solver.scratch.v1[n - 1] += unit[0] * eps;
-            solver.scratch.w1[n - 1] += r.transpose() * unit[1] * eps;
+            solver.scratch.v1[k] += unit[0] * eps;
+            solver.scratch.w1[k] += r.transpose() * unit[1] * eps;
             solver.residual(&model, &inputs, &state, &ctx, 0).unwrap();
             let sc = &solver.scratch;
             let mut dv: Vec<_> = (0..n).map(|i| (sc.rv[i] - r0v[i]) / eps).collect();
@@ -631,15 +674,15 @@ mod tests {
             // solve() returns -S^-1 J e_k.
             for i in 0..n {
                 for (got, want) in [(dv[i], unit[0]), (dw[i], unit[1])] {
-                    let want = if i == n - 1 { -want } else { Vector3::zeros() };
+                    let want = if i == k { -want } else { Vector3::zeros() };
                     assert!(
                         (got - want).amax() < bound,
-                        "N = {segments}, unknown {dof}, body {i}: {got:?} vs {want:?}"
+                        "{set:?}: body {k}, unknown {dof}, body {i}: {got:?} vs {want:?}"
                     );
                 }
             }
-            solver.scratch.v1[n - 1] -= unit[0] * eps;
-            solver.scratch.w1[n - 1] -= r.transpose() * unit[1] * eps;
+            solver.scratch.v1[k] -= unit[0] * eps;
+            solver.scratch.w1[k] -= r.transpose() * unit[1] * eps;
         }
     }
 }

@@ -63,14 +63,22 @@ impl State {
         let n = chain.body_count();
         let bodies = (0..n)
             .map(|i| {
-                let centre = Vector3::new(0.0, 0.0, -chain.body_depth(i));
                 let omega = Vector3::new(0.0, 0.0, spin);
                 let e = chain.bodies[i].cg_offset;
-                BodyState {
-                    position: centre + e,
-                    velocity: omega.cross(&e),
-                    orientation: UnitQuaternion::identity(),
-                    omega,
+                match chain.reference.get(i) {
+                    // Laid along a curved hole's axis.
+                    Some(&(centre, q)) => BodyState {
+                        position: centre + q * e,
+                        velocity: q * omega.cross(&e),
+                        orientation: q,
+                        omega,
+                    },
+                    None => BodyState {
+                        position: Vector3::new(0.0, 0.0, -chain.body_depth(i)) + e,
+                        velocity: omega.cross(&e),
+                        orientation: UnitQuaternion::identity(),
+                        omega,
+                    },
                 }
             })
             .collect();
@@ -104,9 +112,11 @@ impl State {
             })
     }
 
-    /// Unwrapped rotation of body i about its axis (rad).
-    pub fn spin_angle(&self, i: usize) -> f64 {
-        let q = self.bodies[i].orientation.quaternion();
+    /// Unwrapped rotation of body i about its axis (rad), from its
+    /// reference orientation (`half_turn_wraps` counts the same).
+    pub fn spin_angle(&self, chain: &Chain, i: usize) -> f64 {
+        let spin = chain.spin_quaternion(i, &self.bodies[i].orientation);
+        let q = spin.quaternion();
         2.0 * q.k.atan2(q.w) + 4.0 * std::f64::consts::PI * self.half_turn_wraps[i] as f64
     }
 

@@ -8,7 +8,8 @@ use nalgebra::Vector3;
 
 use super::anderson::{self, Anderson};
 use super::forces::{Config, ForceEval, Forces, StepContext};
-use super::iteration_matrix::{BitState, IterationMatrix, Preload, Scales};
+use super::iteration_matrix::{BitState, Preload, Scales};
+use super::step_matrix::StepMatrix;
 use super::rotation::cayley;
 use super::solver::StepError;
 use super::state::State;
@@ -53,6 +54,17 @@ pub fn equilibrium(
     let mut rv = vec![Vector3::zeros(); n];
     let mut rw = vec![Vector3::zeros(); n];
     let length_scale = chain.bodies[0].segment.length;
+    // In a curved hole the string has to fall to the wall before the wall
+    // holds it, and a Newton step from a configuration without contact
+    // flies off along directions only contact will stiffen. So the
+    // iteration there is pseudo-transient (Kelley and Keyes, SIAM J.
+    // Numer. Anal. 35, 1998): S gains a mass term m / dtau^2, which keeps
+    // steps to about a dtau^2 so contacts are met on the way, and dtau
+    // grows as the corrections shrink (switched evolution relaxation) until
+    // the term is negligible and the iteration is the plain one.
+    let mut dtau: f64 = if chain.hole.is_some() { 0.01 } else { f64::INFINITY };
+    let mut previous = f64::INFINITY;
+    let mut last_contacts: Vec<bool> = Vec::new();
     // The unknowns as one flat vector for Anderson mixing: per body the
     // position and the rotation vector from the start orientation (body
     // frame; static tilts are small, so corrections add to it to first
@@ -86,16 +98,22 @@ pub fn equilibrium(
         // string held by gravity tension alone (a pendulum) has no stiffness
         // in the matrix and the iteration diverges.
         let preload = preload(model, &static_setup, &inputs, &forces.eval);
-        let mut matrix = IterationMatrix::with_preload(chain, scales, Some(&preload))?;
-        matrix.set_stabilizer_contacts(forces.eval.contacts())?;
-        matrix.set_bit_state(BitState {
+        let pseudo = dtau.is_finite();
+        let scales = Scales {
+            mass: eps + if pseudo { dtau.powi(-2) } else { 0.0 },
+            ..scales
+        };
+        let mut matrix = StepMatrix::new(chain, scales, Some(&preload))?;
+        let bit = BitState {
             rotation: forces.eval.rotation[n - 1],
             rotation_above: forces.eval.rotation[n - 2],
             omega: Vector3::zeros(),
             contact_stiffness: forces.eval.bit.contact_stiffness,
             contact_damping: 0.0,
             torque_slope: 0.0,
-        })?;
+        };
+        let e = &forces.eval;
+        matrix.update(chain, &e.rotation, e.contacts(), bit, Some(&preload))?;
         for i in 0..n {
             rv[i] = -forces.eval.force[i];
             rw[i] = -forces.eval.torque[i];
@@ -114,7 +132,27 @@ pub fn equilibrium(
             largest = largest.max(rv[i].amax()).max(dth.amax() * length_scale);
         }
         anderson::pack(&mut f, |i| (rv[i], rw[i]));
-        mixer.update(&mut x, &f);
+        if pseudo {
+            // Once the contacts stay as they are, the rest is smooth: dtau
+            // then grows by half at least each iteration.
+            let contacts: Vec<bool> = forces.eval.contacts().collect();
+            let settled = contacts == last_contacts;
+            let growth = (previous / largest).clamp(0.5, 2.0);
+            dtau *= if settled { growth.max(1.5) } else { growth };
+            previous = largest;
+            last_contacts = contacts;
+            if dtau > 1.0e3 {
+                dtau = f64::INFINITY;
+            }
+            // Pseudo-time steps are no Newton steps: plain ones; mixing
+            // starts once the term is gone.
+            mixer.reset();
+            for (x, f) in x.iter_mut().zip(&f) {
+                *x += f;
+            }
+        } else {
+            mixer.update(&mut x, &f);
+        }
         anderson::unpack(&x, |i, p, th| {
             pos[i] = p;
             ori[i] = start_ori[i] * cayley(th);

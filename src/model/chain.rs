@@ -4,7 +4,9 @@
 //! their stiffness, and the fixed loads: the immutable model, built once
 //! from validated parameters.
 
-use nalgebra::Vector3;
+use nalgebra::{UnitQuaternion, Vector3};
+
+use super::hole_axis::HoleAxis;
 
 use super::section::{Section, Segment};
 use crate::params::{
@@ -204,6 +206,23 @@ pub struct Chain {
     pub pressure_area: Vec<PressureArea>,
     /// Body carrying the VARD tool.
     pub vard_body: usize,
+    /// The hole's axis where it is not vertical all the way (`None`: the
+    /// vertical hole along the inertial z axis, the thesis's).
+    pub hole: Option<HoleAxis>,
+    /// Mud above the string's top (m of column) and rho_mud g (N/m^3):
+    /// with a curved hole, pressure follows true vertical depth.
+    mud_head: f64,
+    rho_g: f64,
+    /// With a curved hole, each body's geometric centre and orientation
+    /// laid along the axis (see `HoleAxis::lay_out`); empty when vertical.
+    pub reference: Vec<(Vector3<f64>, UnitQuaternion<f64>)>,
+    /// With a curved hole and mud, each hinge's mud pressure times the
+    /// steel area below it at its reference depth (N): the cut faces the
+    /// hinge joins carry p A along each body's axis, which cancel along the
+    /// string and leave p A (n_above - n_below) across it at a bend (what
+    /// makes the wall's reaction follow the effective tension); empty
+    /// otherwise.
+    pub hinge_pressure_area: Vec<f64>,
 }
 
 impl Chain {
@@ -256,12 +275,23 @@ impl Chain {
         let last = stretches[stretches.len() - 1];
         let length = last.top_depth + last.bodies as f64 * last.body_length;
         let rho_g = p.mud.density * g;
+        let hole = (!p.well.survey.is_vertical()).then(|| HoleAxis::new(p.well.survey.clone()));
+        // The column of mud above a depth of the string: measured depth
+        // in the vertical hole (the thesis's numbers), true vertical depth
+        // in a curved one.
+        let head = |md: f64| {
+            p.mud.pipe_length
+                + match &hole {
+                    Some(h) => h.tvd(md),
+                    None => md,
+                }
+        };
         let top_area = bodies[0].section.displaced_area;
         let bit_area = bodies[n - 1].section.displaced_area;
         let (hydraulic_top, hydraulic_bottom) = if mud {
             (
                 rho_g * p.mud.pipe_length * (top_area - p.mud.pipe_area),
-                rho_g * (p.mud.pipe_length + p.string.length) * bit_area,
+                rho_g * head(p.string.length) * bit_area,
             )
         } else {
             (0.0, 0.0)
@@ -272,7 +302,7 @@ impl Chain {
             .map(|(s, section)| {
                 if mud {
                     PressureArea {
-                        top: rho_g * (p.mud.pipe_length + s.top_depth) * section.displaced_area,
+                        top: rho_g * head(s.top_depth) * section.displaced_area,
                         gradient: rho_g * section.displaced_area,
                     }
                 } else {
@@ -287,7 +317,7 @@ impl Chain {
             .map(|k| Step {
                 body: stretches[k].first_body - 1,
                 force: rho_g
-                    * (p.mud.pipe_length + stretches[k].top_depth)
+                    * head(stretches[k].top_depth)
                     * (sections[k - 1].displaced_area - sections[k].displaced_area),
             })
             .filter(|s| s.force != 0.0)
@@ -306,7 +336,26 @@ impl Chain {
             hydraulic_steps: steps,
             pressure_area: pressure,
             vard_body: 0,
+            hole,
+            mud_head: p.mud.pipe_length,
+            rho_g: if mud { rho_g } else { 0.0 },
+            reference: Vec::new(),
+            hinge_pressure_area: Vec::new(),
         };
+        if let Some(h) = &chain.hole {
+            let tops: Vec<f64> = chain
+                .bodies
+                .iter()
+                .map(|b| b.top_depth)
+                .chain(std::iter::once(length))
+                .collect();
+            chain.reference = h.lay_out(&tops);
+            if mud {
+                chain.hinge_pressure_area = (0..chain.hinges.len())
+                    .map(|j| chain.pressure_area(chain.hinge_depth(j)))
+                    .collect();
+            }
+        }
         chain.vard_body = chain.body_at(p.vard.depth);
         chain.stabilizers = p
             .stabilizers
@@ -366,7 +415,10 @@ impl Chain {
     pub fn pressure_area(&self, depth: f64) -> f64 {
         let k = self.stretch_at(depth);
         let pa = self.pressure_area[k];
-        pa.top + pa.gradient * (depth - self.stretches[k].top_depth)
+        match &self.hole {
+            Some(h) => self.rho_g * (self.mud_head + h.tvd(depth)) * self.bodies[self.stretches[k].first_body].section.displaced_area,
+            None => pa.top + pa.gradient * (depth - self.stretches[k].top_depth),
+        }
     }
 
     /// Length of the string (m).
@@ -405,6 +457,23 @@ impl Chain {
             .iter()
             .rposition(|s| s.top_depth <= depth)
             .unwrap_or(0)
+    }
+
+    /// Body i's orientation in the reference configuration (identity in
+    /// the vertical hole).
+    pub fn reference_orientation(&self, i: usize) -> UnitQuaternion<f64> {
+        self.reference
+            .get(i)
+            .map_or_else(UnitQuaternion::identity, |r| r.1)
+    }
+
+    /// The quaternion whose rotation about z is body i's spin: its
+    /// orientation relative to the reference one.
+    pub fn spin_quaternion(&self, i: usize, q: &UnitQuaternion<f64>) -> UnitQuaternion<f64> {
+        match self.reference.get(i) {
+            Some(r) => r.1.inverse() * q,
+            None => *q,
+        }
     }
 
     /// Total mass of the string (kg).

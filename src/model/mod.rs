@@ -3,11 +3,13 @@
 
 pub mod chain;
 pub mod friction;
+pub mod hole_axis;
 pub mod section;
 pub mod setup;
 
 pub use chain::{Body, Chain, Joint, Restraint, Stretch, Support};
 pub use friction::FrictionLaw;
+pub use hole_axis::{AxisFrame, HoleAxis};
 pub use section::{Section, Segment};
 pub use setup::LoadSetup;
 

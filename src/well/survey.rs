@@ -50,6 +50,11 @@ pub struct Survey {
     stations: Vec<Station>,
     /// Position of each station.
     points: Vec<Vector3<f64>>,
+    /// Tangent at each station, and each interval's dogleg with its sine
+    /// and cosine: what [`frame`](Survey::frame) needs besides one sine
+    /// and cosine of its own.
+    directions: Vec<Vector3<f64>>,
+    arcs: Vec<(f64, f64, f64)>,
 }
 
 /// The unit tangent (pointing down the hole) of an inclination and azimuth.
@@ -100,6 +105,8 @@ impl Survey {
                 azimuth: 0.0,
             }],
             points: vec![Vector3::zeros()],
+            directions: vec![-Vector3::z()],
+            arcs: Vec::new(),
         }
     }
 
@@ -137,7 +144,24 @@ impl Survey {
             }
             points.push(points[i - 1] + along_arc(&t1, &t2, beta, length, 1.0));
         }
-        Ok(Survey { stations, points })
+        let directions: Vec<_> = stations
+            .iter()
+            .map(|s| tangent(s.inclination, s.azimuth))
+            .collect();
+        let arcs = directions
+            .windows(2)
+            .map(|w| {
+                let beta = dogleg(&w[0], &w[1]);
+                let (sb, cb) = beta.sin_cos();
+                (beta, sb, cb)
+            })
+            .collect();
+        Ok(Survey {
+            stations,
+            points,
+            directions,
+            arcs,
+        })
     }
 
     /// Whether the hole is vertical all the way.
@@ -187,6 +211,31 @@ impl Survey {
         }
     }
 
+    /// The point of the axis at `md` and its unit tangent (down the hole),
+    /// as [`position`](Self::position) and [`tangent`](Self::tangent) give
+    /// them to rounding, from one sine and cosine (the dynamic model's
+    /// contact asks for it at every support and step).
+    pub fn frame(&self, md: f64) -> (Vector3<f64>, Vector3<f64>) {
+        let (i, f) = self.locate(md);
+        let t1 = self.directions[i];
+        let (Some(b), Some(&(beta, sb, cb))) = (self.stations.get(i + 1), self.arcs.get(i)) else {
+            return (self.points[i] + t1 * (md - self.stations[i].md), t1);
+        };
+        let t2 = self.directions[i + 1];
+        let length = b.md - self.stations[i].md;
+        if beta < 1e-9 {
+            let t = (t1 * (1.0 - f) + t2 * f).normalize();
+            return (self.points[i] + t * (length * f), t);
+        }
+        // sin and cos of f beta; those of (1 - f) beta by the angle
+        // difference formulas.
+        let (s, c) = (f * beta).sin_cos();
+        let (s1, c1) = (sb * c - cb * s, cb * c + sb * s);
+        let p = self.points[i] + (t1 * (c1 - cb) + t2 * (1.0 - c)) * (length / (beta * sb));
+        let t = ((t1 * s1 + t2 * s) / sb).normalize();
+        (p, t)
+    }
+
     /// The unit tangent of the axis at `md`, pointing down the hole.
     pub fn tangent(&self, md: f64) -> Vector3<f64> {
         let (i, f) = self.locate(md);
@@ -227,6 +276,21 @@ mod tests {
             md,
             inclination: inc.to_radians(),
             azimuth: azi.to_radians(),
+        }
+    }
+
+    #[test]
+    fn the_fast_frame_is_position_and_tangent() {
+        let s = Survey::new(
+            vec![st(0.0, 0.0, 0.0), st(500.0, 10.0, 40.0), st(900.0, 50.0, 70.0), st(1500.0, 50.0, 70.0)],
+            10.0,
+        )
+        .expect("survey");
+        for k in 0..=170 {
+            let md = k as f64 * 10.0;
+            let (p, t) = s.frame(md);
+            assert!((p - s.position(md)).amax() < 1e-9, "md {md}");
+            assert!((t - s.tangent(md)).amax() < 1e-12, "md {md}");
         }
     }
 

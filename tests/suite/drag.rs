@@ -3,8 +3,7 @@
 //! the rotating hook load is the buoyed weight's axial part whatever the
 //! friction, tripping out and in bracket it; above the kick-off the
 //! broomstick's lines coincide; the `drag` command writes its table, CSV
-//! and figure; bad wells are refused naming the key; the dynamic model
-//! refuses a curved hole until wall contact lands.
+//! and figure; bad wells are refused naming the key.
 
 use drillstring_sim::params::Params;
 use drillstring_sim::well::drag::{pieces, study};
@@ -167,13 +166,4 @@ fn wells_that_cannot_be_right_are_refused_naming_the_key() {
             assert!(e.contains(n), "{sets:?}: {e:?} lacks {n:?}");
         }
     }
-}
-
-#[test]
-fn the_dynamic_model_refuses_a_curved_hole_until_wall_contact_lands() {
-    let e = drillstring_sim::Simulator::new(&reference())
-        .err()
-        .unwrap()
-        .to_string();
-    assert!(e.contains("well.survey") && e.contains("vertical"), "{e}");
 }

@@ -10,6 +10,7 @@ mod common;
 mod bag_repair;
 mod bags_and_plots;
 mod bench_cli;
+mod curved_hole;
 mod downhole;
 mod drag;
 mod drawworks;

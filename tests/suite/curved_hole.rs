@@ -1,0 +1,143 @@
+//! The string in a curved hole: laid along the survey's axis, it rests on
+//! the wall with the forces the closed forms and the soft-string model
+//! give. A straight inclined hole without friction: the wall carries
+//! w sin(I) per metre and the hook the rest of the weight. The
+//! build-and-hold well (`params/wells/build_and_hold.yaml`): the hung
+//! string's hook load and total wall force equal the soft string's at
+//! mu = 0; tripping out and in at 0.2 m/s and rotating off bottom at
+//! 6 rad/s with mu = 0.25, the hook loads and the surface torque are
+//! within 3 % of Johancsik's (docs/validation.md says where the rest
+//! goes).
+
+use crate::common;
+
+use common::{rel, run, window};
+use drillstring_sim::output::Sample;
+use drillstring_sim::well::drag::study;
+use drillstring_sim::well::soft_string::BitLoad;
+use drillstring_sim::{Params, Simulator};
+
+const WELL: &str = "params/wells/build_and_hold.yaml";
+
+fn well(sets: &[&str]) -> Params {
+    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+    Params::load(WELL, &sets).unwrap().0
+}
+
+/// The soft string's surface results at mu.
+fn soft(p: &Params, mu: f64) -> drillstring_sim::well::drag::Surface {
+    study(p, &[mu], BitLoad::default(), 2).surface[0]
+}
+
+fn mean(samples: &[Sample], f: impl Fn(&Sample) -> f64) -> f64 {
+    samples.iter().map(f).sum::<f64>() / samples.len() as f64
+}
+
+fn total_normal(s: &Sample) -> f64 {
+    s.wall.iter().map(|w| w.normal).sum()
+}
+
+#[test]
+fn on_a_frictionless_incline_the_wall_carries_w_sin_i_per_metre() {
+    // The thesis collar (60 m, 30 bodies) pinned at the top of a hole
+    // inclined at 30 deg from the surface.
+    let p = common::scenario(
+        "default",
+        &[
+            "well.survey.md=[0.0, 100.0]",
+            "well.survey.inclination=[30.0, 30.0]",
+            "well.survey.azimuth=[0.0, 0.0]",
+            "well.wall_contact=true",
+            "well.friction=0.0",
+            "stabilizers.depths=[]",
+            "bit.cg_offset=0.0",
+            "initial.static_equilibrium=true",
+        ],
+    );
+    let sim = Simulator::new(&p).unwrap();
+    let s = Sample::capture(&sim);
+    let n = s.bodies.len();
+    // The buoyed weight per metre: steel less the mud it displaces.
+    let body = &sim.chain().bodies[n / 2];
+    let g = p.gravity;
+    let w = body.segment.mass / body.segment.length * g - p.mud.density * g * body.section.displaced_area;
+    let per_metre = w * 0.5;
+    // Away from the ends (the pinned top holds the string off the wall
+    // over its first third; the free bit's end shifts the last bodies')
+    // each 2 m body carries its own length's share.
+    for i in n / 2..n - 3 {
+        let got = s.wall[i].normal / 2.0;
+        assert!(rel(got, per_metre) < 1e-3, "body {i}: {got} N/m against w sin I = {per_metre}");
+        // On the low side: the hole frame's x is the high side.
+        assert!(s.bodies[i].x < 0.0, "body {i} at x = {}", s.bodies[i].x);
+    }
+    // Across the hole, the wall and the pinned top's lateral reaction
+    // share the whole string's lateral load w L sin I: the top, held on
+    // the axis 50 mm off the wall, carries the first bodies' (11 %).
+    let across = total_normal(&s);
+    let whole = per_metre * p.string.length;
+    assert!(across < whole && across > 0.8 * whole, "sum N {across} of {whole}");
+}
+
+#[test]
+fn the_hung_string_in_a_build_and_hold_well_rests_on_the_wall_as_the_soft_string_says() {
+    let p = well(&[
+        "top.axial=held",
+        "drawworks.enabled=false",
+        "initial.static_equilibrium=true",
+    ]);
+    let sim = Simulator::new(&p).unwrap();
+    let s = Sample::capture(&sim);
+    let ss = soft(&p, 0.0);
+    // mu = 0: the hook carries the buoyed weight's axial part. The model's
+    // string is stiff (bending moments at the kick-off and the end of the
+    // build) and its bodies are chords; both shift the load by far less
+    // than 1e-3.
+    assert!(rel(s.hook_load, ss.rotating) < 1e-3, "hook {} against {}", s.hook_load, ss.rotating);
+    // The wall's total push equals the soft string's sum of N over the
+    // string (its rotating torque over mu r, at mu = 0.25).
+    let soft_n = soft(&p, 0.25).torque_off_bottom / (0.25 * 0.084);
+    assert!(rel(total_normal(&s), soft_n) < 5e-3, "sum N {} against {soft_n}", total_normal(&s));
+}
+
+#[test]
+fn tripping_out_and_in_the_hook_load_is_the_soft_strings_within_3_percent() {
+    let cases = [
+        (well(&[]), true),
+        (well(&["drawworks.block_velocity=-0.2", "top.hook_load=280000.0"]), false),
+    ];
+    for (p, out) in cases {
+        let ss = soft(&p, 0.25);
+        let samples = run(&p, 10.0, 10);
+        // After the first seconds' axial waves (the string starts to slide
+        // from its hung rest), the mean over the last four.
+        let hook = mean(&window(&samples, 6.0, 10.0), |s| s.hook_load);
+        let want = if out { ss.trip_out } else { ss.trip_in };
+        eprintln!("tripping {}: hook {hook:.0} N, soft string {want:.0} N", if out { "out" } else { "in" });
+        assert!(rel(hook, want) < 0.03, "hook {hook} against {want}");
+        // Friction is what separates them from the rotating hook load.
+        assert!(rel(hook, ss.rotating) > 0.1);
+    }
+}
+
+#[test]
+fn rotating_off_bottom_the_surface_torque_is_the_soft_strings_within_3_percent() {
+    let p = well(&[
+        "top.axial=held",
+        "top.torsional=driven",
+        "drawworks.enabled=false",
+        "top_drive.enabled=true",
+        "top_drive.controller=stiff_pi",
+        "top_drive.speed_setpoint=6.0",
+        "initial.angular_velocity=6.0",
+        "initial.static_equilibrium=true",
+    ]);
+    let ss = soft(&p, 0.25);
+    let samples = run(&p, 15.0, 10);
+    let torque = mean(&window(&samples, 10.0, 15.0), |s| s.surface_torque);
+    eprintln!("rotating: surface torque {torque:.0} N m, soft string {:.0} N m", ss.torque_off_bottom);
+    // The model sits below by about 1 - 1/sqrt(1 + mu^2) = 3 %: friction
+    // rolls the pipe up the wall until wall force and friction together
+    // balance the load, which the soft string leaves out.
+    assert!(rel(torque, ss.torque_off_bottom) < 0.03, "torque {torque} against {}", ss.torque_off_bottom);
+}
