@@ -6,9 +6,11 @@
 # 6 5/8 in tool joints), 100 m of 5 in heavy-weight pipe, 200 m of 8 in
 # collars; 1.4 SG mud.
 #
-# For now this file is for `drillstring_sim drag` (soft-string torque and
-# drag): the dynamic model's hole is still vertical, and the simulator
-# refuses an inclined survey until wall contact along a curved hole lands.
+# This file is for `drillstring_sim drag` (soft-string torque and drag;
+# its 30 m pipe bodies are too long for the dynamic model's curved hole,
+# whose chords must fit the clearance). The dynamic scenarios of the same
+# well are reference_rotating_off_bottom, reference_drilling,
+# reference_stick_slip, reference_whirl and reference_tripping.yaml.
 drillstring_sim:
   ros__parameters:
     string:

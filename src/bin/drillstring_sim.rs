@@ -739,19 +739,29 @@ fn bench(
     );
     println!(
         "{:>8}  {:>10}  {:>10}  {:>10}  {:>12}  {:>14}  {:>10}",
-        "segments",
-        "step (s)",
-        "RTF best",
-        "RTF median",
-        "us per step",
-        "ns/step/body",
-        "iter/step"
+        "bodies", "step (s)", "RTF best", "RTF median", "us per step", "ns/step/body", "iter/step"
     );
     let mut per_body = Vec::new();
+    let mut layouts = Vec::new();
     for &n in segments {
         let mut all = set.to_vec();
         all.push(format!("string.segments={n}"));
-        let (params, _) = Params::load(path, &all)?;
+        // A string of sections is cut by their own segment lengths (it
+        // refuses another string.segments): it is timed once, at its own
+        // body count.
+        let params = match Params::load(path, &all) {
+            Ok((p, _)) => p,
+            Err(e) => match Params::load(path, set) {
+                Ok((p, _)) if p.string.sections.len() > 1 => p,
+                Ok(_) => return Err(e.into()),
+                Err(base) => return Err(base.into()),
+            },
+        };
+        let n = Simulator::new(&params)?.chain().body_count();
+        if layouts.contains(&n) {
+            continue;
+        }
+        layouts.push(n);
         let mut walls = Vec::with_capacity(repeat);
         let mut iterations = 0.0;
         let h = params.simulation.time_step;

@@ -115,8 +115,7 @@ impl CurvedMatrix {
             if let Some(b) = &self.built {
                 let near = b.contacts == contacts
                     && b.bit.is_near_terms(&bit)
-                    && b
-                        .axes
+                    && b.axes
                         .iter()
                         .zip(rotation)
                         .all(|(a, r)| (a - r.column(2)).amax() < 1e-2);
@@ -194,9 +193,9 @@ impl CurvedMatrix {
         }
         // The anchors hold the ends to their reference orientations.
         if !chain.top_anchor.is_empty() {
-            let a0 = axis(0);
+            // Split along the hole's axis at the anchor (see forces).
             let ground = chain.reference_orientation(0) * Vector3::z();
-            let (k3, kr) = joint_blocks(&chain.top_anchor, &s, &((a0 + ground) * 0.5));
+            let (k3, kr) = joint_blocks(&chain.top_anchor, &s, &ground);
             let t = point_map(&arms(0).0);
             diag[0] += t.transpose() * k3 * t;
             add_rot(&mut diag[0], &kr);
@@ -209,10 +208,11 @@ impl CurvedMatrix {
             .hole
             .as_ref()
             .map_or(Vector3::z(), |h| -h.tangent(chain.length()));
-        let mut k_bottom = up * up.transpose() * (c * bit.contact_stiffness + b * bit.contact_damping);
+        let mut k_bottom =
+            up * up.transpose() * (c * bit.contact_stiffness + b * bit.contact_damping);
         if !chain.bottom_anchor.is_empty() {
             let ground = chain.reference_orientation(last) * Vector3::z();
-            let (k3, kr) = joint_blocks(&chain.bottom_anchor, &s, &((bit_axis + ground) * 0.5));
+            let (k3, kr) = joint_blocks(&chain.bottom_anchor, &s, &ground);
             k_bottom += k3;
             add_rot(&mut diag[last], &kr);
         }
@@ -241,8 +241,8 @@ impl CurvedMatrix {
             }
         }
         // Block elimination: P_0 = D_0, P_i = D_i - U_{i-1}^T P_{i-1}^-1 U_{i-1}.
-        for i in 0..n {
-            let mut p = diag[i];
+        for (i, d) in diag.iter().enumerate() {
+            let mut p = *d;
             if i > 0 {
                 p -= self.upper[i - 1].transpose() * self.inv_upper[i - 1];
             }

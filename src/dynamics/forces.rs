@@ -223,7 +223,16 @@ struct JointOut {
 /// relative angular velocity) with the same axis split, so rigid rotation of
 /// a deformed hinge dissipates nothing.
 fn joint(j: &Joint, a: &Side, b: &Side) -> JointOut {
-    let n = (a.n + b.n) * 0.5;
+    joint_on(j, a, b, None)
+}
+
+/// [`joint`], or with the axial/transverse split along a fixed `axis`
+/// instead of the two sides' mean: an anchor in a curved hole restrains
+/// its body across the hole's axis at the anchor, however far the body
+/// has slid along it (a hook carries a string metres below the rig floor's
+/// reference; the mean axis would tip the gap into the transverse spring).
+fn joint_on(j: &Joint, a: &Side, b: &Side, axis: Option<Vector3<f64>>) -> JointOut {
+    let n = axis.unwrap_or_else(|| (a.n + b.n) * 0.5);
     let d = b.p - a.p;
     // Rate of the gap seen in the hinge's own rotating frame (objective):
     // a preloaded hinge that only turns with the string does not damp.
@@ -236,8 +245,9 @@ fn joint(j: &Joint, a: &Side, b: &Side) -> JointOut {
     let f_b = -(spring + damper);
     // Gradient of the axis-dependent energy with respect to each body's
     // rotation (dn = (dtheta x n_side) / 2).
-    let mut t_a = a.n.cross(&d) * (-0.5 * dk * nd);
-    let mut t_b = b.n.cross(&d) * (-0.5 * dk * nd);
+    let arm = if axis.is_some() { 0.0 } else { -0.5 * dk * nd };
+    let mut t_a = a.n.cross(&d) * arm;
+    let mut t_b = b.n.cross(&d) * arm;
     let mut axial_torque = 0.0;
     if j.k_bending != 0.0 || j.k_torsional != 0.0 {
         // q_b q_a^-1 is q_a (q_a^-1 q_b) q_a^-1: its vector part is the
@@ -289,6 +299,10 @@ pub struct Forces {
     /// point (stabilizers, then wall contacts).
     reference_frames: Vec<AxisFrame>,
     frames: Vec<AxisFrame>,
+    /// The contact point each frame was found from: a frame depends on
+    /// nothing else, so the same point (an output evaluation at a state,
+    /// then the step from it) reuses it.
+    found_from: Vec<Vector3<f64>>,
     /// Whether `frames` are held (a step's, from its start) or found anew
     /// from each evaluated configuration.
     frozen: bool,
@@ -311,7 +325,10 @@ impl Ends {
     /// -L at the reference bottom: the vertical hole's z), and its rate.
     fn bit_coordinate(&self, p: &Vector3<f64>, u: &Vector3<f64>) -> (f64, f64) {
         let up = -self.bottom.tangent;
-        (-self.bottom.md + up.dot(&(p - self.bottom.point)), up.dot(u))
+        (
+            -self.bottom.md + up.dot(&(p - self.bottom.point)),
+            up.dot(u),
+        )
     }
 }
 
@@ -342,6 +359,7 @@ impl Forces {
             arm_top: vec![Vector3::zeros(); n],
             arm_bot: vec![Vector3::zeros(); n],
             frames: reference_frames.clone(),
+            found_from: vec![Vector3::repeat(f64::NAN); reference_frames.len()],
             reference_frames,
             frozen: false,
             ends,
@@ -369,16 +387,24 @@ impl Forces {
         self.frozen = false;
     }
 
-    fn locate(&mut self, chain: &Chain, body: impl Fn(usize) -> (Vector3<f64>, UnitQuaternion<f64>)) {
+    fn locate(
+        &mut self,
+        chain: &Chain,
+        body: impl Fn(usize) -> (Vector3<f64>, UnitQuaternion<f64>),
+    ) {
         let Some(hole) = &chain.hole else {
             return;
         };
         let supports = chain.stabilizers.iter().chain(&chain.wall_contacts);
-        for ((sup, r), f) in supports.zip(&self.reference_frames).zip(self.frames.iter_mut()) {
+        let frames = self.frames.iter_mut().zip(self.found_from.iter_mut());
+        for ((sup, r), (f, from)) in supports.zip(&self.reference_frames).zip(frames) {
             let (x, q) = body(sup.body);
             let local = Vector3::new(0.0, 0.0, sup.axial_offset) - chain.bodies[sup.body].cg_offset;
             let p = x + q * local;
-            *f = hole.project(&p, r.md + r.tangent.dot(&(p - r.point)));
+            if p != *from {
+                *f = hole.project(&p, r.md + r.tangent.dot(&(p - r.point)));
+                *from = p;
+            }
         }
     }
 
@@ -495,10 +521,16 @@ impl Forces {
                 Side::ground(Vector3::new(0.0, 0.0, -chain.length())),
             ),
         };
+        let fixed = self.ends.map(|e| {
+            (
+                e.top_orientation * Vector3::z(),
+                e.bottom_orientation * Vector3::z(),
+            )
+        });
         if !chain.top_anchor.is_empty() {
             let a = top_ground;
             let b = self.side(cfg, 0, true);
-            let out = joint(&chain.top_anchor, &a, &b);
+            let out = joint_on(&chain.top_anchor, &a, &b, fixed.map(|f| f.0));
             let arm = self.arm_top[0];
             self.eval.force[0] += out.f_b;
             self.eval.torque[0] += arm.cross(&out.f_b) + out.t_b;
@@ -509,7 +541,7 @@ impl Forces {
         if !chain.bottom_anchor.is_empty() {
             let a = self.side(cfg, n - 1, false);
             let b = bottom_ground;
-            let out = joint(&chain.bottom_anchor, &a, &b);
+            let out = joint_on(&chain.bottom_anchor, &a, &b, fixed.map(|f| f.1));
             let arm = self.arm_bot[n - 1];
             self.eval.force[n - 1] -= out.f_b;
             self.eval.torque[n - 1] += arm.cross(&(-out.f_b)) + out.t_a;
@@ -878,7 +910,12 @@ impl Forces {
 
 /// Elastic energy stored in one joint (J), consistent with [`joint`].
 fn joint_energy(j: &Joint, a: &Side, b: &Side) -> f64 {
-    let n = (a.n + b.n) * 0.5;
+    joint_energy_on(j, a, b, None)
+}
+
+/// [`joint_energy`] with the split along a fixed axis (see [`joint_on`]).
+fn joint_energy_on(j: &Joint, a: &Side, b: &Side, axis: Option<Vector3<f64>>) -> f64 {
+    let n = axis.unwrap_or_else(|| (a.n + b.n) * 0.5);
     let d = b.p - a.p;
     let nd = n.dot(&d);
     let mut e = 0.5 * (j.k_transverse * d.norm_squared() + (j.k_axial - j.k_transverse) * nd * nd);
@@ -925,12 +962,26 @@ pub fn energy(chain: &Chain, setup: &LoadSetup, cfg: &Config, hole_bottom: f64) 
         e += joint_energy(hinge, &f.side(cfg, j, false), &f.side(cfg, j + 1, true));
     }
     if !chain.top_anchor.is_empty() {
-        e += joint_energy(&chain.top_anchor, &top_ground, &f.side(cfg, 0, true));
+        e += joint_energy_on(
+            &chain.top_anchor,
+            &top_ground,
+            &f.side(cfg, 0, true),
+            Some(top_ground.n).filter(|_| f.ends.is_some()),
+        );
     }
     if !chain.bottom_anchor.is_empty() {
-        e += joint_energy(&chain.bottom_anchor, &f.side(cfg, n - 1, false), &bottom_ground);
+        e += joint_energy(
+            &chain.bottom_anchor,
+            &f.side(cfg, n - 1, false),
+            &bottom_ground,
+        );
     }
-    for (k, sup) in chain.stabilizers.iter().chain(&chain.wall_contacts).enumerate() {
+    for (k, sup) in chain
+        .stabilizers
+        .iter()
+        .chain(&chain.wall_contacts)
+        .enumerate()
+    {
         let i = sup.body;
         let local = Vector3::new(0.0, 0.0, sup.axial_offset) - chain.bodies[i].cg_offset;
         let p = cfg.position[i] + f.eval.rotation[i] * local;
@@ -954,7 +1005,10 @@ pub fn energy(chain: &Chain, setup: &LoadSetup, cfg: &Config, hole_bottom: f64) 
     // left out: the lumped lateral-surface pressure is conservative only to
     // second order in the hinge angles.)
     let bot_z = match &f.ends {
-        Some(e) => e.bit_coordinate(&bottom_point(cfg, &f), &Vector3::zeros()).0,
+        Some(e) => {
+            e.bit_coordinate(&bottom_point(cfg, &f), &Vector3::zeros())
+                .0
+        }
         None => cfg.position[n - 1].z + f.arm_bot[n - 1].z,
     };
     if setup.bit_axial == BitAxial::Load {

@@ -25,9 +25,9 @@ use thiserror::Error;
 use super::anderson::{self, Anderson};
 use super::forces::{Config, ForceEval, Forces, StepContext};
 use super::iteration_matrix::{BitState, Scales, Singular};
-use super::step_matrix::StepMatrix;
 use super::rotation::expmap;
 use super::state::{count_wraps, State};
+use super::step_matrix::StepMatrix;
 use crate::inputs::Inputs;
 use crate::loads::scripted::vard_phase;
 use crate::model::{Chain, Model};
@@ -316,7 +316,8 @@ impl StepSolver {
             h,
             vard_phase: phase_mid,
             hole_bottom: state.hole_bottom,
-            bit_angle: state.spin_angle(&model.chain, n - 1) + 0.5 * h * state.bodies[n - 1].omega.z,
+            bit_angle: state.spin_angle(&model.chain, n - 1)
+                + 0.5 * h * state.bodies[n - 1].omega.z,
             // The drum moves at the step's velocity from the step's start
             // (state.time; t0 is a sub-step's start).
             drum: model.drawworks.as_ref().map(|_| {

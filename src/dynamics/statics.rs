@@ -9,10 +9,10 @@ use nalgebra::Vector3;
 use super::anderson::{self, Anderson};
 use super::forces::{Config, ForceEval, Forces, StepContext};
 use super::iteration_matrix::{BitState, Preload, Scales};
-use super::step_matrix::StepMatrix;
 use super::rotation::cayley;
 use super::solver::StepError;
 use super::state::State;
+use super::step_matrix::StepMatrix;
 use crate::inputs::Inputs;
 use crate::model::{LoadSetup, Model};
 use crate::params::BitAxial;
@@ -62,7 +62,11 @@ pub fn equilibrium(
     // steps to about a dtau^2 so contacts are met on the way, and dtau
     // grows as the corrections shrink (switched evolution relaxation) until
     // the term is negligible and the iteration is the plain one.
-    let mut dtau: f64 = if chain.hole.is_some() { 0.01 } else { f64::INFINITY };
+    let mut dtau: f64 = if chain.hole.is_some() {
+        0.01
+    } else {
+        f64::INFINITY
+    };
     let mut previous = f64::INFINITY;
     let mut last_contacts: Vec<bool> = Vec::new();
     // The unknowns as one flat vector for Anderson mixing: per body the
@@ -133,19 +137,24 @@ pub fn equilibrium(
         }
         anderson::pack(&mut f, |i| (rv[i], rw[i]));
         if pseudo {
-            // Once the contacts stay as they are, the rest is smooth: dtau
-            // then grows by half at least each iteration.
+            // While contacts come and go dtau does not grow; once they stay
+            // as they are, the rest is smooth and it grows by half at least
+            // each iteration, up to where the term is negligible beside
+            // the regularising mass (1e-8 of it). A contact that keeps
+            // changing (one at the edge of touching) is damped by the term
+            // instead of flipping the matrix back and forth at full steps.
             let contacts: Vec<bool> = forces.eval.contacts().collect();
             let settled = contacts == last_contacts;
-            let growth = (previous / largest).clamp(0.5, 2.0);
-            dtau *= if settled { growth.max(1.5) } else { growth };
+            let ratio = previous / largest;
+            let growth = if settled {
+                ratio.clamp(1.5, 2.0)
+            } else {
+                ratio.clamp(0.5, 1.0)
+            };
+            dtau = (dtau * growth).min(1.0e4 / eps.sqrt());
             previous = largest;
             last_contacts = contacts;
-            if dtau > 1.0e3 {
-                dtau = f64::INFINITY;
-            }
-            // Pseudo-time steps are no Newton steps: plain ones; mixing
-            // starts once the term is gone.
+            // Pseudo-time steps are no Newton steps: plain ones, no mixing.
             mixer.reset();
             for (x, f) in x.iter_mut().zip(&f) {
                 *x += f;

@@ -9,6 +9,9 @@ use super::curved_matrix::CurvedMatrix;
 use super::iteration_matrix::{BitState, IterationMatrix, Preload, Scales, Singular};
 use crate::model::Chain;
 
+// A solver holds one per sub-step depth (a handful): their size is no
+// matter, and a box would only add an indirection to every solve.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone)]
 pub enum StepMatrix {
     Straight(IterationMatrix),
@@ -19,7 +22,11 @@ impl StepMatrix {
     /// S for the chain's hole with scales `scales` (and, for a static
     /// solve, the geometric stiffness of `preload`), built for the chain's
     /// reference configuration.
-    pub fn new(chain: &Chain, scales: Scales, preload: Option<&Preload>) -> Result<StepMatrix, Singular> {
+    pub fn new(
+        chain: &Chain,
+        scales: Scales,
+        preload: Option<&Preload>,
+    ) -> Result<StepMatrix, Singular> {
         Ok(match chain.hole {
             None => StepMatrix::Straight(IterationMatrix::with_preload(chain, scales, preload)?),
             Some(_) => StepMatrix::Curved(CurvedMatrix::new(chain, scales)),

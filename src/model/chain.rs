@@ -416,7 +416,13 @@ impl Chain {
         let k = self.stretch_at(depth);
         let pa = self.pressure_area[k];
         match &self.hole {
-            Some(h) => self.rho_g * (self.mud_head + h.tvd(depth)) * self.bodies[self.stretches[k].first_body].section.displaced_area,
+            Some(h) => {
+                self.rho_g
+                    * (self.mud_head + h.tvd(depth))
+                    * self.bodies[self.stretches[k].first_body]
+                        .section
+                        .displaced_area
+            }
             None => pa.top + pa.gradient * (depth - self.stretches[k].top_depth),
         }
     }

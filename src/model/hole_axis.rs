@@ -139,8 +139,16 @@ mod tests {
             azimuth: 30f64.to_radians(),
         };
         HoleAxis::new(
-            Survey::new(vec![st(0.0, 0.0), st(300.0, 0.0), st(900.0, 50.0), st(2000.0, 50.0)], 10.0)
-                .expect("survey"),
+            Survey::new(
+                vec![
+                    st(0.0, 0.0),
+                    st(300.0, 0.0),
+                    st(900.0, 50.0),
+                    st(2000.0, 50.0),
+                ],
+                10.0,
+            )
+            .expect("survey"),
         )
     }
 
@@ -171,7 +179,8 @@ mod tests {
             let (c1, q1) = w[1];
             // The hinges meet: bottom of one on the top of the next (to the
             // rounding of 120 quaternion products, 1e-9 rad on a 5 m arm).
-            let gap = (c0 - q0 * Vector3::new(0.0, 0.0, 5.0)) - (c1 + q1 * Vector3::new(0.0, 0.0, 5.0));
+            let gap =
+                (c0 - q0 * Vector3::new(0.0, 0.0, 5.0)) - (c1 + q1 * Vector3::new(0.0, 0.0, 5.0));
             assert!(gap.norm() < 1e-7, "hinge {k}: gap {}", gap.norm());
             // The relative rotation has no twist about the axis.
             let rel = q0.inverse() * q1;
@@ -183,9 +192,16 @@ mod tests {
         for (k, (c, _)) in bodies.iter().enumerate() {
             let md = k as f64 * 10.0 + 5.0;
             let f = axis.project(c, md);
-            let sagitta = if (300.0..900.0).contains(&md) { 100.0 * kappa / 8.0 } else { 0.0 };
+            let sagitta = if (300.0..900.0).contains(&md) {
+                100.0 * kappa / 8.0
+            } else {
+                0.0
+            };
             let off = f.across(&(c - f.point)).norm();
-            assert!((off - sagitta).abs() < 2e-4, "body {k}: {off} m off, sagitta {sagitta}");
+            assert!(
+                (off - sagitta).abs() < 2e-4,
+                "body {k}: {off} m off, sagitta {sagitta}"
+            );
         }
     }
 }

@@ -282,7 +282,12 @@ mod tests {
     #[test]
     fn the_fast_frame_is_position_and_tangent() {
         let s = Survey::new(
-            vec![st(0.0, 0.0, 0.0), st(500.0, 10.0, 40.0), st(900.0, 50.0, 70.0), st(1500.0, 50.0, 70.0)],
+            vec![
+                st(0.0, 0.0, 0.0),
+                st(500.0, 10.0, 40.0),
+                st(900.0, 50.0, 70.0),
+                st(1500.0, 50.0, 70.0),
+            ],
             10.0,
         )
         .expect("survey");

@@ -60,14 +60,18 @@ fn on_a_frictionless_incline_the_wall_carries_w_sin_i_per_metre() {
     // The buoyed weight per metre: steel less the mud it displaces.
     let body = &sim.chain().bodies[n / 2];
     let g = p.gravity;
-    let w = body.segment.mass / body.segment.length * g - p.mud.density * g * body.section.displaced_area;
+    let w = body.segment.mass / body.segment.length * g
+        - p.mud.density * g * body.section.displaced_area;
     let per_metre = w * 0.5;
     // Away from the ends (the pinned top holds the string off the wall
     // over its first third; the free bit's end shifts the last bodies')
     // each 2 m body carries its own length's share.
     for i in n / 2..n - 3 {
         let got = s.wall[i].normal / 2.0;
-        assert!(rel(got, per_metre) < 1e-3, "body {i}: {got} N/m against w sin I = {per_metre}");
+        assert!(
+            rel(got, per_metre) < 1e-3,
+            "body {i}: {got} N/m against w sin I = {per_metre}"
+        );
         // On the low side: the hole frame's x is the high side.
         assert!(s.bodies[i].x < 0.0, "body {i} at x = {}", s.bodies[i].x);
     }
@@ -76,7 +80,10 @@ fn on_a_frictionless_incline_the_wall_carries_w_sin_i_per_metre() {
     // the axis 50 mm off the wall, carries the first bodies' (11 %).
     let across = total_normal(&s);
     let whole = per_metre * p.string.length;
-    assert!(across < whole && across > 0.8 * whole, "sum N {across} of {whole}");
+    assert!(
+        across < whole && across > 0.8 * whole,
+        "sum N {across} of {whole}"
+    );
 }
 
 #[test]
@@ -93,18 +100,30 @@ fn the_hung_string_in_a_build_and_hold_well_rests_on_the_wall_as_the_soft_string
     // string is stiff (bending moments at the kick-off and the end of the
     // build) and its bodies are chords; both shift the load by far less
     // than 1e-3.
-    assert!(rel(s.hook_load, ss.rotating) < 1e-3, "hook {} against {}", s.hook_load, ss.rotating);
+    assert!(
+        rel(s.hook_load, ss.rotating) < 1e-3,
+        "hook {} against {}",
+        s.hook_load,
+        ss.rotating
+    );
     // The wall's total push equals the soft string's sum of N over the
     // string (its rotating torque over mu r, at mu = 0.25).
     let soft_n = soft(&p, 0.25).torque_off_bottom / (0.25 * 0.084);
-    assert!(rel(total_normal(&s), soft_n) < 5e-3, "sum N {} against {soft_n}", total_normal(&s));
+    assert!(
+        rel(total_normal(&s), soft_n) < 5e-3,
+        "sum N {} against {soft_n}",
+        total_normal(&s)
+    );
 }
 
 #[test]
 fn tripping_out_and_in_the_hook_load_is_the_soft_strings_within_3_percent() {
     let cases = [
         (well(&[]), true),
-        (well(&["drawworks.block_velocity=-0.2", "top.hook_load=280000.0"]), false),
+        (
+            well(&["drawworks.block_velocity=-0.2", "top.hook_load=280000.0"]),
+            false,
+        ),
     ];
     for (p, out) in cases {
         let ss = soft(&p, 0.25);
@@ -113,7 +132,10 @@ fn tripping_out_and_in_the_hook_load_is_the_soft_strings_within_3_percent() {
         // from its hung rest), the mean over the last four.
         let hook = mean(&window(&samples, 6.0, 10.0), |s| s.hook_load);
         let want = if out { ss.trip_out } else { ss.trip_in };
-        eprintln!("tripping {}: hook {hook:.0} N, soft string {want:.0} N", if out { "out" } else { "in" });
+        eprintln!(
+            "tripping {}: hook {hook:.0} N, soft string {want:.0} N",
+            if out { "out" } else { "in" }
+        );
         assert!(rel(hook, want) < 0.03, "hook {hook} against {want}");
         // Friction is what separates them from the rotating hook load.
         assert!(rel(hook, ss.rotating) > 0.1);
@@ -135,9 +157,41 @@ fn rotating_off_bottom_the_surface_torque_is_the_soft_strings_within_3_percent()
     let ss = soft(&p, 0.25);
     let samples = run(&p, 15.0, 10);
     let torque = mean(&window(&samples, 10.0, 15.0), |s| s.surface_torque);
-    eprintln!("rotating: surface torque {torque:.0} N m, soft string {:.0} N m", ss.torque_off_bottom);
+    eprintln!(
+        "rotating: surface torque {torque:.0} N m, soft string {:.0} N m",
+        ss.torque_off_bottom
+    );
     // The model sits below by about 1 - 1/sqrt(1 + mu^2) = 3 %: friction
     // rolls the pipe up the wall until wall force and friction together
     // balance the load, which the soft string leaves out.
-    assert!(rel(torque, ss.torque_off_bottom) < 0.03, "torque {torque} against {}", ss.torque_off_bottom);
+    assert!(
+        rel(torque, ss.torque_off_bottom) < 0.03,
+        "torque {torque} against {}",
+        ss.torque_off_bottom
+    );
+}
+
+#[test]
+fn every_well_scenario_starts_and_steps() {
+    // What `launch_scripts/run_node.sh params/wells/FILE` builds first:
+    // the model, its static equilibrium where asked, and the first steps.
+    let mut files: Vec<_> = std::fs::read_dir("params/wells")
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "yaml"))
+        .collect();
+    files.sort();
+    assert!(files.len() >= 7, "{files:?}");
+    for f in files {
+        let path = f.to_str().unwrap();
+        let (p, _) = Params::load(path, &[]).unwrap();
+        if !p.well.survey.is_vertical() && p.well.wall.is_none() {
+            continue; // the soft-string file of `drag`
+        }
+        let mut sim = Simulator::new(&p).unwrap_or_else(|e| panic!("{path}: {e}"));
+        sim.run_until(0.1).unwrap_or_else(|e| panic!("{path}: {e}"));
+        let s = Sample::capture(&sim);
+        assert!(s.is_finite(), "{path}");
+        assert_eq!(sim.stats().unconverged_steps, 0, "{path}");
+    }
 }

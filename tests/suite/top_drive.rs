@@ -290,7 +290,10 @@ fn a_stalled_drive_trips_after_its_stall_time_and_a_new_setpoint_rearms_it() {
         }
         if d.command.abs() >= 8000.0 {
             let (t0, a0) = *limit_from.get_or_insert((t, angle));
-            let (dt, da) = (sim.state().time - t0, sim.state().spin_angle(sim.chain(), 0) - a0);
+            let (dt, da) = (
+                sim.state().time - t0,
+                sim.state().spin_angle(sim.chain(), 0) - a0,
+            );
             if due.is_none()
                 && dt >= p.top_drive.stall_time
                 && da.abs() < p.top_drive.stall_speed * dt
