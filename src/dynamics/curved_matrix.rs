@@ -16,25 +16,10 @@
 //! correct: gyroscopic terms, friction slopes and, in dynamics, the
 //! geometric stiffness of the axial forces (a static solve passes it in).
 
-use nalgebra::{Matrix3, Matrix3x6, Matrix6, Vector3, Vector6};
+use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 
-use super::iteration_matrix::{BitState, Preload, Scales, Singular};
+use super::iteration_matrix::{axis_split, point_map, BitState, Preload, Scales, Singular};
 use crate::model::{Chain, Joint};
-
-/// T = [I, -[a]x]: the displacement of a point at arm `a` for (dc, dth).
-fn point_map(a: &Vector3<f64>) -> Matrix3x6<f64> {
-    let mut t = Matrix3x6::zeros();
-    t.fixed_view_mut::<3, 3>(0, 0)
-        .copy_from(&Matrix3::identity());
-    t.fixed_view_mut::<3, 3>(0, 3)
-        .copy_from(&(-a.cross_matrix()));
-    t
-}
-
-/// k_t I + (k_a - k_t) n n^T.
-fn axis_split(transverse: f64, axial: f64, n: &Vector3<f64>) -> Matrix3<f64> {
-    Matrix3::identity() * transverse + n * n.transpose() * (axial - transverse)
-}
 
 fn add_rot(m: &mut Matrix6<f64>, k: &Matrix3<f64>) {
     let mut r = m.fixed_view_mut::<3, 3>(3, 3);

@@ -803,6 +803,25 @@ impl Forces {
         if push <= 0.0 {
             return (Vector3::zeros(), WallForce::default());
         }
+        self.press(sup, i, arm, n, push, None, cfg)
+    }
+
+    /// A support's push on its body along -n at arm `arm`, and its
+    /// friction at the surface point on the wall, against that point's
+    /// sliding velocity (its velocity less the radial part). `up`: the
+    /// hole's axis in a curved hole (None: the vertical hole's z), which
+    /// the axial and tangential parts of the friction are measured along.
+    #[allow(clippy::too_many_arguments)]
+    fn press(
+        &mut self,
+        sup: &Support,
+        i: usize,
+        arm: Vector3<f64>,
+        n: Vector3<f64>,
+        push: f64,
+        up: Option<Vector3<f64>>,
+        cfg: &Config,
+    ) -> (Vector3<f64>, WallForce) {
         let f = -n * push;
         self.eval.force[i] += f;
         self.eval.torque[i] += arm.cross(&f);
@@ -819,8 +838,16 @@ impl Forces {
             self.eval.force[i] += ff;
             let t = q.cross(&ff);
             self.eval.torque[i] += t;
-            wall.axial_friction = ff.z;
-            wall.tangential_friction = Vector3::z().cross(&n).dot(&ff);
+            match up {
+                Some(up) => {
+                    wall.axial_friction = ff.dot(&up);
+                    wall.tangential_friction = up.cross(&n).dot(&ff);
+                }
+                None => {
+                    wall.axial_friction = ff.z;
+                    wall.tangential_friction = Vector3::z().cross(&n).dot(&ff);
+                }
+            }
             wall.friction_torque = t.dot(&self.axis[i]);
         }
         (f, wall)
@@ -861,28 +888,7 @@ impl Forces {
         if push <= 0.0 {
             return (Vector3::zeros(), WallForce::default());
         }
-        let f = -n * push;
-        self.eval.force[i] += f;
-        self.eval.torque[i] += arm.cross(&f);
-        let mut wall = WallForce {
-            normal: push,
-            in_contact: true,
-            ..WallForce::default()
-        };
-        if let Some(law) = &sup.friction {
-            let q = arm + n * sup.radius;
-            let v = cfg.velocity[i] + self.omega_world[i].cross(&q);
-            let slide = v - n * n.dot(&v);
-            let ff = law.force(push, &slide);
-            self.eval.force[i] += ff;
-            let t = q.cross(&ff);
-            self.eval.torque[i] += t;
-            let up = -frame.tangent;
-            wall.axial_friction = ff.dot(&up);
-            wall.tangential_friction = up.cross(&n).dot(&ff);
-            wall.friction_torque = t.dot(&self.axis[i]);
-        }
-        (f, wall)
+        self.press(sup, i, arm, n, push, Some(-frame.tangent), cfg)
     }
 
     fn apply_joint(&mut self, a: usize, b: Option<usize>, out: &JointOut) {

@@ -233,7 +233,7 @@ pub struct IterationMatrix {
 }
 
 /// T = [I, -[a]x]: the displacement of a point at arm `a` for (dc, dth).
-fn point_map(a: &Vector3<f64>) -> nalgebra::Matrix3x6<f64> {
+pub(super) fn point_map(a: &Vector3<f64>) -> nalgebra::Matrix3x6<f64> {
     let mut t = nalgebra::Matrix3x6::zeros();
     t.fixed_view_mut::<3, 3>(0, 0)
         .copy_from(&Matrix3::identity());
@@ -243,7 +243,7 @@ fn point_map(a: &Vector3<f64>) -> nalgebra::Matrix3x6<f64> {
 }
 
 /// k_t I + (k_a - k_t) n n^T.
-fn axis_split(transverse: f64, axial: f64, n: &Vector3<f64>) -> Matrix3<f64> {
+pub(super) fn axis_split(transverse: f64, axial: f64, n: &Vector3<f64>) -> Matrix3<f64> {
     Matrix3::identity() * transverse + n * n.transpose() * (axial - transverse)
 }
 
