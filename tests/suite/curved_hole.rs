@@ -7,7 +7,10 @@
 //! mu = 0; tripping out and in at 0.2 m/s and rotating off bottom at
 //! 6 rad/s with mu = 0.25, the hook loads and the surface torque are
 //! within 3 % of Johancsik's (docs/validation.md says where the rest
-//! goes).
+//! goes). Pipe on the low side of a horizontal hole, compressed: a
+//! sideways push's deflection decays as a beam's on the foundation that
+//! gravity makes of the wall, and its decay vanishes at the Dawson-Paslay
+//! buckling load.
 
 use crate::common;
 
@@ -194,4 +197,100 @@ fn every_well_scenario_starts_and_steps() {
         assert!(s.is_finite(), "{path}");
         assert_eq!(sim.stats().unconverged_steps, 0, "{path}");
     }
+}
+
+/// The decay rate and wavenumber (alpha, beta) of y(d) = e^(-alpha d)
+/// (a cos(beta d) + b sin(beta d)) that fit `ys` at distances `ds` best
+/// (least squares: a grid in alpha and beta, a and b solved for), and the
+/// fit's residual relative to the signal.
+fn decaying_wave(ds: &[f64], ys: &[f64]) -> (f64, f64, f64) {
+    let mut best = (f64::INFINITY, 0.0, 0.0);
+    for ia in 0..=390 {
+        let alpha = 0.01 + 0.001 * ia as f64;
+        for ib in 0..=550 {
+            let beta = 0.05 + 0.001 * ib as f64;
+            let (mut cc, mut cs, mut ss, mut cy, mut sy) = (0.0, 0.0, 0.0, 0.0, 0.0);
+            for (d, y) in ds.iter().zip(ys) {
+                let e = (-alpha * d).exp();
+                let (c, s) = (e * (beta * d).cos(), e * (beta * d).sin());
+                cc += c * c;
+                cs += c * s;
+                ss += s * s;
+                cy += c * y;
+                sy += s * y;
+            }
+            let det = cc * ss - cs * cs;
+            let (a, b) = ((cy * ss - sy * cs) / det, (sy * cc - cy * cs) / det);
+            let err: f64 = ds
+                .iter()
+                .zip(ys)
+                .map(|(d, y)| {
+                    let e = (-alpha * d).exp();
+                    (e * (a * (beta * d).cos() + b * (beta * d).sin()) - y).powi(2)
+                })
+                .sum();
+            if err < best.0 {
+                best = (err, alpha, beta);
+            }
+        }
+    }
+    let signal: f64 = ys.iter().map(|y| y * y).sum();
+    (best.1, best.2, best.0 / signal)
+}
+
+#[test]
+fn the_compression_at_which_the_string_on_the_low_side_buckles_is_dawson_and_paslays() {
+    // params/wells/dawson_paslay.yaml: pipe on the low side of a horizontal
+    // hole, compressed by F at the bit, pushed sideways at 60 m.
+    let base = Params::load("params/wells/dawson_paslay.yaml", &[])
+        .unwrap()
+        .0;
+    let body = Simulator::new(&base).unwrap().chain().bodies[0];
+    let ei = body.section.youngs_modulus * body.section.second_moment;
+    let w = body.segment.mass / body.segment.length * base.gravity;
+    let rc = 0.2159 / 2.0 - 0.127 / 2.0;
+    let fc = 2.0 * (ei * w / rc).sqrt();
+    let mut points = Vec::new();
+    for share in [0.0, 0.3, 0.5, 0.7] {
+        let f = share * fc;
+        let p = Params::load(
+            "params/wells/dawson_paslay.yaml",
+            &[format!("bit.axial_load={f}")],
+        )
+        .unwrap()
+        .0;
+        // 4 s: the push's response has settled (lateral drag, the
+        // pendulum of the pipe on the wall at 2 Hz).
+        let samples = run(&p, 4.0, 4000);
+        let last = samples.last().unwrap();
+        // From the push up the string (away from the free bit's end).
+        let (ds, ys): (Vec<f64>, Vec<f64>) = (20..60)
+            .map(|i| (60.0 - (i as f64 + 0.5), last.bodies[i].y))
+            .unzip();
+        let (alpha, beta, misfit) = decaying_wave(&ds, &ys);
+        // A beam on an elastic foundation k = w / r_c, compressed by F:
+        // alpha^2 = (F_c - F) / (4 EI), beta^2 = (F_c + F) / (4 EI).
+        let alpha_theory = ((fc - f) / (4.0 * ei)).sqrt();
+        let beta_theory = ((fc + f) / (4.0 * ei)).sqrt();
+        eprintln!("F = {f:.0} N: alpha {alpha:.4} ({alpha_theory:.4}), beta {beta:.4} ({beta_theory:.4}), misfit {misfit:.1e}");
+        assert!(
+            misfit < 1e-3,
+            "F = {f}: the deflection is no decaying wave ({misfit})"
+        );
+        assert!(rel(alpha, alpha_theory) < 0.03 && rel(beta, beta_theory) < 0.03);
+        points.push((f, alpha * alpha));
+    }
+    // alpha^2 is linear in F; where it reaches zero the straight string
+    // buckles: F_c by least squares over the four loads.
+    let n = points.len() as f64;
+    let (mf, ma) = (
+        points.iter().map(|p| p.0).sum::<f64>() / n,
+        points.iter().map(|p| p.1).sum::<f64>() / n,
+    );
+    let slope = points.iter().map(|p| (p.0 - mf) * (p.1 - ma)).sum::<f64>()
+        / points.iter().map(|p| (p.0 - mf).powi(2)).sum::<f64>();
+    let critical = mf - ma / slope;
+    eprintln!("critical compression {critical:.0} N, Dawson-Paslay {fc:.0} N");
+    assert!(rel(critical, fc) < 0.10, "{critical} against {fc}");
+    assert!(rel(slope, -1.0 / (4.0 * ei)) < 0.05);
 }
