@@ -74,6 +74,13 @@ impl OperatingPoint {
     /// The static equilibrium of `params` (gravity, mud, end loads; the
     /// bit's CG offset removed), spinning at `spin` rad/s.
     pub fn new(params: &Params, spin: f64) -> Result<OperatingPoint, StepError> {
+        if !params.well.survey.is_vertical() {
+            // The split into axial, torsional and lateral parts is that of
+            // a string about the vertical: in a curved hole they couple.
+            return Err(StepError::Unsupported(
+                "well.survey: modes and campbell linearise about a string in a vertical hole; in a curved hole (an inclined survey) the axial, torsional and lateral motions couple and the split they rely on does not exist".into(),
+            ));
+        }
         let mut p = params.clone();
         p.bit.cg_offset = 0.0;
         let full = Model::new(&p)?;

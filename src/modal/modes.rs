@@ -62,14 +62,22 @@ pub struct Mode {
 /// Why modal analysis gave no modes.
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum ModalError {
+    /// (Not a `#[source]`: the message carries it, and a chain printed
+    /// by the binaries would say it twice.)
     #[error("no operating point: {0}")]
-    Equilibrium(#[from] StepError),
+    Equilibrium(StepError),
     #[error(
         "the string is buckled: the lateral stiffness at the operating point has a negative \
          eigenvalue ({eigenvalue:.3e} s^-2), so the straight equilibrium is unstable \
          (compression beyond the critical load) and lateral natural frequencies do not exist"
     )]
     Buckled { eigenvalue: f64 },
+}
+
+impl From<StepError> for ModalError {
+    fn from(e: StepError) -> ModalError {
+        ModalError::Equilibrium(e)
+    }
 }
 
 /// All modes of the non-spinning string (one lateral plane: each lateral

@@ -294,3 +294,15 @@ fn the_compression_at_which_the_string_on_the_low_side_buckles_is_dawson_and_pas
     assert!(rel(critical, fc) < 0.10, "{critical} against {fc}");
     assert!(rel(slope, -1.0 / (4.0 * ei)) < 0.05);
 }
+
+#[test]
+fn modal_analysis_refuses_a_curved_hole_naming_the_survey() {
+    let p = Params::load("params/wells/dawson_paslay.yaml", &[])
+        .unwrap()
+        .0;
+    let e = drillstring_sim::modal::linear::OperatingPoint::new(&p, 0.0)
+        .err()
+        .expect("refused")
+        .to_string();
+    assert!(e.contains("well.survey") && e.contains("vertical"), "{e}");
+}
