@@ -124,19 +124,6 @@ impl SurfaceTruth {
     }
 }
 
-/// The bit's coordinate along the hole (m, up positive): inertial z in
-/// the vertical hole; in a curved one, -L plus the distance up the hole's
-/// tangent at the string's reference bottom (the bit-rock law's).
-fn along_hole(chain: &crate::model::Chain, p: &nalgebra::Vector3<f64>) -> f64 {
-    match &chain.hole {
-        Some(h) => {
-            let l = chain.length();
-            -l - h.tangent(l).dot(&(p - h.point(l)))
-        }
-        None => p.z,
-    }
-}
-
 impl Sample {
     /// Captures the simulator's current state (forces from its last step).
     pub fn capture(sim: &Simulator) -> Sample {
@@ -219,6 +206,19 @@ impl Sample {
         let bit_w = bit.orientation * bit.omega;
         let wob = eval.bit_axial_load(sim.setup());
         let truth = SurfaceTruth::capture(sim);
+        // The bit along the hole: its z in the vertical hole; in a curved
+        // one up the tangent at the string's reference bottom, as the
+        // bit-rock law measures it.
+        let (bit_height, bit_velocity) = match &chain.hole {
+            Some(h) => h.frame(chain.length()).along(
+                &(bit.position + bot_arm_w),
+                &(bit.velocity + bit_w.cross(&bot_arm_w)),
+            ),
+            None => (
+                bit.position.z + bot_arm_w.z,
+                bit.velocity.z + bit_w.cross(&bot_arm_w).z,
+            ),
+        };
         Sample {
             time: state.time,
             bodies,
@@ -231,13 +231,8 @@ impl Sample {
             hook_load: truth.hook_load,
             stabilizers,
             wall,
-            bit_height: along_hole(chain, &(bit.position + bot_arm_w)),
-            bit_velocity: match &chain.hole {
-                Some(h) => -h
-                    .tangent(chain.length())
-                    .dot(&(bit.velocity + bit_w.cross(&bot_arm_w))),
-                None => bit.velocity.z + bit_w.cross(&bot_arm_w).z,
-            },
+            bit_height,
+            bit_velocity,
             hole_depth: -state.hole_bottom,
             top_height: truth.block_position,
             top_velocity: top.velocity.z + top_w.cross(&top_arm_w).z,

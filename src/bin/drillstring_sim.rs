@@ -757,7 +757,7 @@ fn bench(
                 Err(base) => return Err(base.into()),
             },
         };
-        let n = Simulator::new(&params)?.chain().body_count();
+        let n = drillstring_sim::model::Chain::new(&params).body_count();
         if layouts.contains(&n) {
             continue;
         }

@@ -320,18 +320,6 @@ struct Ends {
     bottom_orientation: UnitQuaternion<f64>,
 }
 
-impl Ends {
-    /// The bit's coordinate along the hole at its bottom (m, up positive,
-    /// -L at the reference bottom: the vertical hole's z), and its rate.
-    fn bit_coordinate(&self, p: &Vector3<f64>, u: &Vector3<f64>) -> (f64, f64) {
-        let up = -self.bottom.tangent;
-        (
-            -self.bottom.md + up.dot(&(p - self.bottom.point)),
-            up.dot(u),
-        )
-    }
-}
-
 impl Forces {
     pub fn new(chain: &Chain) -> Forces {
         let n = chain.body_count();
@@ -505,32 +493,37 @@ impl Forces {
         }
     }
 
+    /// The ground points the top and bottom anchors hold the string to,
+    /// each with the fixed axis its split is along in a curved hole (see
+    /// [`joint_on`]; `None`: the two sides' mean, the vertical hole's).
+    fn grounds(&self, chain: &Chain) -> [(Side, Option<Vector3<f64>>); 2] {
+        match &self.ends {
+            Some(e) => [
+                Side::held(e.top.point, e.top_orientation),
+                Side::held(e.bottom.point, e.bottom_orientation),
+            ]
+            .map(|g| {
+                let axis = g.n;
+                (g, Some(axis))
+            }),
+            None => [
+                (Side::ground(Vector3::zeros()), None),
+                (Side::ground(Vector3::new(0.0, 0.0, -chain.length())), None),
+            ],
+        }
+    }
+
     /// The anchors from the ends of the string to the ground.
     fn anchors(&mut self, chain: &Chain, cfg: &Config) {
         let n = chain.body_count();
         self.eval.top_axial_force = 0.0;
         self.eval.bottom_axial_force = 0.0;
         self.eval.top_anchor_torque = 0.0;
-        let (top_ground, bottom_ground) = match &self.ends {
-            Some(e) => (
-                Side::held(e.top.point, e.top_orientation),
-                Side::held(e.bottom.point, e.bottom_orientation),
-            ),
-            None => (
-                Side::ground(Vector3::zeros()),
-                Side::ground(Vector3::new(0.0, 0.0, -chain.length())),
-            ),
-        };
-        let fixed = self.ends.map(|e| {
-            (
-                e.top_orientation * Vector3::z(),
-                e.bottom_orientation * Vector3::z(),
-            )
-        });
+        let [(top_ground, top_axis), (bottom_ground, bottom_axis)] = self.grounds(chain);
         if !chain.top_anchor.is_empty() {
             let a = top_ground;
             let b = self.side(cfg, 0, true);
-            let out = joint_on(&chain.top_anchor, &a, &b, fixed.map(|f| f.0));
+            let out = joint_on(&chain.top_anchor, &a, &b, top_axis);
             let arm = self.arm_top[0];
             self.eval.force[0] += out.f_b;
             self.eval.torque[0] += arm.cross(&out.f_b) + out.t_b;
@@ -541,7 +534,7 @@ impl Forces {
         if !chain.bottom_anchor.is_empty() {
             let a = self.side(cfg, n - 1, false);
             let b = bottom_ground;
-            let out = joint_on(&chain.bottom_anchor, &a, &b, fixed.map(|f| f.1));
+            let out = joint_on(&chain.bottom_anchor, &a, &b, bottom_axis);
             let arm = self.arm_bot[n - 1];
             self.eval.force[n - 1] -= out.f_b;
             self.eval.torque[n - 1] += arm.cross(&(-out.f_b)) + out.t_a;
@@ -625,7 +618,7 @@ impl Forces {
             Some(law) => {
                 let arm = self.arm_bot[n - 1];
                 let (z_bit, v_bit) = match &self.ends {
-                    Some(e) => e.bit_coordinate(
+                    Some(e) => e.bottom.along(
                         &(cfg.position[n - 1] + arm),
                         &(cfg.velocity[n - 1] + self.omega_world[n - 1].cross(&arm)),
                     ),
@@ -944,16 +937,7 @@ pub fn energy(chain: &Chain, setup: &LoadSetup, cfg: &Config, hole_bottom: f64) 
     let mut f = Forces::new(chain);
     f.kinematics(chain, cfg);
     f.locate(chain, |i| (cfg.position[i], cfg.orientation[i]));
-    let (top_ground, bottom_ground) = match &f.ends {
-        Some(e) => (
-            Side::held(e.top.point, e.top_orientation),
-            Side::held(e.bottom.point, e.bottom_orientation),
-        ),
-        None => (
-            Side::ground(Vector3::zeros()),
-            Side::ground(Vector3::new(0.0, 0.0, -chain.length())),
-        ),
-    };
+    let [(top_ground, top_axis), (bottom_ground, bottom_axis)] = f.grounds(chain);
     let mut e = 0.0;
     for (i, body) in chain.bodies.iter().enumerate() {
         let seg = &body.segment;
@@ -972,14 +956,15 @@ pub fn energy(chain: &Chain, setup: &LoadSetup, cfg: &Config, hole_bottom: f64) 
             &chain.top_anchor,
             &top_ground,
             &f.side(cfg, 0, true),
-            Some(top_ground.n).filter(|_| f.ends.is_some()),
+            top_axis,
         );
     }
     if !chain.bottom_anchor.is_empty() {
-        e += joint_energy(
+        e += joint_energy_on(
             &chain.bottom_anchor,
             &f.side(cfg, n - 1, false),
             &bottom_ground,
+            bottom_axis,
         );
     }
     for (k, sup) in chain
@@ -998,32 +983,21 @@ pub fn energy(chain: &Chain, setup: &LoadSetup, cfg: &Config, hole_bottom: f64) 
         let over = (r - sup.clearance).max(0.0);
         e += 0.5 * sup.stiffness * over * over;
     }
+    // The bit's coordinate along the hole (its z in the vertical hole).
+    let bottom = cfg.position[n - 1] + f.arm_bot[n - 1];
+    let z_bit = match &f.ends {
+        Some(e) => e.bottom.along(&bottom, &Vector3::zeros()).0,
+        None => cfg.position[n - 1].z + f.arm_bot[n - 1].z,
+    };
     if let Some(law) = &setup.bit_rock {
-        let bottom = cfg.position[n - 1] + f.arm_bot[n - 1];
-        let z_bit = match &f.ends {
-            Some(e) => e.bit_coordinate(&bottom, &Vector3::zeros()).0,
-            None => bottom.z,
-        };
         let pen = (hole_bottom - z_bit).max(0.0);
         e += 0.5 * law.contact_stiffness * pen * pen;
     }
     // A constant vertical end force has potential -F z. (Mud pressure is
     // left out: the lumped lateral-surface pressure is conservative only to
     // second order in the hinge angles.)
-    let bot_z = match &f.ends {
-        Some(e) => {
-            e.bit_coordinate(&bottom_point(cfg, &f), &Vector3::zeros())
-                .0
-        }
-        None => cfg.position[n - 1].z + f.arm_bot[n - 1].z,
-    };
     if setup.bit_axial == BitAxial::Load {
-        e -= setup.bit_load * bot_z;
+        e -= setup.bit_load * z_bit;
     }
     e
-}
-
-fn bottom_point(cfg: &Config, f: &Forces) -> Vector3<f64> {
-    let n = cfg.position.len();
-    cfg.position[n - 1] + f.arm_bot[n - 1]
 }

@@ -563,15 +563,11 @@ impl StepSolver {
             // off by e ~ 1e-16, and q (3 - |q|^2) / 2 has norm 1 - O(e^2),
             // without the square root and division of a full normalisation.
             let q1 = UnitQuaternion::new_unchecked(q1 * (0.5 * (3.0 - q1.norm_squared())));
-            if chain.reference.is_empty() {
-                count_wraps(b.orientation.quaternion(), q1.quaternion(), wraps);
-            } else {
-                let (old, new) = (
-                    chain.spin_quaternion(i, &b.orientation),
-                    chain.spin_quaternion(i, &q1),
-                );
-                count_wraps(old.quaternion(), new.quaternion(), wraps);
-            }
+            let (old, new) = (
+                chain.spin_quaternion(i, &b.orientation),
+                chain.spin_quaternion(i, &q1),
+            );
+            count_wraps(old.quaternion(), new.quaternion(), wraps);
             hv.push(v1 - b.velocity);
             hw.push(w1 - b.omega);
             b.position += vm * h;

@@ -17,6 +17,15 @@ pub struct AxisFrame {
 }
 
 impl AxisFrame {
+    /// A point's coordinate along the hole (m, up positive, -md at this
+    /// frame's point: the vertical hole's z) measured up the tangent here,
+    /// and the rate of a velocity `u` along it.
+    #[inline]
+    pub fn along(&self, p: &Vector3<f64>, u: &Vector3<f64>) -> (f64, f64) {
+        let up = -self.tangent;
+        (-self.md + up.dot(&(p - self.point)), up.dot(u))
+    }
+
     /// The part of `d` across the axis.
     #[inline]
     pub fn across(&self, d: &Vector3<f64>) -> Vector3<f64> {
