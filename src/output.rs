@@ -5,7 +5,11 @@
 
 use std::fmt::Write as _;
 
-use crate::dynamics::Simulator;
+use nalgebra::Vector3;
+
+use crate::dynamics::forces::StabilizerForce;
+use crate::dynamics::{Simulator, State};
+use crate::model::chain::{Chain, Support};
 use crate::rig::sensors::SurfaceTruth;
 
 /// One body at a sample time.
@@ -124,6 +128,37 @@ impl SurfaceTruth {
     }
 }
 
+/// Body `i`'s geometric centre across the hole's axis (m) and the
+/// direction "up along the hole" there. In a curved hole: at the foot of
+/// the perpendicular from the centre, in the hole's high-side frame; in the
+/// vertical hole: the inertial x and y (up is Z, given as `None`).
+pub fn lateral_offset(chain: &Chain, state: &State, i: usize) -> (f64, f64, Option<Vector3<f64>>) {
+    let c = state.centre(chain, i);
+    match &chain.hole {
+        Some(h) => {
+            let foot = h.project(&c, chain.body_depth(i));
+            let [high, right, up] = h.high_side_frame(foot.md);
+            let e = foot.across(&(c - foot.point));
+            (e.dot(&high), e.dot(&right), Some(up))
+        }
+        None => (c.x, c.y, None),
+    }
+}
+
+/// A stabilizer's reaction on the string across the hole (N): in the
+/// hole's high-side frame at its depth in a curved hole, inertial x and y in
+/// the vertical one.
+pub fn stabilizer_lateral(chain: &Chain, a: &Support, f: &StabilizerForce) -> (f64, f64) {
+    match &chain.hole {
+        Some(h) => {
+            let [high, right, _] = h.high_side_frame(a.depth);
+            let v = Vector3::new(f.fx, f.fy, f.fz);
+            (v.dot(&high), v.dot(&right))
+        }
+        None => (f.fx, f.fy),
+    }
+}
+
 impl Sample {
     /// Captures the simulator's current state (forces from its last step).
     pub fn capture(sim: &Simulator) -> Sample {
@@ -134,31 +169,18 @@ impl Sample {
         let n = chain.body_count();
         let bodies = (0..n)
             .map(|i| {
+                let (x, y, up) = lateral_offset(chain, state, i);
                 let c = state.centre(chain, i);
                 let c0 = initial.centre(chain, i);
-                match &chain.hole {
-                    // In a curved hole: across the axis at the foot of the
-                    // perpendicular from the centre, in the hole's
-                    // high-side frame there; along the hole, up.
-                    Some(h) => {
-                        let foot = h.project(&c, chain.body_depth(i));
-                        let [high, right, up] = h.high_side_frame(foot.md);
-                        let e = foot.across(&(c - foot.point));
-                        BodySample {
-                            x: e.dot(&high),
-                            y: e.dot(&right),
-                            z: (c - c0).dot(&up),
-                            phi: state.spin_angle(chain, i),
-                            omega: state.bodies[i].omega.z,
-                        }
-                    }
-                    None => BodySample {
-                        x: c.x,
-                        y: c.y,
-                        z: c.z - c0.z,
-                        phi: state.spin_angle(chain, i),
-                        omega: state.bodies[i].omega.z,
+                BodySample {
+                    x,
+                    y,
+                    z: match up {
+                        Some(up) => (c - c0).dot(&up),
+                        None => c.z - c0.z,
                     },
+                    phi: state.spin_angle(chain, i),
+                    omega: state.bodies[i].omega.z,
                 }
             })
             .collect();
@@ -167,14 +189,7 @@ impl Sample {
             .iter()
             .zip(&eval.stabilizers)
             .map(|(a, f)| {
-                let (fx, fy) = match &chain.hole {
-                    Some(h) => {
-                        let [high, right, _] = h.high_side_frame(a.depth);
-                        let v = nalgebra::Vector3::new(f.fx, f.fy, f.fz);
-                        (v.dot(&high), v.dot(&right))
-                    }
-                    None => (f.fx, f.fy),
-                };
+                let (fx, fy) = stabilizer_lateral(chain, a, f);
                 StabilizerSample {
                     depth: a.depth,
                     fx,

@@ -7,6 +7,7 @@
 
 use thiserror::Error;
 
+use crate::output::{lateral_offset, stabilizer_lateral};
 use crate::params::Params;
 use crate::rig::kpi::{BitSample, KpiWindow};
 use crate::Simulator;
@@ -180,13 +181,14 @@ pub fn run_point(
         let (s, chain) = (sim.state(), sim.chain());
         for i in 0..n {
             // The geometric centre, not the centre of gravity (the bit's
-            // may be off axis).
-            let centre = s.centre(chain, i);
-            lateral = lateral.max(centre.x.hypot(centre.y));
+            // may be off axis), across the hole's axis as the outputs give it.
+            let (x, y, _) = lateral_offset(chain, s, i);
+            lateral = lateral.max(x.hypot(y));
         }
         let f = sim.last_forces();
-        for st in &f.stabilizers {
-            reaction = reaction.max(st.fx.hypot(st.fy));
+        for (a, st) in chain.stabilizers.iter().zip(&f.stabilizers) {
+            let (fx, fy) = stabilizer_lateral(chain, a, st);
+            reaction = reaction.max(fx.hypot(fy));
         }
         wob = wob.max(f.bit.wob);
         if 2 * k >= steps {
@@ -197,7 +199,7 @@ pub fn run_point(
             count += 1;
             // What Sample::capture gives for the bit, without building
             // the whole sample every step.
-            let bit = s.centre(chain, n - 1);
+            let (bit_x, bit_y, _) = lateral_offset(chain, s, n - 1);
             let bit_wob = f.bit_axial_load(sim.setup());
             kpis.push(BitSample {
                 time: s.time,
@@ -206,8 +208,8 @@ pub fn run_point(
                 tob: f.tob(),
                 rop: f.bit.rop,
                 on_bottom: bit_wob > 0.0,
-                lateral_x: bit.x,
-                lateral_y: bit.y,
+                lateral_x: bit_x,
+                lateral_y: bit_y,
             });
         }
     }

@@ -220,3 +220,41 @@ fn a_parquet_table_holds_the_csvs_rows_column_by_column() {
     }
     assert_eq!(failed, 2);
 }
+
+/// In a curved hole the lateral metrics are measured across the hole's
+/// axis, as the outputs give them: the pipe lying on the wall of the
+/// build-and-hold well is off the axis by its clearance (plus the wall's
+/// compliance), not by the well's departure from the vertical.
+#[test]
+fn in_a_curved_hole_the_lateral_metrics_are_across_the_holes_axis() {
+    use drillstring_sim::output::Sample;
+    use drillstring_sim::params::Params;
+    use drillstring_sim::Simulator;
+    let index = |name: &str| METRICS.iter().position(|(m, _)| *m == name).unwrap();
+    let (duration, path) = (0.2, "params/wells/build_and_hold.yaml");
+    let values = run_point(path, &[], &[], &[], duration).expect("the point runs");
+    let (p, _) = Params::load(path, &[]).unwrap();
+    let mut sim = Simulator::new(&p).unwrap();
+    let steps = (duration / p.simulation.time_step).round() as u64;
+    let mut largest = 0.0f64;
+    for _ in 0..steps {
+        sim.step().unwrap();
+        let s = Sample::capture(&sim);
+        for b in &s.bodies {
+            largest = largest.max(b.x.hypot(b.y));
+        }
+    }
+    let got = values[index("max_lateral_displacement")];
+    // The same quantity as the samples' largest offset, to rounding.
+    assert!((got - largest).abs() < 1e-12, "{got} vs {largest}");
+    // The string's clearance (its tool joints in the 8 1/2 in hole) and
+    // what the wall's stiffness lets it in: a few millimetres at most.
+    let sec = &p.string.sections[0];
+    let contact = sec.tool_joint_diameter.unwrap_or(sec.outer_diameter);
+    let clearance =
+        p.well.hole.diameters.iter().fold(0.0f64, |a, d| a.max(*d)) / 2.0 - contact / 2.0;
+    assert!(
+        got > 0.5 * clearance && got < clearance + 0.005,
+        "{got} vs clearance {clearance}"
+    );
+}
