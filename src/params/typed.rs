@@ -324,6 +324,9 @@ fn well(set: &ParamSet, string: &StringParams) -> Result<Well, ParamError> {
         }
         top += s.length;
     }
+    if set.bool("well.wall_contact") {
+        chords_fit_the_hole(string, &survey, &hole)?;
+    }
     let friction = set.f64("well.friction");
     let wall = if set.bool("well.wall_contact") {
         let stat = set.f64("well.static_friction");
@@ -355,6 +358,50 @@ fn well(set: &ParamSet, string: &StringParams) -> Result<Well, ParamError> {
         friction,
         wall,
     })
+}
+
+/// In a curved hole with wall contact, each body is laid as a chord of the
+/// axis: its middle sits l^2 kappa / 8 inside the arc, and that must stay
+/// within the body's clearance or the string starts through the wall. The
+/// error names the section's segment_length and the longest that fits.
+fn chords_fit_the_hole(
+    string: &StringParams,
+    survey: &crate::well::Survey,
+    hole: &crate::well::Hole,
+) -> Result<(), ParamError> {
+    let mut top = 0.0;
+    for s in &string.sections {
+        let bottom = top + s.length;
+        let body = s.length / s.segments as f64;
+        let contact = s.tool_joint_diameter.unwrap_or(s.outer_diameter);
+        for (from, to, kappa) in survey.bends(top, bottom) {
+            let sagitta = body * body * kappa / 8.0;
+            let clearance = (hole.smallest(from, to) - contact) / 2.0;
+            if kappa <= 0.0 || sagitta < clearance {
+                continue;
+            }
+            let (key, value) = if string.sections.len() == 1 && s.name == "string" {
+                ("string.segments".to_string(), Value::Int(s.segments as i64))
+            } else {
+                (
+                    format!("string.sections.{}.segment_length", s.name),
+                    Value::Float(body),
+                )
+            };
+            let longest = (8.0 * clearance / kappa).sqrt();
+            return Err(ParamError::Invalid {
+                key,
+                value: value.to_string(),
+                reason: format!(
+                    "makes {body:.3} m bodies of section `{}`, whose chords sit {sagitta:.4} m inside the hole's axis where it bends at {:.2} deg/30 m between {from:?} and {to:?} m, beyond the {clearance:.4} m clearance there: the string would start through the wall; allowed with well.wall_contact: bodies shorter than {longest:.2} m",
+                    s.name,
+                    kappa.to_degrees() * 30.0
+                ),
+            });
+        }
+        top = bottom;
+    }
+    Ok(())
 }
 
 /// How the hinge dampers are set.

@@ -255,6 +255,24 @@ impl Survey {
         (inclination, azimuth)
     }
 
+    /// The intervals of constant curvature that overlap [top, bottom], each
+    /// as (from, to, curvature in rad/m), clipped to [top, bottom].
+    pub fn bends(&self, top: f64, bottom: f64) -> Vec<(f64, f64, f64)> {
+        let (first, _) = self.locate(top);
+        let (last, _) = self.locate(bottom);
+        (first..=last)
+            .map(|i| {
+                let from = self.stations[i].md.max(top);
+                let to = self
+                    .stations
+                    .get(i + 1)
+                    .map_or(bottom, |b| b.md.min(bottom));
+                (from, to, self.curvature(from))
+            })
+            .filter(|(from, to, _)| to > from)
+            .collect()
+    }
+
     /// Curvature of the axis at `md` (rad/m): the interval's dogleg over its
     /// length.
     pub fn curvature(&self, md: f64) -> f64 {
@@ -361,6 +379,33 @@ mod tests {
             (b - a).y,
             -(b - a).z
         );
+    }
+
+    #[test]
+    fn bends_are_the_intervals_curvatures_clipped_to_the_range() {
+        // Vertical to 800 m, 2.5 deg / 30 m to 50 deg at 1400 m, hold.
+        let s = Survey::new(
+            vec![
+                st(0.0, 0.0, 0.0),
+                st(800.0, 0.0, 0.0),
+                st(1400.0, 50.0, 45.0),
+                st(3000.0, 50.0, 45.0),
+            ],
+            30.0,
+        )
+        .unwrap();
+        let kappa = 50f64.to_radians() / 600.0;
+        let b = s.bends(500.0, 2000.0);
+        assert_eq!(b.len(), 3);
+        assert_eq!((b[0].0, b[0].1, b[0].2), (500.0, 800.0, 0.0));
+        assert_eq!((b[1].0, b[1].1), (800.0, 1400.0));
+        assert!((b[1].2 - kappa).abs() < 1e-15 * kappa.max(1.0));
+        assert_eq!((b[2].0, b[2].1, b[2].2), (1400.0, 2000.0, 0.0));
+        // Within one interval, and past the last station.
+        assert_eq!(s.bends(900.0, 1000.0).len(), 1);
+        let tail = s.bends(2900.0, 3500.0);
+        assert_eq!(tail.len(), 2);
+        assert_eq!((tail[1].0, tail[1].1, tail[1].2), (3000.0, 3500.0, 0.0));
     }
 
     #[test]

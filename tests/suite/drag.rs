@@ -137,7 +137,7 @@ fn the_drag_command_writes_its_table_csv_and_broomstick() {
 
 #[test]
 fn wells_that_cannot_be_right_are_refused_naming_the_key() {
-    let cases: [(&[&str], &[&str]); 5] = [
+    let cases: [(&[&str], &[&str]); 6] = [
         (
             &["well.survey.azimuth=[0.0, 0.0]"],
             &["well.survey.azimuth", "2 values for the 4 stations"],
@@ -157,6 +157,20 @@ fn wells_that_cannot_be_right_are_refused_naming_the_key() {
         (
             &["well.hole.bottoms=[]"],
             &["well.hole.diameters", "one diameter more"],
+        ),
+        // 30 m pipe bodies in the 2.5 deg / 30 m build: their chords sit
+        // 30^2 kappa / 8 = 0.164 m inside the axis, past the tool joints'
+        // (0.2244 - 0.168) / 2 = 0.0282 m clearance in the casing; the
+        // longest that fits is sqrt(8 c / kappa) = 12.45 m.
+        (
+            &["well.wall_contact=true"],
+            &[
+                "string.sections.pipe.segment_length",
+                "= 30.0",
+                "0.1636 m inside",
+                "0.0282 m clearance",
+                "shorter than 12.45 m",
+            ],
         ),
     ];
     for (sets, needles) in cases {
