@@ -20,6 +20,7 @@ mod kpis;
 mod messages;
 mod modal;
 mod params;
+mod reference_stick_slip;
 mod rock_law;
 mod sections;
 mod statics;
