@@ -10,6 +10,17 @@
 # Drilling on bottom at 120 rpm with 100 kN on the bit: the hook carries the
 # string's hung weight (770.2 kN frictionless, `drillstring_sim drag`) less
 # the WOB; Detournay's rock law at the bit.
+#
+# Seen (not a validation result): the bit does not settle. After the
+# start-up it keeps a torsional oscillation at the string's first torsional
+# period (6.3 s): the bit swings between about 5 and 20 rad/s, stick-slip
+# index 0.62 over 40-60 s at 120 rpm, and 0.28 over 60-90 s at 200 rpm. With
+# the wall's friction set to 0 the same run settles (index 0.16 over
+# 40-60 s, falling). The bit's friction does not weaken with speed here, so
+# the energy comes through the coupling of the axial and torsional motion:
+# the bit-rock law's depth of cut and the wall's friction, which splits
+# between axial drag and torque by the contact's sliding direction. Which
+# of the two feeds it has not been pinned down.
 drillstring_sim:
   ros__parameters:
     string:
