@@ -20,7 +20,9 @@
 # the energy comes through the coupling of the axial and torsional motion:
 # the bit-rock law's depth of cut and the wall's friction, which splits
 # between axial drag and torque by the contact's sliding direction. Which
-# of the two feeds it has not been pinned down.
+# of the two feeds it has not been pinned down; not the mud's forces (with
+# mud.hydraulic_forces off and the hook load set for the same WOB it
+# oscillates as much, index 0.72).
 drillstring_sim:
   ros__parameters:
     string:
