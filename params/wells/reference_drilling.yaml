@@ -14,15 +14,19 @@
 # Seen (not a validation result): the bit does not settle. After the
 # start-up it keeps a torsional oscillation at the string's first torsional
 # period (6.3 s): the bit swings between about 5 and 20 rad/s, stick-slip
-# index 0.62 over 40-60 s at 120 rpm, and 0.28 over 60-90 s at 200 rpm. With
-# the wall's friction set to 0 the same run settles (index 0.16 over
-# 40-60 s, falling). The bit's friction does not weaken with speed here, so
-# the energy comes through the coupling of the axial and torsional motion:
-# the bit-rock law's depth of cut and the wall's friction, which splits
-# between axial drag and torque by the contact's sliding direction. Which
-# of the two feeds it has not been pinned down; not the mud's forces (with
-# mud.hydraulic_forces off and the hook load set for the same WOB it
-# oscillates as much, index 0.72).
+# index 0.62 over 40-60 s at 120 rpm, and 0.28 over 60-90 s at 200 rpm.
+# The bit's friction does not weaken with speed here; the loop that feeds
+# it needs both the wall's friction and the rock law, each of which alone
+# lets the ringing die out (index 0.16-0.20 over 40-60 s, falling):
+# - the wall's friction set to 0, the rock law kept: settles;
+# - the wall's friction kept, the bit a constant 92 kN WOB and 7.9 kN m
+#   torque (bit.axial load, rock.thesis_torque): settles;
+# - the mud's forces off (hook load set for the same WOB): oscillates as
+#   much (0.72).
+# So the WOB follows the pipe's rotation (rotation cuts the wall's axial
+# drag, validation.md), and the bit's torque follows the WOB through the
+# string's axial dynamics: a physical axial-torsional loop, not a
+# velocity-weakening one. Lower the WOB or use soft_speed/z_torque to damp it.
 drillstring_sim:
   ros__parameters:
     string:
