@@ -26,7 +26,7 @@
 # So the WOB follows the pipe's rotation (rotation cuts the wall's axial
 # drag, validation.md), and the bit's torque follows the WOB through the
 # string's axial dynamics: a physical axial-torsional loop, not a
-# velocity-weakening one. Lower the WOB or use soft_speed/z_torque to damp it.
+# velocity-weakening one. At 50 kN it is weaker (index 0.33 over 40-60 s).
 drillstring_sim:
   ros__parameters:
     string:
