@@ -81,6 +81,21 @@ pub fn window(samples: &[Sample], t0: f64, t1: f64) -> Vec<Sample> {
 }
 
 /// Relative difference |a - b| / |b|.
+/// Runs `sim` to sim time `t` and returns (time, bit speed about its axis)
+/// every 10 steps.
+pub fn bit_speeds_to(sim: &mut Simulator, t: f64) -> Vec<(f64, f64)> {
+    let mut out = Vec::new();
+    let h = sim.time_step();
+    while sim.state().time < t - h / 2.0 {
+        sim.step().expect("step");
+        if sim.state().steps % 10 == 0 {
+            let bit = sim.state().bodies.last().map_or(f64::NAN, |b| b.omega.z);
+            out.push((sim.state().time, bit));
+        }
+    }
+    out
+}
+
 pub fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / b.abs()
 }

@@ -7,24 +7,10 @@
 
 use crate::common;
 
-use common::{crossing_frequency, scenario};
+use common::{bit_speeds_to as bit_speeds, crossing_frequency, scenario};
 use drillstring_sim::Simulator;
 
 const SCENARIO: &str = "wells/reference_stick_slip";
-
-/// Runs `sim` to `t` and returns (time, bit speed) every 10 steps.
-fn bit_speeds(sim: &mut Simulator, t: f64) -> Vec<(f64, f64)> {
-    let mut out = Vec::new();
-    let h = sim.time_step();
-    while sim.state().time < t - h / 2.0 {
-        sim.step().expect("step");
-        if sim.state().steps % 10 == 0 {
-            let bit = sim.state().bodies.last().map_or(f64::NAN, |b| b.omega.z);
-            out.push((sim.state().time, bit));
-        }
-    }
-    out
-}
 
 /// (min, max, mean) of the bit speed over [t0, t1].
 fn range(samples: &[(f64, f64)], t0: f64, t1: f64) -> (f64, f64, f64) {

@@ -8,7 +8,7 @@
 
 use crate::common;
 
-use common::{rel, scenario, upward_crossings};
+use common::{bit_speeds_to as run_to, rel, scenario, upward_crossings};
 use drillstring_sim::dynamics::solver::StepError;
 use drillstring_sim::inputs::{InputLimits, Inputs};
 use drillstring_sim::model::Model;
@@ -25,10 +25,6 @@ fn top_speed(sim: &Simulator) -> f64 {
     sim.state().bodies[0].omega.z
 }
 
-fn bit_speed(sim: &Simulator) -> f64 {
-    sim.state().bodies.last().map_or(f64::NAN, |b| b.omega.z)
-}
-
 fn switch(sim: &mut Simulator, controller: DriveController, setpoint: f64) {
     let inputs = Inputs {
         drive: DriveCommand {
@@ -39,19 +35,6 @@ fn switch(sim: &mut Simulator, controller: DriveController, setpoint: f64) {
         ..*sim.inputs()
     };
     sim.set_inputs(inputs);
-}
-
-/// Runs to `t` and returns (time, bit speed) every 10 steps.
-fn run_to(sim: &mut Simulator, t: f64) -> Vec<(f64, f64)> {
-    let mut out = Vec::new();
-    let h = sim.time_step();
-    while sim.state().time < t - h / 2.0 {
-        sim.step().expect("step");
-        if sim.state().steps % 10 == 0 {
-            out.push((sim.state().time, bit_speed(sim)));
-        }
-    }
-    out
 }
 
 /// Mean bit speed of the samples from `t0` on.
