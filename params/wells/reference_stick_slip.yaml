@@ -10,8 +10,13 @@
 # Stick-slip: on bottom at 60 rpm with 100 kN on the bit and a
 # velocity-weakening bit (static 0.8, dynamic 0.4 over 2 rad/s) under a
 # stiff speed loop: the bit sticks and slips with a period about that of
-# the string's first torsional mode. Switch top_drive.controller to
-# soft_speed or z_torque (or at run time) to damp it.
+# the string's first torsional mode (6.58 s against 6.47 s). Switched to
+# z_torque at run time (a speed_setpoint naming it) it stops: after a
+# switch at 20 s the index was 0.002 over 40-50 s, at the setpoint.
+# soft_speed at its published tuning does not stop it (0.69-0.81), as on
+# the vertical string (docs/rig.md). Do not start on z_torque: its mean
+# torque builds up from zero and the string sticks (about 45 s on
+# reference_drilling).
 drillstring_sim:
   ros__parameters:
     string:
