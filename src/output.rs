@@ -8,7 +8,7 @@ use std::fmt::Write as _;
 use nalgebra::Vector3;
 
 use crate::dynamics::forces::StabilizerForce;
-use crate::dynamics::{Simulator, State};
+use crate::dynamics::Simulator;
 use crate::model::chain::{Chain, Support};
 use crate::rig::sensors::SurfaceTruth;
 
@@ -128,15 +128,18 @@ impl SurfaceTruth {
     }
 }
 
-/// Body `i`'s geometric centre across the hole's axis (m) and the
+/// Body `i`'s geometric centre `c` across the hole's axis (m) and the
 /// direction "up along the hole" there. In a curved hole: at the foot of
 /// the perpendicular from the centre, in the hole's high-side frame; in the
 /// vertical hole: the inertial x and y (up is Z, given as `None`).
-pub fn lateral_offset(chain: &Chain, state: &State, i: usize) -> (f64, f64, Option<Vector3<f64>>) {
-    let c = state.centre(chain, i);
+pub fn lateral_offset(
+    chain: &Chain,
+    c: &Vector3<f64>,
+    i: usize,
+) -> (f64, f64, Option<Vector3<f64>>) {
     match &chain.hole {
         Some(h) => {
-            let foot = h.project(&c, chain.body_depth(i));
+            let foot = h.project(c, chain.body_depth(i));
             let [high, right, up] = h.high_side_frame(foot.md);
             let e = foot.across(&(c - foot.point));
             (e.dot(&high), e.dot(&right), Some(up))
@@ -169,8 +172,8 @@ impl Sample {
         let n = chain.body_count();
         let bodies = (0..n)
             .map(|i| {
-                let (x, y, up) = lateral_offset(chain, state, i);
                 let c = state.centre(chain, i);
+                let (x, y, up) = lateral_offset(chain, &c, i);
                 let c0 = initial.centre(chain, i);
                 BodySample {
                     x,

@@ -179,11 +179,13 @@ pub fn run_point(
     for k in 0..steps {
         sim.step().map_err(|e| e.to_string())?;
         let (s, chain) = (sim.state(), sim.chain());
+        let mut bit_offset = (0.0, 0.0);
         for i in 0..n {
             // The geometric centre, not the centre of gravity (the bit's
             // may be off axis), across the hole's axis as the outputs give it.
-            let (x, y, _) = lateral_offset(chain, s, i);
+            let (x, y, _) = lateral_offset(chain, &s.centre(chain, i), i);
             lateral = lateral.max(x.hypot(y));
+            bit_offset = (x, y);
         }
         let f = sim.last_forces();
         for (a, st) in chain.stabilizers.iter().zip(&f.stabilizers) {
@@ -199,7 +201,6 @@ pub fn run_point(
             count += 1;
             // What Sample::capture gives for the bit, without building
             // the whole sample every step.
-            let (bit_x, bit_y, _) = lateral_offset(chain, s, n - 1);
             let bit_wob = f.bit_axial_load(sim.setup());
             kpis.push(BitSample {
                 time: s.time,
@@ -208,8 +209,8 @@ pub fn run_point(
                 tob: f.tob(),
                 rop: f.bit.rop,
                 on_bottom: bit_wob > 0.0,
-                lateral_x: bit_x,
-                lateral_y: bit_y,
+                lateral_x: bit_offset.0,
+                lateral_y: bit_offset.1,
             });
         }
     }

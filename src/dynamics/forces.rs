@@ -987,7 +987,7 @@ pub fn energy(chain: &Chain, setup: &LoadSetup, cfg: &Config, hole_bottom: f64) 
     let bottom = cfg.position[n - 1] + f.arm_bot[n - 1];
     let z_bit = match &f.ends {
         Some(e) => e.bottom.along(&bottom, &Vector3::zeros()).0,
-        None => cfg.position[n - 1].z + f.arm_bot[n - 1].z,
+        None => bottom.z,
     };
     if let Some(law) = &setup.bit_rock {
         let pen = (hole_bottom - z_bit).max(0.0);

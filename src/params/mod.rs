@@ -108,6 +108,14 @@ pub struct SectionParams {
     pub shear_modulus: Option<f64>,
 }
 
+impl SectionParams {
+    /// The diameter that touches the wall (m): the tool joints', else the
+    /// tube's.
+    pub fn contact_diameter(&self) -> f64 {
+        self.tool_joint_diameter.unwrap_or(self.outer_diameter)
+    }
+}
+
 /// How the hinge (internal) dampers are set.
 #[derive(Debug, Clone, PartialEq)]
 pub enum HingeDamping {

@@ -308,7 +308,7 @@ fn well(set: &ParamSet, string: &StringParams) -> Result<Well, ParamError> {
     let hole = crate::well::Hole { bottoms, diameters };
     let mut top = 0.0;
     for s in &string.sections {
-        let contact = s.tool_joint_diameter.unwrap_or(s.outer_diameter);
+        let contact = s.contact_diameter();
         let smallest = hole.smallest(top, top + s.length);
         if contact >= smallest {
             return Err(ParamError::Invalid {
@@ -324,11 +324,9 @@ fn well(set: &ParamSet, string: &StringParams) -> Result<Well, ParamError> {
         }
         top += s.length;
     }
-    if set.bool("well.wall_contact") {
-        chords_fit_the_hole(string, &survey, &hole)?;
-    }
     let friction = set.f64("well.friction");
     let wall = if set.bool("well.wall_contact") {
+        chords_fit_the_hole(string, &survey, &hole)?;
         let stat = set.f64("well.static_friction");
         if stat != 0.0 && stat < friction {
             return Err(ParamError::Invalid {
@@ -373,7 +371,7 @@ fn chords_fit_the_hole(
     for s in &string.sections {
         let bottom = top + s.length;
         let body = s.length / s.segments as f64;
-        let contact = s.tool_joint_diameter.unwrap_or(s.outer_diameter);
+        let contact = s.contact_diameter();
         for (from, to, kappa) in survey.bends(top, bottom) {
             let sagitta = body * body * kappa / 8.0;
             let clearance = (hole.smallest(from, to) - contact) / 2.0;
@@ -768,7 +766,7 @@ fn stabilizers_in_hole(
             d <= top
         });
         let Some(sec) = section else { continue };
-        let contact = sec.tool_joint_diameter.unwrap_or(sec.outer_diameter);
+        let contact = sec.contact_diameter();
         let hole = well.hole.diameter(d);
         let tube = (hole - contact) / 2.0;
         if s.clearance >= tube {

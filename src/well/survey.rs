@@ -267,7 +267,7 @@ impl Survey {
                     .stations
                     .get(i + 1)
                     .map_or(bottom, |b| b.md.min(bottom));
-                (from, to, self.curvature(from))
+                (from, to, self.interval_curvature(i))
             })
             .filter(|(from, to, _)| to > from)
             .collect()
@@ -276,7 +276,12 @@ impl Survey {
     /// Curvature of the axis at `md` (rad/m): the interval's dogleg over its
     /// length.
     pub fn curvature(&self, md: f64) -> f64 {
-        let (i, _) = self.locate(md);
+        self.interval_curvature(self.locate(md).0)
+    }
+
+    /// Curvature of interval `i` (from station i to the next; 0 past the
+    /// last station).
+    fn interval_curvature(&self, i: usize) -> f64 {
         let (_, _, beta) = self.tangents(i);
         match self.stations.get(i + 1) {
             Some(b) => beta / (b.md - self.stations[i].md),
