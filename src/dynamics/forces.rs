@@ -6,6 +6,8 @@
 
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 
+use super::hinges::{self, HingeOut, HingeTable, Sides};
+use super::soa::{cross, mat_vec, matrix, rotation, Vec3s};
 use crate::inputs::Inputs;
 use crate::loads::rock::{thesis_torque, BitRockState};
 use crate::model::{AxisFrame, Chain, Joint, LoadSetup, Support};
@@ -289,10 +291,20 @@ fn joint_on(j: &Joint, a: &Side, b: &Side, axis: Option<Vector3<f64>>) -> JointO
 #[derive(Debug, Clone)]
 pub struct Forces {
     pub eval: ForceEval,
-    omega_world: Vec<Vector3<f64>>,
-    axis: Vec<Vector3<f64>>,
-    arm_top: Vec<Vector3<f64>>,
-    arm_bot: Vec<Vector3<f64>>,
+    /// Each body's hinge points, axis, inertial angular velocity and
+    /// orientation (one array per component).
+    sides: Sides,
+    /// Each body's arms from its centre of gravity to its top and bottom
+    /// hinge points: in its own frame (fixed) and inertial.
+    local_top: Vec<[f64; 3]>,
+    local_bottom: Vec<[f64; 3]>,
+    arms_top: Vec3s,
+    arms_bottom: Vec3s,
+    /// The hinges as arrays, and what they did (None: a hinge without
+    /// rotational stiffness or damping; each hinge then goes through
+    /// [`joint`]).
+    hinge_table: Option<HingeTable>,
+    hinge_out: HingeOut,
     /// In a curved hole (empty in the vertical one): each support's frame
     /// of the axis at its reference depth, where its projection starts,
     /// and the frame at the foot of the perpendicular from its contact
@@ -340,12 +352,16 @@ impl Forces {
             ),
             None => (Vec::new(), None),
         };
+        let arms: Vec<_> = chain.bodies.iter().map(|b| b.hinge_arms()).collect();
         Forces {
             eval: ForceEval::new(chain),
-            omega_world: vec![Vector3::zeros(); n],
-            axis: vec![Vector3::z(); n],
-            arm_top: vec![Vector3::zeros(); n],
-            arm_bot: vec![Vector3::zeros(); n],
+            sides: Sides::new(n),
+            local_top: arms.iter().map(|a| [a.0.x, a.0.y, a.0.z]).collect(),
+            local_bottom: arms.iter().map(|a| [a.1.x, a.1.y, a.1.z]).collect(),
+            arms_top: Vec3s::filled(n, Vector3::zeros()),
+            arms_bottom: Vec3s::filled(n, Vector3::zeros()),
+            hinge_table: HingeTable::new(&chain.hinges),
+            hinge_out: HingeOut::new(chain.hinges.len()),
             frames: reference_frames.clone(),
             found_from: vec![Vector3::repeat(f64::NAN); reference_frames.len()],
             reference_frames,
@@ -397,33 +413,94 @@ impl Forces {
     }
 
     /// Rotation, axis, inertial angular velocity and hinge arms of every
-    /// body for a configuration.
-    fn kinematics(&mut self, chain: &Chain, cfg: &Config) {
-        for (i, body) in chain.bodies.iter().enumerate() {
-            let r = cfg.orientation[i].to_rotation_matrix().into_inner();
-            let (at, ab) = body.hinge_arms();
-            self.eval.rotation[i] = r;
-            self.omega_world[i] = r * cfg.omega[i];
-            self.axis[i] = r.column(2).into_owned();
-            self.arm_top[i] = r * at;
-            self.arm_bot[i] = r * ab;
+    /// body for a configuration, and its hinge points' positions and
+    /// velocities (nalgebra's arithmetic, component by component: see
+    /// `soa`).
+    fn kinematics(&mut self, cfg: &Config) {
+        let n = self.local_top.len();
+        let sd = &mut self.sides;
+        // Every array cut to n entries, so that the loop indexes without
+        // bounds checks.
+        let (cq, cx, cv, cw) = (
+            &cfg.orientation[..n],
+            &cfg.position[..n],
+            &cfg.velocity[..n],
+            &cfg.omega[..n],
+        );
+        let (lt, lb, rot) = (
+            &self.local_top[..n],
+            &self.local_bottom[..n],
+            &mut self.eval.rotation[..n],
+        );
+        let (tpx, tpy, tpz) = sd.top_p.first_mut(n);
+        let (tux, tuy, tuz) = sd.top_u.first_mut(n);
+        let (bpx, bpy, bpz) = sd.bottom_p.first_mut(n);
+        let (bux, buy, buz) = sd.bottom_u.first_mut(n);
+        let (nx, ny, nz) = sd.axis.first_mut(n);
+        let (ox, oy, oz) = sd.omega.first_mut(n);
+        let (atx, aty, atz) = self.arms_top.first_mut(n);
+        let (abx, aby, abz) = self.arms_bottom.first_mut(n);
+        let (qw, qi, qj, qk) = (
+            &mut sd.q.w[..n],
+            &mut sd.q.i[..n],
+            &mut sd.q.j[..n],
+            &mut sd.q.k[..n],
+        );
+        for i in 0..n {
+            let q = &cq[i];
+            let r = rotation(q.w, q.i, q.j, q.k);
+            rot[i] = matrix(&r);
+            let (x, v, w) = (cx[i], cv[i], cw[i]);
+            let om = mat_vec(&r, [w.x, w.y, w.z]);
+            let at = mat_vec(&r, lt[i]);
+            let ab = mat_vec(&r, lb[i]);
+            let (ut, ub) = (cross(om, at), cross(om, ab));
+            (tpx[i], tpy[i], tpz[i]) = (x.x + at[0], x.y + at[1], x.z + at[2]);
+            (tux[i], tuy[i], tuz[i]) = (v.x + ut[0], v.y + ut[1], v.z + ut[2]);
+            (bpx[i], bpy[i], bpz[i]) = (x.x + ab[0], x.y + ab[1], x.z + ab[2]);
+            (bux[i], buy[i], buz[i]) = (v.x + ub[0], v.y + ub[1], v.z + ub[2]);
+            (nx[i], ny[i], nz[i]) = (r[0][2], r[1][2], r[2][2]);
+            (ox[i], oy[i], oz[i]) = (om[0], om[1], om[2]);
+            (qw[i], qi[i], qj[i], qk[i]) = (q.w, q.i, q.j, q.k);
+            (atx[i], aty[i], atz[i]) = (at[0], at[1], at[2]);
+            (abx[i], aby[i], abz[i]) = (ab[0], ab[1], ab[2]);
         }
     }
 
     #[inline]
+    fn omega_world(&self, i: usize) -> Vector3<f64> {
+        self.sides.omega.get(i)
+    }
+
+    #[inline]
+    fn axis(&self, i: usize) -> Vector3<f64> {
+        self.sides.axis.get(i)
+    }
+
+    #[inline]
+    fn arm_top(&self, i: usize) -> Vector3<f64> {
+        self.arms_top.get(i)
+    }
+
+    #[inline]
+    fn arm_bot(&self, i: usize) -> Vector3<f64> {
+        self.arms_bottom.get(i)
+    }
+
+    #[inline]
     fn side(&self, cfg: &Config, i: usize, top: bool) -> Side {
-        let arm = if top {
-            self.arm_top[i]
+        let sd = &self.sides;
+        let (p, u) = if top {
+            (sd.top_p.get(i), sd.top_u.get(i))
         } else {
-            self.arm_bot[i]
+            (sd.bottom_p.get(i), sd.bottom_u.get(i))
         };
-        let w = self.omega_world[i];
         Side {
-            p: cfg.position[i] + arm,
-            u: cfg.velocity[i] + w.cross(&arm),
-            n: self.axis[i],
+            p,
+            u,
+            n: self.axis(i),
             q: cfg.orientation[i],
-            w,
+            w: self.omega_world(i),
         }
     }
 
@@ -441,7 +518,7 @@ impl Forces {
         if self.ends.is_some() && !self.frozen {
             self.locate(chain, |i| (cfg.position[i], cfg.orientation[i]));
         }
-        self.kinematics(chain, cfg);
+        self.kinematics(cfg);
         self.gravity_and_drag(chain, setup, cfg);
         self.hinges(chain, cfg);
         self.anchors(chain, cfg);
@@ -460,7 +537,7 @@ impl Forces {
         if self.ends.is_some() {
             // In a curved hole the drag splits along each body's own axis.
             for (i, body) in chain.bodies.iter().enumerate() {
-                let (a, v, w) = (self.axis[i], cfg.velocity[i], self.omega_world[i]);
+                let (a, v, w) = (self.axis(i), cfg.velocity[i], self.omega_world(i));
                 let va = a.dot(&v);
                 self.eval.force[i] = -(v - a * va) * body.drag_lateral
                     - a * (body.drag_axial * va)
@@ -470,7 +547,7 @@ impl Forces {
             return;
         }
         for (i, body) in chain.bodies.iter().enumerate() {
-            let w = self.omega_world[i];
+            let w = self.omega_world(i);
             let v = cfg.velocity[i];
             self.eval.force[i] = Vector3::new(
                 -body.drag_lateral * v.x,
@@ -481,8 +558,14 @@ impl Forces {
         }
     }
 
-    /// The parasitic elements between consecutive bodies.
+    /// The parasitic elements between consecutive bodies: all at once
+    /// (`hinges`), or one [`joint`] at a time.
     fn hinges(&mut self, chain: &Chain, cfg: &Config) {
+        if let Some(table) = &self.hinge_table {
+            hinges::evaluate(table, &self.sides, &mut self.hinge_out);
+            self.apply_hinges();
+            return;
+        }
         for (j, hinge) in chain.hinges.iter().enumerate() {
             let a = self.side(cfg, j, false);
             let b = self.side(cfg, j + 1, true);
@@ -524,7 +607,7 @@ impl Forces {
             let a = top_ground;
             let b = self.side(cfg, 0, true);
             let out = joint_on(&chain.top_anchor, &a, &b, top_axis);
-            let arm = self.arm_top[0];
+            let arm = self.arm_top(0);
             self.eval.force[0] += out.f_b;
             self.eval.torque[0] += arm.cross(&out.f_b) + out.t_b;
             self.eval.top_axial_force = out.f_b.z;
@@ -535,7 +618,7 @@ impl Forces {
             let a = self.side(cfg, n - 1, false);
             let b = bottom_ground;
             let out = joint_on(&chain.bottom_anchor, &a, &b, bottom_axis);
-            let arm = self.arm_bot[n - 1];
+            let arm = self.arm_bot(n - 1);
             self.eval.force[n - 1] -= out.f_b;
             self.eval.torque[n - 1] += arm.cross(&(-out.f_b)) + out.t_a;
             self.eval.bottom_axial_force = match &self.ends {
@@ -560,7 +643,7 @@ impl Forces {
         for (j, pa) in chain.hinge_pressure_area.iter().enumerate() {
             // The cut faces at a bend of a curved hole's string: their net
             // force, across the mean axis, half on each side's hinge point.
-            let kink = (self.axis[j] - self.axis[j + 1]) * (0.5 * pa);
+            let kink = (self.axis(j) - self.axis(j + 1)) * (0.5 * pa);
             self.point_force(j, false, kink);
             self.point_force(j + 1, true, kink);
         }
@@ -599,7 +682,8 @@ impl Forces {
             0.0
         };
         if self.ends.is_some() {
-            self.eval.torque[0] += self.axis[0] * self.eval.surface_torque;
+            let t = self.axis(0) * self.eval.surface_torque;
+            self.eval.torque[0] += t;
         } else {
             self.eval.torque[0].z += self.eval.surface_torque;
         }
@@ -616,15 +700,15 @@ impl Forces {
         let bit_omega = cfg.omega[n - 1].z;
         self.eval.bit = match &setup.bit_rock {
             Some(law) => {
-                let arm = self.arm_bot[n - 1];
+                let arm = self.arm_bot(n - 1);
                 let (z_bit, v_bit) = match &self.ends {
                     Some(e) => e.bottom.along(
                         &(cfg.position[n - 1] + arm),
-                        &(cfg.velocity[n - 1] + self.omega_world[n - 1].cross(&arm)),
+                        &(cfg.velocity[n - 1] + self.omega_world(n - 1).cross(&arm)),
                     ),
                     None => (
                         cfg.position[n - 1].z + arm.z,
-                        cfg.velocity[n - 1].z + self.omega_world[n - 1].cross(&arm).z,
+                        cfg.velocity[n - 1].z + self.omega_world(n - 1).cross(&arm).z,
                     ),
                 };
                 let inc = &ctx.incidents;
@@ -661,7 +745,8 @@ impl Forces {
         self.eval.thesis_tob = tt;
         self.eval.thesis_tob_slope = tt_slope;
         if self.ends.is_some() {
-            self.eval.torque[n - 1] -= self.axis[n - 1] * (self.eval.bit.tob + tt);
+            let t = self.axis(n - 1) * (self.eval.bit.tob + tt);
+            self.eval.torque[n - 1] -= t;
         } else {
             self.eval.torque[n - 1].z -= self.eval.bit.tob + tt;
         }
@@ -772,7 +857,7 @@ impl Forces {
         let local = Vector3::new(0.0, 0.0, sup.axial_offset) - chain.bodies[i].cg_offset;
         let arm = self.eval.rotation[i] * local;
         let p = cfg.position[i] + arm;
-        let u = cfg.velocity[i] + self.omega_world[i].cross(&arm);
+        let u = cfg.velocity[i] + self.omega_world(i).cross(&arm);
         if let Some(frame) = self.frames.get(index).copied() {
             return self.curved_support(sup, &frame, i, arm, p, u, cfg);
         }
@@ -825,7 +910,7 @@ impl Forces {
         };
         if let Some(law) = &sup.friction {
             let q = arm + n * sup.radius;
-            let v = cfg.velocity[i] + self.omega_world[i].cross(&q);
+            let v = cfg.velocity[i] + self.omega_world(i).cross(&q);
             let slide = v - n * n.dot(&v);
             let ff = law.force(push, &slide);
             self.eval.force[i] += ff;
@@ -841,7 +926,7 @@ impl Forces {
                     wall.tangential_friction = Vector3::z().cross(&n).dot(&ff);
                 }
             }
-            wall.friction_torque = t.dot(&self.axis[i]);
+            wall.friction_torque = t.dot(&self.axis(i));
         }
         (f, wall)
     }
@@ -884,12 +969,33 @@ impl Forces {
         self.press(sup, i, arm, n, push, Some(-frame.tangent), cfg)
     }
 
+    /// Adds what `hinges::evaluate` found to the bodies, in the order
+    /// the per-joint loop adds it: body i gets the hinge above it (as its
+    /// side b), then the hinge below (as its side a).
+    fn apply_hinges(&mut self) {
+        let out = &self.hinge_out;
+        let m = self.eval.hinge_torque.len();
+        for j in 0..m {
+            let f = out.f_b.get(j);
+            let (t_a, t_b) = (out.t_a.get(j), out.t_b.get(j));
+            let (arm_a, arm_b) = (self.arms_bottom.get(j), self.arms_top.get(j + 1));
+            self.eval.force[j] -= f;
+            self.eval.torque[j] += arm_a.cross(&(-f)) + t_a;
+            self.eval.force[j + 1] += f;
+            self.eval.torque[j + 1] += arm_b.cross(&f) + t_b;
+        }
+        self.eval
+            .hinge_compression
+            .copy_from_slice(&out.compression[..m]);
+        self.eval.hinge_torque.copy_from_slice(&out.torque[..m]);
+    }
+
     fn apply_joint(&mut self, a: usize, b: Option<usize>, out: &JointOut) {
-        let arm_a = self.arm_bot[a];
+        let arm_a = self.arm_bot(a);
         self.eval.force[a] -= out.f_b;
         self.eval.torque[a] += arm_a.cross(&(-out.f_b)) + out.t_a;
         if let Some(b) = b {
-            let arm_b = self.arm_top[b];
+            let arm_b = self.arm_top(b);
             self.eval.force[b] += out.f_b;
             self.eval.torque[b] += arm_b.cross(&out.f_b) + out.t_b;
         }
@@ -898,9 +1004,9 @@ impl Forces {
     /// A force at body i's top (or bottom) hinge point.
     fn point_force(&mut self, i: usize, top: bool, f: Vector3<f64>) {
         let arm = if top {
-            self.arm_top[i]
+            self.arm_top(i)
         } else {
-            self.arm_bot[i]
+            self.arm_bot(i)
         };
         self.eval.force[i] += f;
         self.eval.torque[i] += arm.cross(&f);
@@ -935,7 +1041,7 @@ fn joint_energy_on(j: &Joint, a: &Side, b: &Side, axis: Option<Vector3<f64>>) ->
 pub fn energy(chain: &Chain, setup: &LoadSetup, cfg: &Config, hole_bottom: f64) -> f64 {
     let n = chain.body_count();
     let mut f = Forces::new(chain);
-    f.kinematics(chain, cfg);
+    f.kinematics(cfg);
     f.locate(chain, |i| (cfg.position[i], cfg.orientation[i]));
     let [(top_ground, top_axis), (bottom_ground, bottom_axis)] = f.grounds(chain);
     let mut e = 0.0;
@@ -984,7 +1090,7 @@ pub fn energy(chain: &Chain, setup: &LoadSetup, cfg: &Config, hole_bottom: f64) 
         e += 0.5 * sup.stiffness * over * over;
     }
     // The bit's coordinate along the hole (its z in the vertical hole).
-    let bottom = cfg.position[n - 1] + f.arm_bot[n - 1];
+    let bottom = cfg.position[n - 1] + f.arm_bot(n - 1);
     let z_bit = match &f.ends {
         Some(e) => e.bottom.along(&bottom, &Vector3::zeros()).0,
         None => bottom.z,
@@ -1000,4 +1106,77 @@ pub fn energy(chain: &Chain, setup: &LoadSetup, cfg: &Config, hole_bottom: f64) 
         e -= setup.bit_load * z_bit;
     }
     e
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dynamics::rotation::expmap;
+    use crate::dynamics::Simulator;
+    use crate::params::Params;
+
+    /// The hinges evaluated four at a time (`hinges`) give the per-joint
+    /// loop's forces, torques and hinge loads bit for bit, on a chain bent,
+    /// twisted and moving in every direction (each body displaced and
+    /// turned by a different amount), at 30 bodies and at 31 (a last lane
+    /// of three hinges padded with a still body).
+    #[test]
+    fn the_hinges_at_once_are_the_joints_one_at_a_time() {
+        for segments in [30usize, 31] {
+            let set = [format!("string.segments={segments}")];
+            let (p, _) = Params::load("params/default.yaml", &set).unwrap();
+            let sim = Simulator::new(&p).unwrap();
+            let (model, state, inputs) = (sim.model(), sim.state(), sim.inputs());
+            let n = model.chain.body_count();
+            let wobble = |i: usize, k: usize| ((i * 7 + k * 13) as f64 * 0.37).sin();
+            let b = &state.bodies;
+            let position: Vec<_> = (0..n)
+                .map(|i| {
+                    b[i].position + Vector3::new(wobble(i, 0), wobble(i, 1), wobble(i, 2)) * 1e-3
+                })
+                .collect();
+            let velocity: Vec<_> = (0..n)
+                .map(|i| Vector3::new(wobble(i, 3), wobble(i, 4), wobble(i, 5)))
+                .collect();
+            let orientation: Vec<_> = (0..n)
+                .map(|i| {
+                    let turn =
+                        Vector3::new(wobble(i, 6) * 1e-2, wobble(i, 7) * 1e-2, wobble(i, 8) * 3.0);
+                    b[i].orientation * expmap(turn)
+                })
+                .collect();
+            let omega: Vec<_> = (0..n)
+                .map(|i| Vector3::new(wobble(i, 9), wobble(i, 10), 5.0 + wobble(i, 11)))
+                .collect();
+            let cfg = Config {
+                position: &position,
+                velocity: &velocity,
+                orientation: &orientation,
+                omega: &omega,
+            };
+            let ctx = StepContext::quiet(p.simulation.time_step, state.hole_bottom);
+            let mut at_once = Forces::new(&model.chain);
+            assert!(at_once.hinge_table.is_some());
+            at_once.evaluate(&model.chain, &model.setup, inputs, &ctx, &cfg);
+            let mut one_by_one = Forces::new(&model.chain);
+            one_by_one.hinge_table = None;
+            one_by_one.evaluate(&model.chain, &model.setup, inputs, &ctx, &cfg);
+            let bits = |e: &ForceEval| -> Vec<u64> {
+                e.force
+                    .iter()
+                    .chain(&e.torque)
+                    .flat_map(|v| v.iter().copied().collect::<Vec<_>>())
+                    .chain(e.hinge_compression.iter().copied())
+                    .chain(e.hinge_torque.iter().copied())
+                    .map(f64::to_bits)
+                    .collect()
+            };
+            assert_eq!(
+                bits(&at_once.eval),
+                bits(&one_by_one.eval),
+                "{segments} bodies"
+            );
+            assert!(at_once.eval.hinge_torque.iter().any(|t| t.abs() > 1.0));
+        }
+    }
 }

@@ -1,0 +1,304 @@
+//! The hinges between consecutive bodies, all at once: the element of
+//! `forces::joint` (the gap's spring-damper split along the mean axis,
+//! bending and torsion from the relative rotation, their dampers) for every
+//! hinge of a chain, four hinges at a time in the lanes of a SIMD vector
+//! (`wide::f64x4`: two SSE2 registers, or one AVX register where the
+//! build enables it). Each lane does `joint`'s arithmetic, operation for
+//! operation (IEEE addition, multiplication and sign flips are exact per
+//! lane), so the results are the same bit for bit; the arrays are padded
+//! to whole lanes with a still, unloaded body.
+
+use wide::{f64x4, CmpLt};
+
+use super::soa::{Quats, Vec3s};
+use crate::model::Joint;
+
+/// Hinges per SIMD vector.
+const LANES: usize = 4;
+
+/// `m` rounded up to whole lanes.
+fn padded(m: usize) -> usize {
+    m.div_ceil(LANES) * LANES
+}
+
+/// How many entries the body arrays of a chain of `n` bodies have: the
+/// hinges' lanes reach one body past their last hinge.
+pub fn padded_bodies(n: usize) -> usize {
+    padded(n.saturating_sub(1)) + 1
+}
+
+/// The hinges' stiffnesses and dampers, one array per coefficient.
+#[derive(Debug, Clone)]
+pub struct HingeTable {
+    /// Hinges in the chain (the arrays hold whole lanes).
+    hinges: usize,
+    k_axial: Vec<f64>,
+    k_transverse: Vec<f64>,
+    c_axial: Vec<f64>,
+    c_transverse: Vec<f64>,
+    k_bending: Vec<f64>,
+    k_torsional: Vec<f64>,
+    c_bending: Vec<f64>,
+    c_torsional: Vec<f64>,
+}
+
+impl HingeTable {
+    /// The table of `hinges`, or None when a hinge has no rotational
+    /// stiffness or no rotational damping (`joint` skips those terms, and
+    /// such a chain keeps the per-joint path).
+    pub fn new(hinges: &[Joint]) -> Option<HingeTable> {
+        let full = hinges.iter().all(|j| {
+            (j.k_bending != 0.0 || j.k_torsional != 0.0)
+                && (j.c_bending != 0.0 || j.c_torsional != 0.0)
+        });
+        if !full || hinges.is_empty() {
+            return None;
+        }
+        let m = padded(hinges.len());
+        let col = |f: fn(&Joint) -> f64| {
+            let mut c: Vec<f64> = hinges.iter().map(f).collect();
+            c.resize(m, 0.0);
+            c
+        };
+        Some(HingeTable {
+            hinges: hinges.len(),
+            k_axial: col(|j| j.k_axial),
+            k_transverse: col(|j| j.k_transverse),
+            c_axial: col(|j| j.c_axial),
+            c_transverse: col(|j| j.c_transverse),
+            k_bending: col(|j| j.k_bending),
+            k_torsional: col(|j| j.k_torsional),
+            c_bending: col(|j| j.c_bending),
+            c_torsional: col(|j| j.c_torsional),
+        })
+    }
+
+    /// Hinges in the chain.
+    pub fn len(&self) -> usize {
+        self.hinges
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.hinges == 0
+    }
+}
+
+/// Each body's two hinge points (position and velocity), axis, angular
+/// velocity (inertial) and orientation: what the hinges above and below it
+/// see of it.
+#[derive(Debug, Clone)]
+pub struct Sides {
+    pub top_p: Vec3s,
+    pub top_u: Vec3s,
+    pub bottom_p: Vec3s,
+    pub bottom_u: Vec3s,
+    pub axis: Vec3s,
+    pub omega: Vec3s,
+    pub q: Quats,
+}
+
+impl Sides {
+    /// For `n` bodies (the arrays are padded, see [`padded_bodies`]).
+    pub fn new(n: usize) -> Sides {
+        let n = padded_bodies(n);
+        let zero = Vec3s::filled(n, nalgebra::Vector3::zeros());
+        Sides {
+            top_p: zero.clone(),
+            top_u: zero.clone(),
+            bottom_p: zero.clone(),
+            bottom_u: zero.clone(),
+            axis: Vec3s::filled(n, nalgebra::Vector3::z()),
+            omega: zero,
+            q: Quats::identity(n),
+        }
+    }
+}
+
+/// What each hinge does: the force on the body below at its hinge point
+/// (the body above gets the opposite), the torques on the bodies above and
+/// below besides that force's moment, the axial force (compression
+/// positive) and the torque transmitted about the mean axis.
+#[derive(Debug, Clone)]
+pub struct HingeOut {
+    pub f_b: Vec3s,
+    pub t_a: Vec3s,
+    pub t_b: Vec3s,
+    pub compression: Vec<f64>,
+    pub torque: Vec<f64>,
+}
+
+impl HingeOut {
+    /// For `m` hinges (the arrays are padded to whole lanes).
+    pub fn new(m: usize) -> HingeOut {
+        let m = padded(m);
+        let zero = Vec3s::filled(m, nalgebra::Vector3::zeros());
+        HingeOut {
+            f_b: zero.clone(),
+            t_a: zero.clone(),
+            t_b: zero,
+            compression: vec![0.0; m],
+            torque: vec![0.0; m],
+        }
+    }
+}
+
+type V3 = [f64x4; 3];
+
+/// The four entries of `a` from `j` (the arrays hold whole lanes).
+#[inline(always)]
+fn lane(a: &[f64], j: usize) -> f64x4 {
+    let four: [f64; 4] = match a[j..j + LANES].try_into() {
+        Ok(x) => x,
+        Err(_) => unreachable!("a slice of LANES entries"),
+    };
+    f64x4::new(four)
+}
+
+#[inline(always)]
+fn lanes3(v: &Vec3s, j: usize) -> V3 {
+    [lane(&v.x, j), lane(&v.y, j), lane(&v.z, j)]
+}
+
+#[inline(always)]
+fn store(a: &mut [f64], j: usize, x: f64x4) {
+    a[j..j + LANES].copy_from_slice(&x.to_array());
+}
+
+#[inline(always)]
+fn store3(v: &mut Vec3s, j: usize, x: V3) {
+    store(&mut v.x, j, x[0]);
+    store(&mut v.y, j, x[1]);
+    store(&mut v.z, j, x[2]);
+}
+
+/// -x, as Rust's negation: the sign bit flipped (wide's `Neg` is 0 - x,
+/// which gives +0 for +0).
+#[inline(always)]
+fn neg(x: f64x4) -> f64x4 {
+    x ^ f64x4::splat(-0.0)
+}
+
+#[inline(always)]
+fn cross(a: V3, b: V3) -> V3 {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+#[inline(always)]
+fn dot(a: V3, b: V3) -> f64x4 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+/// Every hinge j, between body j (its bottom side) and body j + 1 (its top
+/// side), as `forces::joint` computes it, four at a time.
+pub fn evaluate(t: &HingeTable, s: &Sides, out: &mut HingeOut) {
+    let half = f64x4::splat(0.5);
+    let two = f64x4::splat(2.0);
+    let minus_half = f64x4::splat(-0.5);
+    let zero = f64x4::splat(0.0);
+    for j in (0..t.hinges).step_by(LANES) {
+        let b = j + 1;
+        let (ap, au) = (lanes3(&s.bottom_p, j), lanes3(&s.bottom_u, j));
+        let (bp, bu) = (lanes3(&s.top_p, b), lanes3(&s.top_u, b));
+        let (an, bn) = (lanes3(&s.axis, j), lanes3(&s.axis, b));
+        let (aw, bw) = (lanes3(&s.omega, j), lanes3(&s.omega, b));
+        let n = [
+            (an[0] + bn[0]) * half,
+            (an[1] + bn[1]) * half,
+            (an[2] + bn[2]) * half,
+        ];
+        let d = [bp[0] - ap[0], bp[1] - ap[1], bp[2] - ap[2]];
+        let wmean = [
+            (aw[0] + bw[0]) * half,
+            (aw[1] + bw[1]) * half,
+            (aw[2] + bw[2]) * half,
+        ];
+        let turn = cross(wmean, d);
+        let u = [
+            bu[0] - au[0] - turn[0],
+            bu[1] - au[1] - turn[1],
+            bu[2] - au[2] - turn[2],
+        ];
+        let nd = dot(n, d);
+        let nu = dot(n, u);
+        let (ka, kt) = (lane(&t.k_axial, j), lane(&t.k_transverse, j));
+        let (ca, ct) = (lane(&t.c_axial, j), lane(&t.c_transverse, j));
+        let dk = ka - kt;
+        let dc = ca - ct;
+        let mut f_b = [zero; 3];
+        for c in 0..3 {
+            let spring = d[c] * kt + n[c] * (dk * nd);
+            let damper = u[c] * ct + n[c] * (dc * nu);
+            f_b[c] = neg(spring + damper);
+        }
+        let arm = minus_half * dk * nd;
+        let ca_d = cross(an, d);
+        let cb_d = cross(bn, d);
+        // The relative rotation b a^-1 (see `forces::joint`), as
+        // nalgebra's quaternion product with the conjugate of a.
+        let (aw_, ai, aj, ak) = (
+            lane(&s.q.w, j),
+            neg(lane(&s.q.i, j)),
+            neg(lane(&s.q.j, j)),
+            neg(lane(&s.q.k, j)),
+        );
+        let (bw_, bi, bj, bk) = (
+            lane(&s.q.w, b),
+            lane(&s.q.i, b),
+            lane(&s.q.j, b),
+            lane(&s.q.k, b),
+        );
+        let qw = bw_ * aw_ - bi * ai - bj * aj - bk * ak;
+        let qi = bw_ * ai + bi * aw_ + bj * ak - bk * aj;
+        let qj = bw_ * aj - bi * ak + bj * aw_ + bk * ai;
+        let qk = bw_ * ak + bi * aj - bj * ai + bk * aw_;
+        let flip = qw.cmp_lt(zero);
+        let qw = flip.blend(neg(qw), qw);
+        let sv = [
+            flip.blend(neg(qi), qi),
+            flip.blend(neg(qj), qj),
+            flip.blend(neg(qk), qk),
+        ];
+        let th = [sv[0] * two, sv[1] * two, sv[2] * two];
+        let th_axial = dot(th, an);
+        let (kb, ktor) = (lane(&t.k_bending, j), lane(&t.k_torsional, j));
+        let dkr = ktor - kb;
+        let mut ga = [zero; 3];
+        let mut gb = [zero; 3];
+        for c in 0..3 {
+            ga[c] = th[c] * kb + an[c] * (dkr * th_axial);
+            gb[c] = th[c] * kb + bn[c] * (dkr * th_axial);
+        }
+        let ga_s = cross(ga, sv);
+        let gb_s = cross(gb, sv);
+        let mut tb_world = [zero; 3];
+        let mut t_a = [zero; 3];
+        for c in 0..3 {
+            t_a[c] = ca_d[c] * arm + (ga[c] * qw - ga_s[c]);
+            tb_world[c] = neg(gb[c] * qw + gb_s[c]);
+        }
+        let mut axial_torque = zero + dot(tb_world, n);
+        // The dampers on the relative angular velocity.
+        let wr = [bw[0] - aw[0], bw[1] - aw[1], bw[2] - aw[2]];
+        let (cb, ctor) = (lane(&t.c_bending, j), lane(&t.c_torsional, j));
+        let nwr = (ctor - cb) * dot(n, wr);
+        let mut tb = [zero; 3];
+        for c in 0..3 {
+            tb[c] = neg(wr[c] * cb + n[c] * nwr);
+        }
+        axial_torque += dot(tb, n);
+        let mut t_b = [zero; 3];
+        for c in 0..3 {
+            t_b[c] = cb_d[c] * arm + tb_world[c] + tb[c];
+            t_a[c] -= tb[c];
+        }
+        store3(&mut out.f_b, j, f_b);
+        store3(&mut out.t_a, j, t_a);
+        store3(&mut out.t_b, j, t_b);
+        store(&mut out.compression, j, ka * nd + ca * nu);
+        store(&mut out.torque, j, axial_torque);
+    }
+}

@@ -1,0 +1,220 @@
+//! Structure-of-arrays storage of per-body vectors and quaternions: one
+//! array per component, so that the loops over the bodies and hinges
+//! vectorise across bodies (an array of nalgebra vectors interleaves the
+//! components and those loops run scalar).
+//!
+//! The kernels that use these arrays spell out nalgebra's own operations
+//! component by component in nalgebra's order (cross products, dot
+//! products, quaternion products, rotation matrices), so that each body's
+//! arithmetic is the same rounded operations as before and the results are
+//! bit for bit those of the nalgebra code: the tests below check each
+//! helper against nalgebra on random inputs. (Rust contracts no multiply
+//! and add into a fused one unless asked, with or without the FMA unit.)
+
+use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
+
+/// Vectors of many bodies, one array per component.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Vec3s {
+    pub x: Vec<f64>,
+    pub y: Vec<f64>,
+    pub z: Vec<f64>,
+}
+
+impl Vec3s {
+    /// `n` copies of `v`.
+    pub fn filled(n: usize, v: Vector3<f64>) -> Vec3s {
+        Vec3s {
+            x: vec![v.x; n],
+            y: vec![v.y; n],
+            z: vec![v.z; n],
+        }
+    }
+
+    pub fn len(&self) -> usize {
+        self.x.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.x.is_empty()
+    }
+
+    /// The first `n` entries of each component.
+    #[inline]
+    pub fn first_mut(&mut self, n: usize) -> (&mut [f64], &mut [f64], &mut [f64]) {
+        (&mut self.x[..n], &mut self.y[..n], &mut self.z[..n])
+    }
+
+    #[inline]
+    pub fn get(&self, i: usize) -> Vector3<f64> {
+        Vector3::new(self.x[i], self.y[i], self.z[i])
+    }
+
+    #[inline]
+    pub fn set(&mut self, i: usize, v: Vector3<f64>) {
+        self.x[i] = v.x;
+        self.y[i] = v.y;
+        self.z[i] = v.z;
+    }
+}
+
+/// Unit quaternions of many bodies, one array per component.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Quats {
+    pub w: Vec<f64>,
+    pub i: Vec<f64>,
+    pub j: Vec<f64>,
+    pub k: Vec<f64>,
+}
+
+impl Quats {
+    pub fn identity(n: usize) -> Quats {
+        Quats {
+            w: vec![1.0; n],
+            i: vec![0.0; n],
+            j: vec![0.0; n],
+            k: vec![0.0; n],
+        }
+    }
+
+    #[inline]
+    pub fn set(&mut self, n: usize, q: &UnitQuaternion<f64>) {
+        let c = &q.coords;
+        self.i[n] = c.x;
+        self.j[n] = c.y;
+        self.k[n] = c.z;
+        self.w[n] = c.w;
+    }
+}
+
+/// a x b, as nalgebra's `cross`.
+#[inline(always)]
+pub fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+/// a . b, as nalgebra's `dot` for three components.
+#[inline(always)]
+pub fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+/// The rotation matrix of the unit quaternion (w, i, j, k), rows first,
+/// as nalgebra's `to_rotation_matrix`.
+#[inline(always)]
+pub fn rotation(w: f64, i: f64, j: f64, k: f64) -> [[f64; 3]; 3] {
+    let ww = w * w;
+    let ii = i * i;
+    let jj = j * j;
+    let kk = k * k;
+    let ij = i * j * 2.0;
+    let wk = w * k * 2.0;
+    let wj = w * j * 2.0;
+    let ik = i * k * 2.0;
+    let jk = j * k * 2.0;
+    let wi = w * i * 2.0;
+    [
+        [ww + ii - jj - kk, ij - wk, wj + ik],
+        [wk + ij, ww - ii + jj - kk, jk - wi],
+        [ik - wj, wi + jk, ww - ii - jj + kk],
+    ]
+}
+
+/// r v, as nalgebra's matrix-vector product (column by column).
+#[inline(always)]
+pub fn mat_vec(r: &[[f64; 3]; 3], v: [f64; 3]) -> [f64; 3] {
+    [
+        r[0][0] * v[0] + r[0][1] * v[1] + r[0][2] * v[2],
+        r[1][0] * v[0] + r[1][1] * v[1] + r[1][2] * v[2],
+        r[2][0] * v[0] + r[2][1] * v[1] + r[2][2] * v[2],
+    ]
+}
+
+/// The matrix as nalgebra's type.
+#[inline(always)]
+pub fn matrix(r: &[[f64; 3]; 3]) -> Matrix3<f64> {
+    Matrix3::new(
+        r[0][0], r[0][1], r[0][2], r[1][0], r[1][1], r[1][2], r[2][0], r[2][1], r[2][2],
+    )
+}
+
+/// b a^-1 for unit quaternions given as (w, i, j, k), as nalgebra's
+/// `b * a.inverse()`.
+#[inline(always)]
+pub fn mul_inverse(b: [f64; 4], a: [f64; 4]) -> [f64; 4] {
+    let [bw, bi, bj, bk] = b;
+    let (aw, ai, aj, ak) = (a[0], -a[1], -a[2], -a[3]);
+    [
+        bw * aw - bi * ai - bj * aj - bk * ak,
+        bw * ai + bi * aw + bj * ak - bk * aj,
+        bw * aj - bi * ak + bj * aw + bk * ai,
+        bw * ak + bi * aj - bj * ai + bk * aw,
+    ]
+}
+
+/// The quaternion (w, i, j, k) as nalgebra's type.
+pub fn quaternion(q: [f64; 4]) -> Quaternion<f64> {
+    Quaternion::new(q[0], q[1], q[2], q[3])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A small deterministic generator of numbers in (-2, 2) with varied
+    /// exponents, so that the rounding of each operation is exercised.
+    struct Numbers(u64);
+
+    impl Numbers {
+        fn next(&mut self) -> f64 {
+            self.0 = self
+                .0
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            let u = (self.0 >> 11) as f64 / (1u64 << 53) as f64;
+            let scale = [1.0, 1e-3, 3.7, 1e-7][(self.0 >> 3) as usize % 4];
+            (4.0 * u - 2.0) * scale
+        }
+
+        fn vector(&mut self) -> Vector3<f64> {
+            Vector3::new(self.next(), self.next(), self.next())
+        }
+
+        fn unit_quaternion(&mut self) -> UnitQuaternion<f64> {
+            let q = Quaternion::new(self.next(), self.next(), self.next(), self.next());
+            UnitQuaternion::new_normalize(q)
+        }
+    }
+
+    fn arr(v: &Vector3<f64>) -> [f64; 3] {
+        [v.x, v.y, v.z]
+    }
+
+    fn wijk(q: &UnitQuaternion<f64>) -> [f64; 4] {
+        [q.w, q.i, q.j, q.k]
+    }
+
+    /// Each helper gives nalgebra's result bit for bit on 10 000 random
+    /// inputs: the structure-of-arrays kernels rely on it to keep the
+    /// simulator's outputs unchanged.
+    #[test]
+    fn the_helpers_round_as_nalgebra_does() {
+        let mut g = Numbers(7);
+        for _ in 0..10_000 {
+            let (a, b) = (g.vector(), g.vector());
+            assert_eq!(cross(arr(&a), arr(&b)), arr(&a.cross(&b)));
+            assert_eq!(dot(arr(&a), arr(&b)).to_bits(), a.dot(&b).to_bits());
+            let (qa, qb) = (g.unit_quaternion(), g.unit_quaternion());
+            let r = qa.to_rotation_matrix().into_inner();
+            let mine = rotation(qa.w, qa.i, qa.j, qa.k);
+            assert_eq!(matrix(&mine), r);
+            assert_eq!(mat_vec(&mine, arr(&a)), arr(&(r * a)));
+            let want = (qb * qa.inverse()).into_inner();
+            assert_eq!(quaternion(mul_inverse(wijk(&qb), wijk(&qa))), want);
+        }
+    }
+}
