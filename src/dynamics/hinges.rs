@@ -10,11 +10,9 @@
 
 use wide::{f64x4, CmpLt};
 
+use super::lanes::{cross, dot, lane, neg, store, LANES, V3};
 use super::soa::{Quats, Vec3s};
 use crate::model::Joint;
-
-/// Hinges per SIMD vector.
-const LANES: usize = 4;
 
 /// `m` rounded up to whole lanes.
 fn padded(m: usize) -> usize {
@@ -142,26 +140,9 @@ impl HingeOut {
     }
 }
 
-type V3 = [f64x4; 3];
-
-/// The four entries of `a` from `j` (the arrays hold whole lanes).
-#[inline(always)]
-fn lane(a: &[f64], j: usize) -> f64x4 {
-    let four: [f64; 4] = match a[j..j + LANES].try_into() {
-        Ok(x) => x,
-        Err(_) => unreachable!("a slice of LANES entries"),
-    };
-    f64x4::new(four)
-}
-
 #[inline(always)]
 fn lanes3(v: &Vec3s, j: usize) -> V3 {
     [lane(&v.x, j), lane(&v.y, j), lane(&v.z, j)]
-}
-
-#[inline(always)]
-fn store(a: &mut [f64], j: usize, x: f64x4) {
-    a[j..j + LANES].copy_from_slice(&x.to_array());
 }
 
 #[inline(always)]
@@ -169,27 +150,6 @@ fn store3(v: &mut Vec3s, j: usize, x: V3) {
     store(&mut v.x, j, x[0]);
     store(&mut v.y, j, x[1]);
     store(&mut v.z, j, x[2]);
-}
-
-/// -x, as Rust's negation: the sign bit flipped (wide's `Neg` is 0 - x,
-/// which gives +0 for +0).
-#[inline(always)]
-fn neg(x: f64x4) -> f64x4 {
-    x ^ f64x4::splat(-0.0)
-}
-
-#[inline(always)]
-fn cross(a: V3, b: V3) -> V3 {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-
-#[inline(always)]
-fn dot(a: V3, b: V3) -> f64x4 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 
 /// Every hinge j, between body j (its bottom side) and body j + 1 (its top

@@ -14,7 +14,7 @@
 //! J (w1 - w) + h wm x J wm = h Rm^T T(xm, qm, vm, wm)    (Euler's equations)
 //! x1 = x + h vm,    q1 = qm exp(h wm / 2)
 //!
-//! with exp the exponential map (see [`expmap`]). The scheme is second
+//! with exp the exponential map (see [`expmap`](super::rotation::expmap)). The scheme is second
 //! order, symmetric (time-reversible), unconditionally stable for the stiff
 //! linear part and has no numerical damping, so energy oscillates without
 //! drift when the dampers are off.
@@ -25,7 +25,7 @@ use thiserror::Error;
 use super::anderson::{self, Anderson};
 use super::forces::{Config, ForceEval, Forces, StepContext};
 use super::iteration_matrix::{BitState, Scales, Singular};
-use super::rotation::expmap;
+use super::lanes;
 use super::state::{count_wraps, State};
 use super::step_matrix::StepMatrix;
 use crate::inputs::Inputs;
@@ -108,6 +108,9 @@ struct Scratch {
     rw: Vec<Vector3<f64>>,
     x_flat: Vec<f64>,
     f_flat: Vec<f64>,
+    /// The commit's mean angular velocities and end orientations.
+    w_commit: Vec<Vector3<f64>>,
+    q_commit: Vec<UnitQuaternion<f64>>,
 }
 
 impl Scratch {
@@ -123,6 +126,8 @@ impl Scratch {
             rw: vec![Vector3::zeros(); n],
             x_flat: vec![0.0; 6 * n],
             f_flat: vec![0.0; 6 * n],
+            w_commit: vec![Vector3::zeros(); n],
+            q_commit: vec![UnitQuaternion::identity(); n],
         }
     }
 
@@ -485,13 +490,21 @@ impl StepSolver {
             .iter()
             .zip(sc.v1.iter().zip(&sc.w1))
             .zip(sc.vm.iter_mut().zip(sc.wm.iter_mut()))
-            .zip(sc.xm.iter_mut().zip(sc.qm.iter_mut()));
-        for (((b, (v1, w1)), (vm, wm)), (xm, qm)) in it {
+            .zip(sc.xm.iter_mut());
+        for (((b, (v1, w1)), (vm, wm)), xm) in it {
             *vm = (b.velocity + v1) * 0.5;
             *wm = (b.omega + w1) * 0.5;
             *xm = b.position + *vm * (0.5 * h);
-            *qm = b.orientation * expmap(*wm * (0.5 * h));
         }
+        // qm = q exp(h wm / 2), four bodies at a time.
+        let bodies = &state.bodies;
+        lanes::turn_all(
+            |i| bodies[i].orientation,
+            &sc.wm,
+            0.5 * h,
+            false,
+            &mut sc.qm,
+        );
     }
 
     /// Evaluates the forces at the midpoint of the current end-velocity
@@ -547,22 +560,32 @@ impl StepSolver {
     /// x1 = x + h vm, q1 = q exp(h wm) (= qm exp(h wm / 2)), the predictor
     /// history, the hole bottom and the VARD phase.
     fn commit(&mut self, chain: &Chain, state: &mut State, h: f64, phase_end: f64) {
-        let sc = &self.scratch;
+        let sc = &mut self.scratch;
+        for ((wm, b), w1) in sc.w_commit.iter_mut().zip(&state.bodies).zip(&sc.w1) {
+            *wm = (b.omega + w1) * 0.5;
+        }
+        // q1 = q exp(h wm), four bodies at a time, back to unit length: the
+        // product of two unit quaternions is off by e ~ 1e-16, and
+        // q (3 - |q|^2) / 2 has norm 1 - O(e^2), without the square root
+        // and division of a full normalisation.
+        let bodies = &state.bodies;
+        lanes::turn_all(
+            |i| bodies[i].orientation,
+            &sc.w_commit,
+            h,
+            true,
+            &mut sc.q_commit,
+        );
         let st = &mut *state;
         let it = st
             .bodies
             .iter_mut()
             .zip(sc.v1.iter().zip(&sc.w1))
             .zip(st.half_turn_wraps.iter_mut())
-            .zip(st.history_v.iter_mut().zip(st.history_w.iter_mut()));
-        for (i, (((b, (v1, w1)), wraps), (hv, hw))) in it.enumerate() {
+            .zip(st.history_v.iter_mut().zip(st.history_w.iter_mut()))
+            .zip(&sc.q_commit);
+        for (i, ((((b, (v1, w1)), wraps), (hv, hw)), &q1)) in it.enumerate() {
             let vm = (b.velocity + v1) * 0.5;
-            let wm = (b.omega + w1) * 0.5;
-            let q1 = (b.orientation * expmap(wm * h)).into_inner();
-            // Back to unit length: the product of two unit quaternions is
-            // off by e ~ 1e-16, and q (3 - |q|^2) / 2 has norm 1 - O(e^2),
-            // without the square root and division of a full normalisation.
-            let q1 = UnitQuaternion::new_unchecked(q1 * (0.5 * (3.0 - q1.norm_squared())));
             let (old, new) = (
                 chain.spin_quaternion(i, &b.orientation),
                 chain.spin_quaternion(i, &q1),

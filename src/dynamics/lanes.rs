@@ -1,0 +1,206 @@
+//! Four bodies at a time: the `wide::f64x4` arithmetic the structure-of-
+//! arrays loops share (loads and stores of whole lanes, negation, cross and
+//! dot products), and the step's quaternion update of every body, q exp(s w),
+//! in lanes.
+//!
+//! Each lane does the scalar code's operations in the scalar code's order
+//! (IEEE addition, multiplication and sign flips are exact per lane), so
+//! the results are those of nalgebra and `rotation::expmap` bit for bit;
+//! the tests check it. What the lanes buy is not fewer operations but
+//! independent ones: the exponential map's series is a chain of dependent
+//! multiply-adds, which one body at a time waits on and four bodies side by
+//! side overlap.
+
+use nalgebra::{Quaternion, UnitQuaternion, Vector3};
+use wide::{f64x4, CmpGe};
+
+use super::rotation::expmap;
+
+/// Bodies (or hinges) per SIMD vector.
+pub const LANES: usize = 4;
+
+/// Three components of four bodies.
+pub type V3 = [f64x4; 3];
+
+/// The four entries of `a` from `j` (the arrays hold whole lanes).
+#[inline(always)]
+pub fn lane(a: &[f64], j: usize) -> f64x4 {
+    let four: [f64; 4] = match a[j..j + LANES].try_into() {
+        Ok(x) => x,
+        Err(_) => unreachable!("a slice of LANES entries"),
+    };
+    f64x4::new(four)
+}
+
+#[inline(always)]
+pub fn store(a: &mut [f64], j: usize, x: f64x4) {
+    a[j..j + LANES].copy_from_slice(&x.to_array());
+}
+
+/// -x, as Rust's negation: the sign bit flipped (wide's `Neg` is 0 - x,
+/// which gives +0 for +0).
+#[inline(always)]
+pub fn neg(x: f64x4) -> f64x4 {
+    x ^ f64x4::splat(-0.0)
+}
+
+/// a x b, as nalgebra's `cross`.
+#[inline(always)]
+pub fn cross(a: V3, b: V3) -> V3 {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+/// a . b, as nalgebra's `dot` for three components.
+#[inline(always)]
+pub fn dot(a: V3, b: V3) -> f64x4 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+/// A quaternion of four bodies: w, i, j, k.
+type Q4 = [f64x4; 4];
+
+/// a b, as nalgebra's quaternion product.
+#[inline(always)]
+fn mul(a: Q4, b: Q4) -> Q4 {
+    let [aw, ai, aj, ak] = a;
+    let [bw, bi, bj, bk] = b;
+    [
+        aw * bw - ai * bi - aj * bj - ak * bk,
+        aw * bi + ai * bw + aj * bk - ak * bj,
+        aw * bj - ai * bk + aj * bw + ak * bi,
+        aw * bk + ai * bj - aj * bi + ak * bw,
+    ]
+}
+
+/// The exponential map of `rotation::expmap`, its series branch, for four
+/// rotation vectors; None when a lane is beyond the series' range (the
+/// caller then maps each body on its own).
+#[inline(always)]
+fn expmap_series(th: V3) -> Option<Q4> {
+    let x2 = f64x4::splat(0.25) * (th[0] * th[0] + th[1] * th[1] + th[2] * th[2]);
+    if x2.cmp_ge(f64x4::splat(1e-3)).any() || !x2.is_finite().all() {
+        return None;
+    }
+    let k = f64x4::splat;
+    let one = k(1.0);
+    let c = one
+        - x2 * (k(1.0 / 2.0)
+            - x2 * (k(1.0 / 24.0) - x2 * (k(1.0 / 720.0) - x2 * k(1.0 / 40320.0))));
+    let sinc = one
+        - x2 * (k(1.0 / 6.0)
+            - x2 * (k(1.0 / 120.0) - x2 * (k(1.0 / 5040.0) - x2 * k(1.0 / 362880.0))));
+    let half = k(0.5) * sinc;
+    Some([c, th[0] * half, th[1] * half, th[2] * half])
+}
+
+/// For every body i, `out[i] = q(i) exp(w[i] s)`, renormalised as the
+/// step's commit does (q (3 - |q|^2) / 2) when `renormalise`; four bodies
+/// at a time, the rest (and any lane whose rotation is beyond the series'
+/// range) one at a time through `rotation::expmap`.
+pub fn turn_all(
+    q: impl Fn(usize) -> UnitQuaternion<f64>,
+    w: &[Vector3<f64>],
+    s: f64,
+    renormalise: bool,
+    out: &mut [UnitQuaternion<f64>],
+) {
+    let n = w.len().min(out.len());
+    let one_by_one = |i: usize| {
+        let q1 = q(i) * expmap(w[i] * s);
+        if renormalise {
+            let q1 = q1.into_inner();
+            UnitQuaternion::new_unchecked(q1 * (0.5 * (3.0 - q1.norm_squared())))
+        } else {
+            q1
+        }
+    };
+    let full = n / LANES * LANES;
+    let sv = f64x4::splat(s);
+    for j in (0..full).step_by(LANES) {
+        let get = |f: &dyn Fn(&Vector3<f64>) -> f64| {
+            f64x4::new([f(&w[j]), f(&w[j + 1]), f(&w[j + 2]), f(&w[j + 3])])
+        };
+        let th = [get(&|v| v.x) * sv, get(&|v| v.y) * sv, get(&|v| v.z) * sv];
+        let Some(e) = expmap_series(th) else {
+            for (i, o) in out.iter_mut().enumerate().skip(j).take(LANES) {
+                *o = one_by_one(i);
+            }
+            continue;
+        };
+        let qs = [q(j), q(j + 1), q(j + 2), q(j + 3)];
+        let comp = |f: &dyn Fn(&Quaternion<f64>) -> f64| {
+            f64x4::new([f(&qs[0]), f(&qs[1]), f(&qs[2]), f(&qs[3])])
+        };
+        let a = [
+            comp(&|q| q.w),
+            comp(&|q| q.i),
+            comp(&|q| q.j),
+            comp(&|q| q.k),
+        ];
+        let mut r = mul(a, e);
+        if renormalise {
+            // nalgebra's |q|^2 over (i, j, k, w): (i i + k k) + (j j + w w).
+            let n2 = (r[1] * r[1] + r[3] * r[3]) + (r[2] * r[2] + r[0] * r[0]);
+            let f = f64x4::splat(0.5) * (f64x4::splat(3.0) - n2);
+            r = [r[0] * f, r[1] * f, r[2] * f, r[3] * f];
+        }
+        let [rw, ri, rj, rk] = r.map(|x| x.to_array());
+        for l in 0..LANES {
+            out[j + l] = UnitQuaternion::new_unchecked(Quaternion::new(rw[l], ri[l], rj[l], rk[l]));
+        }
+    }
+    for (i, o) in out.iter_mut().enumerate().take(n).skip(full) {
+        *o = one_by_one(i);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `turn_all` gives the scalar update bit for bit, for spins from
+    /// still to beyond the series' range (where a lane falls back), with
+    /// and without the renormalisation, over a count of bodies that leaves
+    /// a partial lane.
+    #[test]
+    fn the_turns_in_lanes_are_the_turns_one_at_a_time() {
+        let n = 31;
+        let wobble = |i: usize, k: usize| ((i * 7 + k * 13) as f64 * 0.37).sin();
+        let q: Vec<_> = (0..n)
+            .map(|i| {
+                UnitQuaternion::from_scaled_axis(Vector3::new(
+                    wobble(i, 0),
+                    wobble(i, 1),
+                    3.0 * wobble(i, 2),
+                ))
+            })
+            .collect();
+        for spin in [0.0, 1.0, 20.0, 60.0, 200.0] {
+            let w: Vec<_> = (0..n)
+                .map(|i| Vector3::new(wobble(i, 3), wobble(i, 4), spin * (1.0 + wobble(i, 5))))
+                .collect();
+            for renormalise in [false, true] {
+                let s = 5e-4;
+                let mut out = vec![UnitQuaternion::identity(); n];
+                turn_all(|i| q[i], &w, s, renormalise, &mut out);
+                for i in 0..n {
+                    let mut want = (q[i] * expmap(w[i] * s)).into_inner();
+                    if renormalise {
+                        want = want * (0.5 * (3.0 - want.norm_squared()));
+                    }
+                    let got = out[i].into_inner();
+                    let bits = |q: &Quaternion<f64>| q.coords.map(f64::to_bits);
+                    assert_eq!(
+                        bits(&got),
+                        bits(&want),
+                        "spin {spin}, body {i}, {renormalise}"
+                    );
+                }
+            }
+        }
+    }
+}
