@@ -7,7 +7,7 @@
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 
 use super::hinges::{self, HingeOut, HingeTable, Sides};
-use super::soa::{cross, mat_vec, matrix, rotation, Vec3s};
+use super::soa::{cross, mat_vec, matrix, rotation};
 use crate::inputs::Inputs;
 use crate::loads::rock::{thesis_torque, BitRockState};
 use crate::model::{AxisFrame, Chain, Joint, LoadSetup, Support};
@@ -295,11 +295,9 @@ pub struct Forces {
     /// orientation (one array per component).
     sides: Sides,
     /// Each body's arms from its centre of gravity to its top and bottom
-    /// hinge points: in its own frame (fixed) and inertial.
+    /// hinge points in its own frame (fixed; `sides` has them inertial).
     local_top: Vec<[f64; 3]>,
     local_bottom: Vec<[f64; 3]>,
-    arms_top: Vec3s,
-    arms_bottom: Vec3s,
     /// The hinges as arrays, and what they did (None: a hinge without
     /// rotational stiffness or damping; each hinge then goes through
     /// [`joint`]).
@@ -358,8 +356,6 @@ impl Forces {
             sides: Sides::new(n),
             local_top: arms.iter().map(|a| [a.0.x, a.0.y, a.0.z]).collect(),
             local_bottom: arms.iter().map(|a| [a.1.x, a.1.y, a.1.z]).collect(),
-            arms_top: Vec3s::filled(n, Vector3::zeros()),
-            arms_bottom: Vec3s::filled(n, Vector3::zeros()),
             hinge_table: HingeTable::new(&chain.hinges),
             hinge_out: HingeOut::new(chain.hinges.len()),
             frames: reference_frames.clone(),
@@ -438,8 +434,8 @@ impl Forces {
         let (bux, buy, buz) = sd.bottom_u.first_mut(n);
         let (nx, ny, nz) = sd.axis.first_mut(n);
         let (ox, oy, oz) = sd.omega.first_mut(n);
-        let (atx, aty, atz) = self.arms_top.first_mut(n);
-        let (abx, aby, abz) = self.arms_bottom.first_mut(n);
+        let (atx, aty, atz) = sd.arm_top.first_mut(n);
+        let (abx, aby, abz) = sd.arm_bottom.first_mut(n);
         let (qw, qi, qj, qk) = (
             &mut sd.q.w[..n],
             &mut sd.q.i[..n],
@@ -479,12 +475,12 @@ impl Forces {
 
     #[inline]
     fn arm_top(&self, i: usize) -> Vector3<f64> {
-        self.arms_top.get(i)
+        self.sides.arm_top.get(i)
     }
 
     #[inline]
     fn arm_bot(&self, i: usize) -> Vector3<f64> {
-        self.arms_bottom.get(i)
+        self.sides.arm_bottom.get(i)
     }
 
     #[inline]
@@ -977,12 +973,10 @@ impl Forces {
         let m = self.eval.hinge_torque.len();
         for j in 0..m {
             let f = out.f_b.get(j);
-            let (t_a, t_b) = (out.t_a.get(j), out.t_b.get(j));
-            let (arm_a, arm_b) = (self.arms_bottom.get(j), self.arms_top.get(j + 1));
             self.eval.force[j] -= f;
-            self.eval.torque[j] += arm_a.cross(&(-f)) + t_a;
+            self.eval.torque[j] += out.on_a.get(j);
             self.eval.force[j + 1] += f;
-            self.eval.torque[j + 1] += arm_b.cross(&f) + t_b;
+            self.eval.torque[j + 1] += out.on_b.get(j);
         }
         self.eval
             .hinge_compression

@@ -86,6 +86,9 @@ impl HingeTable {
 /// see of it.
 #[derive(Debug, Clone)]
 pub struct Sides {
+    /// Arms from the centre of gravity to the top and bottom hinge points.
+    pub arm_top: Vec3s,
+    pub arm_bottom: Vec3s,
     pub top_p: Vec3s,
     pub top_u: Vec3s,
     pub bottom_p: Vec3s,
@@ -101,6 +104,8 @@ impl Sides {
         let n = padded_bodies(n);
         let zero = Vec3s::filled(n, nalgebra::Vector3::zeros());
         Sides {
+            arm_top: zero.clone(),
+            arm_bottom: zero.clone(),
             top_p: zero.clone(),
             top_u: zero.clone(),
             bottom_p: zero.clone(),
@@ -114,13 +119,14 @@ impl Sides {
 
 /// What each hinge does: the force on the body below at its hinge point
 /// (the body above gets the opposite), the torques on the bodies above and
-/// below besides that force's moment, the axial force (compression
-/// positive) and the torque transmitted about the mean axis.
+/// below about their centres of gravity (the force's moment included), the
+/// axial force (compression positive) and the torque transmitted about the
+/// mean axis.
 #[derive(Debug, Clone)]
 pub struct HingeOut {
     pub f_b: Vec3s,
-    pub t_a: Vec3s,
-    pub t_b: Vec3s,
+    pub on_a: Vec3s,
+    pub on_b: Vec3s,
     pub compression: Vec<f64>,
     pub torque: Vec<f64>,
 }
@@ -132,8 +138,8 @@ impl HingeOut {
         let zero = Vec3s::filled(m, nalgebra::Vector3::zeros());
         HingeOut {
             f_b: zero.clone(),
-            t_a: zero.clone(),
-            t_b: zero,
+            on_a: zero.clone(),
+            on_b: zero,
             compression: vec![0.0; m],
             torque: vec![0.0; m],
         }
@@ -255,9 +261,15 @@ pub fn evaluate(t: &HingeTable, s: &Sides, out: &mut HingeOut) {
             t_b[c] = cb_d[c] * arm + tb_world[c] + tb[c];
             t_a[c] -= tb[c];
         }
+        // The torques on the two bodies, as `Forces::apply_joint` sums them.
+        let arm_a = cross(
+            lanes3(&s.arm_bottom, j),
+            [neg(f_b[0]), neg(f_b[1]), neg(f_b[2])],
+        );
+        let arm_b = cross(lanes3(&s.arm_top, b), f_b);
         store3(&mut out.f_b, j, f_b);
-        store3(&mut out.t_a, j, t_a);
-        store3(&mut out.t_b, j, t_b);
+        store3(&mut out.on_a, j, [0, 1, 2].map(|c| arm_a[c] + t_a[c]));
+        store3(&mut out.on_b, j, [0, 1, 2].map(|c| arm_b[c] + t_b[c]));
         store(&mut out.compression, j, ka * nd + ca * nu);
         store(&mut out.torque, j, axial_torque);
     }
