@@ -10,7 +10,7 @@
 
 use wide::{f64x4, CmpLt};
 
-use super::lanes::{cross, dot, lane, neg, store, LANES, V3};
+use super::lanes::{cross, dot, lane, mul, neg, store, LANES, V3};
 use super::soa::{Quats, Vec3s};
 use crate::model::Joint;
 
@@ -21,7 +21,7 @@ fn padded(m: usize) -> usize {
 
 /// How many entries the body arrays of a chain of `n` bodies have: the
 /// hinges' lanes reach one body past their last hinge.
-pub fn padded_bodies(n: usize) -> usize {
+fn padded_bodies(n: usize) -> usize {
     padded(n.saturating_sub(1)) + 1
 }
 
@@ -69,15 +69,6 @@ impl HingeTable {
             c_bending: col(|j| j.c_bending),
             c_torsional: col(|j| j.c_torsional),
         })
-    }
-
-    /// Hinges in the chain.
-    pub fn len(&self) -> usize {
-        self.hinges
-    }
-
-    pub fn is_empty(&self) -> bool {
-        self.hinges == 0
     }
 }
 
@@ -203,24 +194,21 @@ pub fn evaluate(t: &HingeTable, s: &Sides, out: &mut HingeOut) {
         let arm = minus_half * dk * nd;
         let ca_d = cross(an, d);
         let cb_d = cross(bn, d);
-        // The relative rotation b a^-1 (see `forces::joint`), as
-        // nalgebra's quaternion product with the conjugate of a.
-        let (aw_, ai, aj, ak) = (
+        // The relative rotation b a^-1 (see `forces::joint`): nalgebra's
+        // quaternion product with the conjugate of a.
+        let qa = [
             lane(&s.q.w, j),
             neg(lane(&s.q.i, j)),
             neg(lane(&s.q.j, j)),
             neg(lane(&s.q.k, j)),
-        );
-        let (bw_, bi, bj, bk) = (
+        ];
+        let qb = [
             lane(&s.q.w, b),
             lane(&s.q.i, b),
             lane(&s.q.j, b),
             lane(&s.q.k, b),
-        );
-        let qw = bw_ * aw_ - bi * ai - bj * aj - bk * ak;
-        let qi = bw_ * ai + bi * aw_ + bj * ak - bk * aj;
-        let qj = bw_ * aj - bi * ak + bj * aw_ + bk * ai;
-        let qk = bw_ * ak + bi * aj - bj * ai + bk * aw_;
+        ];
+        let [qw, qi, qj, qk] = mul(qb, qa);
         let flip = qw.cmp_lt(zero);
         let qw = flip.blend(neg(qw), qw);
         let sv = [

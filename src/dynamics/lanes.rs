@@ -61,11 +61,11 @@ pub fn dot(a: V3, b: V3) -> f64x4 {
 }
 
 /// A quaternion of four bodies: w, i, j, k.
-type Q4 = [f64x4; 4];
+pub type Q4 = [f64x4; 4];
 
 /// a b, as nalgebra's quaternion product.
 #[inline(always)]
-fn mul(a: Q4, b: Q4) -> Q4 {
+pub fn mul(a: Q4, b: Q4) -> Q4 {
     let [aw, ai, aj, ak] = a;
     let [bw, bi, bj, bk] = b;
     [

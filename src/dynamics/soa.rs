@@ -3,15 +3,15 @@
 //! vectorise across bodies (an array of nalgebra vectors interleaves the
 //! components and those loops run scalar).
 //!
-//! The kernels that use these arrays spell out nalgebra's own operations
-//! component by component in nalgebra's order (cross products, dot
-//! products, quaternion products, rotation matrices), so that each body's
-//! arithmetic is the same rounded operations as before and the results are
-//! bit for bit those of the nalgebra code: the tests below check each
-//! helper against nalgebra on random inputs. (Rust contracts no multiply
+//! The scalar helpers here (cross product, rotation matrix, matrix-vector
+//! product) spell out nalgebra's own operations component by component in
+//! nalgebra's order, so that each body's arithmetic is the same rounded
+//! operations as before and the results are bit for bit those of the
+//! nalgebra code: the tests below check each helper against nalgebra on
+//! random inputs. (Rust contracts no multiply
 //! and add into a fused one unless asked, with or without the FMA unit.)
 
-use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
+use nalgebra::{Matrix3, Vector3};
 
 /// Vectors of many bodies, one array per component.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -31,14 +31,6 @@ impl Vec3s {
         }
     }
 
-    pub fn len(&self) -> usize {
-        self.x.len()
-    }
-
-    pub fn is_empty(&self) -> bool {
-        self.x.is_empty()
-    }
-
     /// The first `n` entries of each component.
     #[inline]
     pub fn first_mut(&mut self, n: usize) -> (&mut [f64], &mut [f64], &mut [f64]) {
@@ -48,13 +40,6 @@ impl Vec3s {
     #[inline]
     pub fn get(&self, i: usize) -> Vector3<f64> {
         Vector3::new(self.x[i], self.y[i], self.z[i])
-    }
-
-    #[inline]
-    pub fn set(&mut self, i: usize, v: Vector3<f64>) {
-        self.x[i] = v.x;
-        self.y[i] = v.y;
-        self.z[i] = v.z;
     }
 }
 
@@ -76,15 +61,6 @@ impl Quats {
             k: vec![0.0; n],
         }
     }
-
-    #[inline]
-    pub fn set(&mut self, n: usize, q: &UnitQuaternion<f64>) {
-        let c = &q.coords;
-        self.i[n] = c.x;
-        self.j[n] = c.y;
-        self.k[n] = c.z;
-        self.w[n] = c.w;
-    }
 }
 
 /// a x b, as nalgebra's `cross`.
@@ -95,12 +71,6 @@ pub fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
         a[2] * b[0] - a[0] * b[2],
         a[0] * b[1] - a[1] * b[0],
     ]
-}
-
-/// a . b, as nalgebra's `dot` for three components.
-#[inline(always)]
-pub fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 
 /// The rotation matrix of the unit quaternion (w, i, j, k), rows first,
@@ -142,28 +112,10 @@ pub fn matrix(r: &[[f64; 3]; 3]) -> Matrix3<f64> {
     )
 }
 
-/// b a^-1 for unit quaternions given as (w, i, j, k), as nalgebra's
-/// `b * a.inverse()`.
-#[inline(always)]
-pub fn mul_inverse(b: [f64; 4], a: [f64; 4]) -> [f64; 4] {
-    let [bw, bi, bj, bk] = b;
-    let (aw, ai, aj, ak) = (a[0], -a[1], -a[2], -a[3]);
-    [
-        bw * aw - bi * ai - bj * aj - bk * ak,
-        bw * ai + bi * aw + bj * ak - bk * aj,
-        bw * aj - bi * ak + bj * aw + bk * ai,
-        bw * ak + bi * aj - bj * ai + bk * aw,
-    ]
-}
-
-/// The quaternion (w, i, j, k) as nalgebra's type.
-pub fn quaternion(q: [f64; 4]) -> Quaternion<f64> {
-    Quaternion::new(q[0], q[1], q[2], q[3])
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use nalgebra::{Quaternion, UnitQuaternion};
 
     /// A small deterministic generator of numbers in (-2, 2) with varied
     /// exponents, so that the rounding of each operation is exercised.
@@ -194,10 +146,6 @@ mod tests {
         [v.x, v.y, v.z]
     }
 
-    fn wijk(q: &UnitQuaternion<f64>) -> [f64; 4] {
-        [q.w, q.i, q.j, q.k]
-    }
-
     /// Each helper gives nalgebra's result bit for bit on 10 000 random
     /// inputs: the structure-of-arrays kernels rely on it to keep the
     /// simulator's outputs unchanged.
@@ -207,14 +155,11 @@ mod tests {
         for _ in 0..10_000 {
             let (a, b) = (g.vector(), g.vector());
             assert_eq!(cross(arr(&a), arr(&b)), arr(&a.cross(&b)));
-            assert_eq!(dot(arr(&a), arr(&b)).to_bits(), a.dot(&b).to_bits());
-            let (qa, qb) = (g.unit_quaternion(), g.unit_quaternion());
+            let qa = g.unit_quaternion();
             let r = qa.to_rotation_matrix().into_inner();
             let mine = rotation(qa.w, qa.i, qa.j, qa.k);
             assert_eq!(matrix(&mine), r);
             assert_eq!(mat_vec(&mine, arr(&a)), arr(&(r * a)));
-            let want = (qb * qa.inverse()).into_inner();
-            assert_eq!(quaternion(mul_inverse(wijk(&qb), wijk(&qa))), want);
         }
     }
 }
