@@ -80,7 +80,6 @@ pub fn window(samples: &[Sample], t0: f64, t1: f64) -> Vec<Sample> {
         .collect()
 }
 
-/// Relative difference |a - b| / |b|.
 /// Runs `sim` to sim time `t` and returns (time, bit speed about its axis)
 /// every 10 steps.
 pub fn bit_speeds_to(sim: &mut Simulator, t: f64) -> Vec<(f64, f64)> {
@@ -96,6 +95,7 @@ pub fn bit_speeds_to(sim: &mut Simulator, t: f64) -> Vec<(f64, f64)> {
     out
 }
 
+/// Relative difference |a - b| / |b|.
 pub fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / b.abs()
 }
