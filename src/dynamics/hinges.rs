@@ -90,7 +90,7 @@ pub struct Sides {
 }
 
 impl Sides {
-    /// For `n` bodies (the arrays are padded, see [`padded_bodies`]).
+    /// For `n` bodies (the arrays padded as `padded_bodies` says).
     pub fn new(n: usize) -> Sides {
         let n = padded_bodies(n);
         let zero = Vec3s::filled(n, nalgebra::Vector3::zeros());
