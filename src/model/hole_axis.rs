@@ -39,12 +39,6 @@ pub struct HoleAxis {
     survey: Survey,
 }
 
-/// Newton iterations of the projection onto the axis: from a guess within
-/// metres of the foot on an axis whose radius of curvature is hundreds of
-/// metres, each gains about six digits (their count is fixed, so that the
-/// foot is a pure function of the point and the guess).
-const PROJECTION_ITERATIONS: usize = 2;
-
 impl HoleAxis {
     pub fn new(survey: Survey) -> HoleAxis {
         HoleAxis { survey }
@@ -82,16 +76,13 @@ impl HoleAxis {
         -self.point(md).z
     }
 
-    /// The frame at the foot of the perpendicular from `p` to the axis,
-    /// found by Newton's method from the measured depth `guess`: a pure
-    /// function of `p` and `guess` (a fixed number of iterations).
+    /// The frame at the foot of the perpendicular from `p` to the axis (in
+    /// closed form on the survey's arcs, see [`Survey::foot`]); `guess`, a
+    /// measured depth near the foot, is where the search for its interval
+    /// starts.
     pub fn project(&self, p: &Vector3<f64>, guess: f64) -> AxisFrame {
-        let mut f = self.frame(guess);
-        for _ in 0..PROJECTION_ITERATIONS {
-            let md = f.md + f.tangent.dot(&(p - f.point));
-            f = self.frame(md);
-        }
-        f
+        let (md, point, tangent) = self.survey.foot(p, guess);
+        AxisFrame { md, point, tangent }
     }
 
     /// The hole's frame at `md`: x the high side (the direction across the
@@ -168,12 +159,13 @@ mod tests {
             let f = axis.frame(md);
             let [hs, right, _] = axis.high_side_frame(md);
             let p = f.point + hs * 0.03 - right * 0.05;
-            // From a guess 5 m off, the foot is found to 1e-6 m (to
-            // rounding from a guess a step's travel off).
-            let g = axis.project(&p, md + 5.0);
-            assert!((g.md - md).abs() < 1e-6, "md {md}: found {}", g.md);
-            let g = axis.project(&p, md + 0.01);
-            assert!((g.md - md).abs() < 1e-9, "md {md}: found {}", g.md);
+            // The foot is found to rounding (1e-9 m at 2000 m) from a guess
+            // a step's travel off and from one 500 m off alike.
+            for guess in [md + 0.01, md + 500.0] {
+                let g = axis.project(&p, guess);
+                assert!((g.md - md).abs() < 1e-9, "md {md}: found {}", g.md);
+            }
+            let g = axis.project(&p, md);
             assert!((f.across(&(p - g.point)).norm() - 0.03f64.hypot(0.05)).abs() < 1e-9);
         }
     }

@@ -55,6 +55,39 @@ pub struct Survey {
     /// and cosine of its own.
     directions: Vec<Vector3<f64>>,
     arcs: Vec<(f64, f64, f64)>,
+    /// Each interval's arc as the foot of a perpendicular wants it.
+    feet: Vec<ArcFoot>,
+}
+
+/// An interval's arc in the form [`Survey::foot`] solves on: the unit
+/// normal towards its centre and its radius (none where it is straight).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct ArcFoot {
+    normal: Vector3<f64>,
+    radius: f64,
+    straight: bool,
+}
+
+impl ArcFoot {
+    fn new(
+        t1: &Vector3<f64>,
+        t2: &Vector3<f64>,
+        (beta, sb, cb): (f64, f64, f64),
+        length: f64,
+    ) -> ArcFoot {
+        if beta < 1e-9 {
+            return ArcFoot {
+                normal: Vector3::zeros(),
+                radius: f64::INFINITY,
+                straight: true,
+            };
+        }
+        ArcFoot {
+            normal: ((t2 - t1 * cb) / sb).normalize(),
+            radius: length / beta,
+            straight: false,
+        }
+    }
 }
 
 /// The unit tangent (pointing down the hole) of an inclination and azimuth.
@@ -107,6 +140,7 @@ impl Survey {
             points: vec![Vector3::zeros()],
             directions: vec![-Vector3::z()],
             arcs: Vec::new(),
+            feet: Vec::new(),
         }
     }
 
@@ -148,7 +182,7 @@ impl Survey {
             .iter()
             .map(|s| tangent(s.inclination, s.azimuth))
             .collect();
-        let arcs = directions
+        let arcs: Vec<_> = directions
             .windows(2)
             .map(|w| {
                 let beta = dogleg(&w[0], &w[1]);
@@ -156,11 +190,20 @@ impl Survey {
                 (beta, sb, cb)
             })
             .collect();
+        let feet = arcs
+            .iter()
+            .enumerate()
+            .map(|(i, &arc)| {
+                let length = stations[i + 1].md - stations[i].md;
+                ArcFoot::new(&directions[i], &directions[i + 1], arc, length)
+            })
+            .collect();
         Ok(Survey {
             stations,
             points,
             directions,
             arcs,
+            feet,
         })
     }
 
@@ -234,6 +277,70 @@ impl Survey {
         let p = self.points[i] + (t1 * (c1 - cb) + t2 * (1.0 - c)) * (length / (beta * sb));
         let t = ((t1 * s1 + t2 * s) / sb).normalize();
         (p, t)
+    }
+
+    /// The foot of the perpendicular from `p` to the axis, as its measured
+    /// depth, point and unit tangent: in closed form on each interval's arc
+    /// (the angle about its centre), starting in the interval that holds
+    /// `guess` and moving up or down the survey while the foot falls beyond
+    /// the interval's ends. Above the surface the axis goes straight up
+    /// along the first station's direction (negative depths), below the
+    /// last station straight on. Where the intervals on either side of a
+    /// station each put the foot beyond it (a point on the inside of a
+    /// change of curvature, further from the axis than the radius), the
+    /// station is the foot. The guess only picks where the search starts:
+    /// the foot is a function of `p`.
+    pub fn foot(&self, p: &Vector3<f64>, guess: f64) -> (f64, Vector3<f64>, Vector3<f64>) {
+        let last = self.stations.len() - 1;
+        let (mut i, _) = self.locate(guess);
+        // Which way the search last moved (true: down the hole).
+        let mut moved_down: Option<bool> = None;
+        loop {
+            let (md0, p0, t1) = (self.stations[i].md, self.points[i], self.directions[i]);
+            let d = p - p0;
+            let (s, length) = match (self.feet.get(i), self.stations.get(i + 1)) {
+                (Some(arc), Some(b)) if !arc.straight => {
+                    let angle = d.dot(&t1).atan2(arc.radius - d.dot(&arc.normal));
+                    (arc.radius * angle, b.md - md0)
+                }
+                (_, Some(b)) => (d.dot(&t1), b.md - md0),
+                (_, None) => (d.dot(&t1), f64::INFINITY),
+            };
+            if s < 0.0 && i > 0 {
+                if moved_down == Some(true) {
+                    return self.station_frame(i);
+                }
+                i -= 1;
+                moved_down = Some(false);
+                continue;
+            }
+            if s > length && i < last {
+                if moved_down == Some(false) {
+                    return self.station_frame(i + 1);
+                }
+                i += 1;
+                moved_down = Some(true);
+                continue;
+            }
+            if s < 0.0 || i == last || self.feet[i].straight {
+                // Above the surface, beyond the last station, or a
+                // straight interval (to its dogleg's O(beta^2)): a line
+                // through the station.
+                return (md0 + s, p0 + t1 * s, t1);
+            }
+            let arc = self.feet[i];
+            let (sa, ca) = (s / arc.radius).sin_cos();
+            // R (1 - cos a) as R sin^2 a / (1 + cos a): no cancellation at
+            // small angles.
+            let point =
+                p0 + t1 * (arc.radius * sa) + arc.normal * (arc.radius * sa * sa / (1.0 + ca));
+            return (md0 + s, point, t1 * ca + arc.normal * sa);
+        }
+    }
+
+    /// Station `i`'s measured depth, point and tangent.
+    fn station_frame(&self, i: usize) -> (f64, Vector3<f64>, Vector3<f64>) {
+        (self.stations[i].md, self.points[i], self.directions[i])
     }
 
     /// The unit tangent of the axis at `md`, pointing down the hole.
@@ -319,6 +426,55 @@ mod tests {
             let (p, t) = s.frame(md);
             assert!((p - s.position(md)).amax() < 1e-9, "md {md}");
             assert!((t - s.tangent(md)).amax() < 1e-12, "md {md}");
+        }
+    }
+
+    #[test]
+    fn the_foot_of_a_perpendicular_is_found_from_any_guess() {
+        // Build, turn and hold, then a drop: arcs of several planes, a
+        // straight interval, and the lines above the surface and below the
+        // last station.
+        let s = Survey::new(
+            vec![
+                st(0.0, 0.0, 0.0),
+                st(300.0, 0.0, 0.0),
+                st(700.0, 30.0, 40.0),
+                st(1100.0, 55.0, 80.0),
+                st(1600.0, 55.0, 80.0),
+                st(2000.0, 35.0, 60.0),
+            ],
+            10.0,
+        )
+        .expect("survey");
+        let across = |t: &Vector3<f64>, k: usize| {
+            // A direction across the tangent that turns with k.
+            let a = t.cross(&Vector3::new(1.0, 0.3, 0.2)).normalize();
+            let b = t.cross(&a);
+            let angle = k as f64 * 0.7;
+            a * angle.cos() + b * angle.sin()
+        };
+        for k in 0..=230 {
+            let md = k as f64 * 10.0 - 50.0 + 0.37;
+            let (point, tangent) = if md < 0.0 {
+                (s.directions[0] * md, s.directions[0])
+            } else {
+                s.frame(md)
+            };
+            // A point up to 0.3 m off the axis (a wall contact's offset is
+            // centimetres): its foot is where it was put, whichever
+            // interval the search starts in.
+            let p = point + across(&tangent, k) * (0.3 * (k % 7) as f64 / 6.0);
+            let first = s.foot(&p, md);
+            for guess in [md - 400.0, md - 3.0, md + 2.0, md + 900.0, 5000.0, -20.0] {
+                let (m, q, t) = s.foot(&p, guess);
+                assert_eq!((m, q, t), first, "md {md}, guess {guess}");
+            }
+            let (m, q, t) = first;
+            assert!((m - md).abs() < 1e-9, "md {md}: foot at {m}");
+            assert!((q - point).amax() < 1e-9, "md {md}: {q:?} vs {point:?}");
+            assert!((t - tangent).amax() < 1e-12, "md {md}: {t:?} vs {tangent:?}");
+            // The perpendicular: p - foot is across the tangent.
+            assert!(t.dot(&(p - q)).abs() < 1e-9, "md {md}");
         }
     }
 
