@@ -6,6 +6,7 @@
 
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 
+use super::contact_slopes::ContactSlope;
 use super::hinges::{self, HingeOut, HingeTable, Sides};
 use super::soa::{cross, mat_vec, matrix, rotation};
 use crate::inputs::Inputs;
@@ -117,6 +118,9 @@ pub struct ForceEval {
     pub surface_torque: f64,
     /// Elastic torque of a stuck bit's hold on the bit about its axis (N m).
     pub stuck_torque: f64,
+    /// In a curved hole, each pressing support's slopes that the iteration
+    /// matrix leaves out (see `contact_slopes`).
+    pub slopes: Vec<ContactSlope>,
 }
 
 impl ForceEval {
@@ -140,6 +144,7 @@ impl ForceEval {
             bottom_anchor_compression: 0.0,
             surface_torque: 0.0,
             stuck_torque: 0.0,
+            slopes: Vec::new(),
         }
     }
 
@@ -316,6 +321,9 @@ pub struct Forces {
     /// Whether `frames` are held (a step's, from its start) or found anew
     /// from each evaluated configuration.
     frozen: bool,
+    /// Whether evaluations record the supports' slopes in
+    /// [`ForceEval::slopes`] (the step solver sets it per step).
+    pub record_slopes: bool,
     /// The hole's frames at the top and at the bottom of the string in its
     /// reference configuration, and the anchors' reference orientations.
     ends: Option<Ends>,
@@ -362,6 +370,7 @@ impl Forces {
             found_from: vec![Vector3::repeat(f64::NAN); reference_frames.len()],
             reference_frames,
             frozen: false,
+            record_slopes: false,
             ends,
         }
     }
@@ -514,6 +523,7 @@ impl Forces {
         if self.ends.is_some() && !self.frozen {
             self.locate(chain, |i| (cfg.position[i], cfg.orientation[i]));
         }
+        self.eval.slopes.clear();
         self.kinematics(cfg);
         self.gravity_and_drag(chain, setup, cfg);
         self.hinges(chain, cfg);
@@ -877,7 +887,8 @@ impl Forces {
         if push <= 0.0 {
             return (Vector3::zeros(), WallForce::default());
         }
-        self.press(sup, i, arm, n, push, None, cfg)
+        let (f, wall, _) = self.press(sup, i, arm, n, push, None, cfg);
+        (f, wall)
     }
 
     /// A support's push on its body along -n at arm `arm`, and its
@@ -895,7 +906,7 @@ impl Forces {
         push: f64,
         up: Option<Vector3<f64>>,
         cfg: &Config,
-    ) -> (Vector3<f64>, WallForce) {
+    ) -> (Vector3<f64>, WallForce, Option<Rub>) {
         let f = -n * push;
         self.eval.force[i] += f;
         self.eval.torque[i] += arm.cross(&f);
@@ -904,11 +915,23 @@ impl Forces {
             in_contact: true,
             ..WallForce::default()
         };
+        let mut rub = None;
         if let Some(law) = &sup.friction {
             let q = arm + n * sup.radius;
             let v = cfg.velocity[i] + self.omega_world(i).cross(&q);
             let slide = v - n * n.dot(&v);
-            let ff = law.force(push, &slide);
+            let (ff, g, vdg, direction) = if self.record_slopes {
+                law.force_and_slope(push, &slide)
+            } else {
+                (law.force(push, &slide), 0.0, 0.0, Vector3::zeros())
+            };
+            rub = Some(Rub {
+                wall_arm: q,
+                force: ff,
+                g,
+                vdg,
+                direction,
+            });
             self.eval.force[i] += ff;
             let t = q.cross(&ff);
             self.eval.torque[i] += t;
@@ -924,7 +947,7 @@ impl Forces {
             }
             wall.friction_torque = t.dot(&self.axis(i));
         }
-        (f, wall)
+        (f, wall, rub)
     }
 
     /// [`support`](Self::support) in a curved hole: the offset, the push
@@ -962,7 +985,32 @@ impl Forces {
         if push <= 0.0 {
             return (Vector3::zeros(), WallForce::default());
         }
-        self.press(sup, i, arm, n, push, Some(-frame.tangent), cfg)
+        let (f, wall, rub) = self.press(sup, i, arm, n, push, Some(-frame.tangent), cfg);
+        if !self.record_slopes {
+            return (f, wall);
+        }
+        let rub = rub.unwrap_or(Rub {
+            wall_arm: arm,
+            force: Vector3::zeros(),
+            g: 0.0,
+            vdg: 0.0,
+            direction: Vector3::zeros(),
+        });
+        self.eval.slopes.push(ContactSlope {
+            body: i,
+            arm,
+            wall_arm: rub.wall_arm,
+            normal: n,
+            round: frame.tangent.cross(&n),
+            stiffness: k,
+            damping: c,
+            geometric: push / r,
+            friction_g: rub.g,
+            friction_vdg: rub.vdg,
+            slide_direction: rub.direction,
+            friction_per_push: rub.force / push,
+        });
+        (f, wall)
     }
 
     /// Adds what `hinges::evaluate` found to the bodies, in the order
@@ -1005,6 +1053,17 @@ impl Forces {
         self.eval.force[i] += f;
         self.eval.torque[i] += arm.cross(&f);
     }
+}
+
+/// Where a support's friction acts and what it is: the wall point's arm
+/// from the body's centre of gravity, the force, the sliding velocity.
+struct Rub {
+    wall_arm: Vector3<f64>,
+    force: Vector3<f64>,
+    /// The slope's parts (see `FrictionLaw::force_and_slope`).
+    g: f64,
+    vdg: f64,
+    direction: Vector3<f64>,
 }
 
 /// Elastic energy stored in one joint (J), consistent with [`joint`].

@@ -37,6 +37,10 @@ use crate::params::Params;
 const MAX_SUBSTEP_DEPTH: usize = 3;
 /// Corrections Anderson mixing remembers within a step.
 const ANDERSON_DEPTH: usize = 3;
+/// The contacts' slopes are carried at a step where a support's own
+/// stiffness and damping, scaled as in S, reach this share of its body's
+/// mass (see [`carries_slopes`]).
+const SLOPE_SHARE: f64 = 0.25;
 
 /// Why a step failed. The state is left as it was before the step.
 #[derive(Debug, Error, Clone, PartialEq)]
@@ -111,6 +115,10 @@ struct Scratch {
     /// The commit's mean angular velocities and end orientations.
     w_commit: Vec<Vector3<f64>>,
     q_commit: Vec<UnitQuaternion<f64>>,
+    /// The right-hand side of the sweep with the contacts' slopes (see
+    /// `solve_with_slopes`).
+    tv: Vec<Vector3<f64>>,
+    tw: Vec<Vector3<f64>>,
 }
 
 impl Scratch {
@@ -128,6 +136,8 @@ impl Scratch {
             f_flat: vec![0.0; 6 * n],
             w_commit: vec![Vector3::zeros(); n],
             q_commit: vec![UnitQuaternion::identity(); n],
+            tv: vec![Vector3::zeros(); n],
+            tw: vec![Vector3::zeros(); n],
         }
     }
 
@@ -152,11 +162,35 @@ pub struct StepSolver {
     stats: SolverStats,
     scratch: Scratch,
     anderson: Anderson,
+    /// Whether the step at each depth carries the contacts' slopes.
+    carry_slopes: Vec<bool>,
 }
 
 /// The iteration matrix of a midpoint step of length `h`.
 fn iteration_matrix(chain: &Chain, h: f64) -> Result<StepMatrix, Singular> {
     StepMatrix::new(chain, Scales::midpoint(h), None)
+}
+
+/// Whether a step of length `h` carries the contacts' slopes in its
+/// linear solve (`solve_with_slopes`): in a curved hole, once some
+/// support's stiffness and damping, scaled as in S (h^2/4 k + h/2 c),
+/// reach [`SLOPE_SHARE`] of its body's mass. S gives that spring in every
+/// direction across the axis where the contact has it along the normal
+/// only, so a Newton iteration then gains less than 1/SLOPE_SHARE; below
+/// it the sweep costs more than the iterations it saves (measured on the
+/// reference well: docs/performance.md). The friction's slope rides along.
+fn carries_slopes(chain: &Chain, h: f64) -> bool {
+    let s = Scales::midpoint(h);
+    chain.hole.is_some()
+        && chain
+            .stabilizers
+            .iter()
+            .chain(&chain.wall_contacts)
+            .filter(|sup| sup.clearance > 0.0)
+            .any(|sup| {
+                s.stiffness * sup.stiffness + s.damping * sup.damping
+                    >= SLOPE_SHARE * chain.bodies[sup.body].segment.mass
+            })
 }
 
 /// Mass weights of the Newton unknowns (m for velocities, the principal
@@ -190,6 +224,7 @@ impl StepSolver {
             stats: SolverStats::default(),
             scratch: Scratch::new(chain.body_count()),
             anderson: Anderson::new(anderson_weights(chain), ANDERSON_DEPTH),
+            carry_slopes: vec![carries_slopes(chain, settings.time_step)],
         })
     }
 
@@ -216,6 +251,7 @@ impl StepSolver {
     /// bit for bit.
     pub fn restart(&mut self, model: &Model) -> Result<(), StepError> {
         self.matrices = vec![iteration_matrix(&model.chain, self.settings.time_step)?];
+        self.carry_slopes.truncate(1);
         self.anderson.reset();
         Ok(())
     }
@@ -308,6 +344,7 @@ impl StepSolver {
         while self.matrices.len() <= depth {
             let hk = self.settings.time_step / (1u64 << self.matrices.len()) as f64;
             self.matrices.push(iteration_matrix(&model.chain, hk)?);
+            self.carry_slopes.push(carries_slopes(&model.chain, hk));
         }
         let n = model.chain.body_count();
         let vard_f = if inputs.vard.enabled {
@@ -332,6 +369,7 @@ impl StepSolver {
             incidents: state.incidents,
         };
         self.predict(state, h);
+        self.forces.record_slopes = self.carry_slopes[depth];
         self.forces.freeze(&model.chain, |i| {
             (state.bodies[i].position, state.bodies[i].orientation)
         });
@@ -409,8 +447,8 @@ impl StepSolver {
         for k in 0..self.settings.max_iterations {
             self.residual(model, inputs, state, ctx, depth)?;
             self.stats.iterations += 1;
-            let sc = &mut self.scratch;
-            self.matrices[depth].solve(&mut sc.rv, &mut sc.rw);
+            self.solve_with_slopes(depth, ctx.h);
+            let sc = &self.scratch;
             let correction = sc
                 .rv
                 .iter()
@@ -450,6 +488,49 @@ impl StepSolver {
             }
         }
         Ok(it)
+    }
+
+    /// Solves for the Newton correction in place of the residual (rv, rw):
+    /// with S alone, or, where the step carries the contacts' slopes F
+    /// that S leaves out (see `contact_slopes` and [`carries_slopes`]),
+    /// with one sweep of the splitting S x_1 = -(r + F x_0) from
+    /// x_0 = -S^-1 r towards (S + F) x = -r. The sweep leaves |S^-1 F|^2 of
+    /// S's miss instead of |S^-1 F| (a 3 ms step on the reference well:
+    /// 0.2 becomes 0.02) for one more block solve; a second sweep gained
+    /// less than it cost (docs/performance.md). A sweep that moves x by more
+    /// than x itself is outside the splitting's reach (F beyond S) and is
+    /// dropped.
+    fn solve_with_slopes(&mut self, depth: usize, h: f64) {
+        let sc = &mut self.scratch;
+        let slopes = &self.forces.eval.slopes;
+        let matrix = &mut self.matrices[depth];
+        if slopes.is_empty() {
+            matrix.solve(&mut sc.rv, &mut sc.rw);
+            return;
+        }
+        let scales = Scales::midpoint(h);
+        sc.tv.copy_from_slice(&sc.rv);
+        sc.tw.copy_from_slice(&sc.rw);
+        matrix.solve(&mut sc.rv, &mut sc.rw);
+        for sl in slopes {
+            let i = sl.body;
+            sl.add_product(&scales, &sc.rv[i], &sc.rw[i], &mut sc.tv[i], &mut sc.tw[i]);
+        }
+        matrix.solve(&mut sc.tv, &mut sc.tw);
+        let amax = |a: &[Vector3<f64>], b: &[Vector3<f64>]| {
+            a.iter().chain(b).fold(0.0_f64, |m, v| m.max(v.amax()))
+        };
+        let size = amax(&sc.rv, &sc.rw);
+        let change = sc
+            .tv
+            .iter()
+            .zip(&sc.rv)
+            .chain(sc.tw.iter().zip(&sc.rw))
+            .fold(0.0_f64, |m, (a, b)| m.max((a - b).amax()));
+        if change <= size {
+            std::mem::swap(&mut sc.tv, &mut sc.rv);
+            std::mem::swap(&mut sc.tw, &mut sc.rw);
+        }
     }
 
     /// Adds the Newton correction (rv, rw) to the unknowns.
@@ -652,7 +733,55 @@ mod tests {
     /// Checks -S^-1 J e_k = e_k for the six unknowns of `body` (the bit's
     /// for usize::MAX) after running `until` seconds.
     fn jacobian_check_with(set: &[String], until: f64, body: usize, bound: f64) {
-        let (p, _) = Params::load("params/default.yaml", set).unwrap();
+        let misses = jacobian_misses("params/default.yaml", set, until, body, false);
+        for (dof, (miss, at)) in misses.iter().enumerate() {
+            assert!(
+                *miss < bound,
+                "{set:?}: body {body}, unknown {dof}: off by {miss} at body {at}"
+            );
+        }
+    }
+
+    /// In a curved hole at a 3 ms step, the wall contacts' slopes that S
+    /// leaves out (its spring the same in every direction across the
+    /// axis, no friction) miss the step's Jacobian by 0.1-0.3 at the bodies
+    /// on the wall of the reference well: a Newton iteration gains only
+    /// 3-10x. One sweep of the inner solve with the slopes leaves |S^-1 F|^2
+    /// of that, about 0.04, and so the miss falls tenfold: below 0.04 at a
+    /// drill pipe body on the low side (200), a heavy-weight body (250) and
+    /// a collar at a stabilizer (320).
+    #[test]
+    fn the_contacts_slopes_carry_the_wall_into_the_step() {
+        let set: Vec<String> = [
+            "simulation.time_step=0.003",
+            "vard.max_frequency=50",
+            "vard.frequency=50",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+        let file = "params/wells/reference_drilling.yaml";
+        for body in [200, 250, 320] {
+            let without = jacobian_misses(file, &set, 1.0, body, false);
+            let with = jacobian_misses(file, &set, 1.0, body, true);
+            let worst = |m: &[(f64, usize); 6]| m.iter().fold(0.0_f64, |w, (x, _)| w.max(*x));
+            assert!(worst(&without) > 0.1, "body {body}: S alone {without:?}");
+            assert!(worst(&with) < 0.04, "body {body}: with the slopes {with:?}");
+        }
+    }
+
+    /// For each of the six unknowns of `body` (the bit's for usize::MAX)
+    /// after running `until` seconds of `file` with `set`: how far
+    /// -S^-1 J e_k (with the contacts' slopes: `solve_with_slopes`) is from
+    /// e_k, and at which body.
+    fn jacobian_misses(
+        file: &str,
+        set: &[String],
+        until: f64,
+        body: usize,
+        slopes: bool,
+    ) -> [(f64, usize); 6] {
+        let (p, _) = Params::load(file, set).unwrap();
         let mut sim = Simulator::new(&p).unwrap();
         sim.run_until(until).unwrap();
         let (model, state, inputs) = (sim.model().clone(), sim.state().clone(), *sim.inputs());
@@ -673,13 +802,16 @@ mod tests {
             solver.scratch.w1[i] = state.bodies[i].omega + state.history_w[i].last();
         }
         let k = body.min(n - 1);
+        solver.forces.record_slopes = slopes;
         solver.forces.freeze(&model.chain, |i| {
             (state.bodies[i].position, state.bodies[i].orientation)
         });
         solver.residual(&model, &inputs, &state, &ctx, 0).unwrap();
         let (r0v, r0w) = (solver.scratch.rv.clone(), solver.scratch.rw.clone());
+        let base_slopes = solver.forces.eval.slopes.clone();
         let r = solver.forces.eval.rotation[k];
-        for dof in 0..6 {
+        let mut misses = [(0.0, 0); 6];
+        for (dof, miss) in misses.iter_mut().enumerate() {
             // Perturb one unknown by eps (rotations in the inertial frame).
             let eps = 1e-6;
             let mut unit = [Vector3::zeros(), Vector3::zeros()];
@@ -687,22 +819,28 @@ mod tests {
             solver.scratch.v1[k] += unit[0] * eps;
             solver.scratch.w1[k] += r.transpose() * unit[1] * eps;
             solver.residual(&model, &inputs, &state, &ctx, 0).unwrap();
-            let sc = &solver.scratch;
-            let mut dv: Vec<_> = (0..n).map(|i| (sc.rv[i] - r0v[i]) / eps).collect();
-            let mut dw: Vec<_> = (0..n).map(|i| (sc.rw[i] - r0w[i]) / eps).collect();
-            solver.matrices[0].solve(&mut dv, &mut dw);
-            // solve() returns -S^-1 J e_k.
+            let sc = &mut solver.scratch;
             for i in 0..n {
-                for (got, want) in [(dv[i], unit[0]), (dw[i], unit[1])] {
+                sc.rv[i] = (sc.rv[i] - r0v[i]) / eps;
+                sc.rw[i] = (sc.rw[i] - r0w[i]) / eps;
+            }
+            // The slopes of the unperturbed configuration.
+            solver.forces.eval.slopes.clone_from(&base_slopes);
+            // Both return -S^-1 J e_k.
+            solver.solve_with_slopes(0, h);
+            let sc = &solver.scratch;
+            for i in 0..n {
+                for (got, want) in [(sc.rv[i], unit[0]), (sc.rw[i], unit[1])] {
                     let want = if i == k { -want } else { Vector3::zeros() };
-                    assert!(
-                        (got - want).amax() < bound,
-                        "{set:?}: body {k}, unknown {dof}, body {i}: {got:?} vs {want:?}"
-                    );
+                    let e = (got - want).amax();
+                    if e > miss.0 {
+                        *miss = (e, i);
+                    }
                 }
             }
             solver.scratch.v1[k] -= unit[0] * eps;
             solver.scratch.w1[k] -= r.transpose() * unit[1] * eps;
         }
+        misses
     }
 }

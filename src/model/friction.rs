@@ -43,11 +43,41 @@ impl FrictionLaw {
         let vr = self.regularisation;
         -slide * (self.coefficient(v) * normal / (v * v + vr * vr).sqrt())
     }
+
+    /// [`force`](Self::force) with the parts of its slope in the wall's
+    /// plane: F = -g(v) slide with g = mu(v) N / w, w = sqrt(v^2 + v_r^2),
+    /// so that -dF/d(slide) = g (I - n n^T) + v g'(v) s^ s^T within the
+    /// plane of normal n (s^ the slide's direction; g' = N mu' / w -
+    /// g v / w^2). Returns (F, g, v g', s^).
+    pub fn force_and_slope(
+        &self,
+        normal: f64,
+        slide: &Vector3<f64>,
+    ) -> (Vector3<f64>, f64, f64, Vector3<f64>) {
+        let force = self.force(normal, slide);
+        if normal <= 0.0 {
+            return (force, 0.0, 0.0, Vector3::zeros());
+        }
+        let v = slide.norm();
+        let vr = self.regularisation;
+        let w2 = v * v + vr * vr;
+        let w = w2.sqrt();
+        let g = self.coefficient(v) * normal / w;
+        if v == 0.0 {
+            return (force, g, 0.0, Vector3::zeros());
+        }
+        let r = v / self.stribeck_velocity;
+        let dmu =
+            (self.static_ - self.dynamic) * (-r * r).exp() * (-2.0 * r / self.stribeck_velocity);
+        let dg = normal * dmu / w - g * v / w2;
+        (force, g, v * dg, slide / v)
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use nalgebra::Matrix3;
 
     fn law() -> FrictionLaw {
         FrictionLaw {
@@ -55,6 +85,39 @@ mod tests {
             static_: 0.3,
             stribeck_velocity: 0.1,
             regularisation: 0.01,
+        }
+    }
+
+    #[test]
+    fn the_slope_is_the_forces_derivative_in_the_wall_plane() {
+        // Finite differences of the force against the slope, in the plane
+        // of normal n, where it sticks, in the Stribeck range and sliding
+        // fast: central differences of step 1e-7 m/s are good to about
+        // 1e-6 of the slope.
+        let n = Vector3::new(0.6, 0.8, 0.0);
+        let (e1, e2) = (Vector3::new(-0.8, 0.6, 0.0), Vector3::z());
+        for slide in [
+            Vector3::zeros(),
+            e1 * 0.004 + e2 * 0.003,
+            e1 * 0.05 - e2 * 0.12,
+            e1 * 1.5 + e2 * 0.2,
+        ] {
+            let (_, g, vdg, dir) = law().force_and_slope(1000.0, &slide);
+            let k = (Matrix3::identity() - n * n.transpose()) * g + dir * dir.transpose() * vdg;
+            for d in [e1, e2] {
+                let h = 1e-7;
+                let fd = -(law().force(1000.0, &(slide + d * h))
+                    - law().force(1000.0, &(slide - d * h)))
+                    / (2.0 * h);
+                let got = k * d;
+                let scale = 0.3 * 1000.0 / 0.01;
+                assert!(
+                    (got - fd).amax() < 1e-6 * scale,
+                    "{slide:?}, {d:?}: {got:?} vs {fd:?}"
+                );
+            }
+            // Nothing along the normal.
+            assert!((k * n).amax() < 1e-9 * k.amax(), "{k:?}");
         }
     }
 

@@ -472,7 +472,10 @@ mod tests {
             let (m, q, t) = first;
             assert!((m - md).abs() < 1e-9, "md {md}: foot at {m}");
             assert!((q - point).amax() < 1e-9, "md {md}: {q:?} vs {point:?}");
-            assert!((t - tangent).amax() < 1e-12, "md {md}: {t:?} vs {tangent:?}");
+            assert!(
+                (t - tangent).amax() < 1e-12,
+                "md {md}: {t:?} vs {tangent:?}"
+            );
             // The perpendicular: p - foot is across the tangent.
             assert!(t.dot(&(p - q)).abs() < 1e-9, "md {md}");
         }

@@ -35,9 +35,31 @@ fn first_torsional_period(sim: &Simulator) -> f64 {
     2.0 * std::f64::consts::PI / w
 }
 
+/// A step of 3 ms, the reference well's fastest that keeps these results
+/// (the VARD tool's frequencies kept within 5 steps per period).
+const STEP_3_MS: [&str; 3] = [
+    "simulation.time_step=0.003",
+    "vard.max_frequency=50.0",
+    "vard.frequency=50.0",
+];
+
 #[test]
 fn at_60_rpm_the_bit_sticks_and_slips_at_the_strings_first_torsional_period() {
-    let p = scenario(SCENARIO, &[]);
+    sticks_and_slips(&[]);
+}
+
+#[test]
+fn at_a_3_ms_step_the_bit_still_sticks_and_slips() {
+    sticks_and_slips(&STEP_3_MS);
+}
+
+#[test]
+fn at_a_3_ms_step_the_bit_still_turns_smoothly_at_200_rpm() {
+    turns_smoothly(&STEP_3_MS);
+}
+
+fn sticks_and_slips(step: &[&str]) {
+    let p = scenario(SCENARIO, step);
     let setpoint = p.top_drive.speed_setpoint;
     let mut sim = Simulator::new(&p).expect("simulator");
     let t1 = first_torsional_period(&sim);
@@ -49,7 +71,7 @@ fn at_60_rpm_the_bit_sticks_and_slips_at_the_strings_first_torsional_period() {
     let (t, w): (Vec<f64>, Vec<f64>) = late.iter().map(|&(t, w)| (t, w - setpoint)).unzip();
     let period = 1.0 / crossing_frequency(&t, &w);
     eprintln!(
-        "reference well, 60 rpm, 100 kN: bit {lo:.3} to {hi:.2} rad/s (setpoint {setpoint:.3}), period {period:.3} s, first torsional period {t1:.3} s (ratio {:.3})",
+        "reference well, 60 rpm, 100 kN, {step:?}: bit {lo:.3} to {hi:.2} rad/s (setpoint {setpoint:.3}), period {period:.3} s, first torsional period {t1:.3} s (ratio {:.3})",
         period / t1
     );
     // Sticks: the bit all but stops (the regularised friction lets it
@@ -66,26 +88,29 @@ fn at_60_rpm_the_bit_sticks_and_slips_at_the_strings_first_torsional_period() {
 
 #[test]
 fn at_200_rpm_with_a_light_wob_the_bit_turns_smoothly() {
+    turns_smoothly(&[]);
+}
+
+fn turns_smoothly(step: &[&str]) {
     // 21 rad/s with 50 kN on the bit (the hung 770.2 kN less 50 kN): the
     // bit's friction is at its dynamic level and no longer weakens with
     // speed, so nothing feeds the torsional mode and the start-up's ringing
     // decays with the string's damping (hinge damping at 5 % of critical,
     // mud drag).
-    let p = scenario(
-        SCENARIO,
-        &[
-            "top_drive.speed_setpoint=21.0",
-            "initial.angular_velocity=21.0",
-            "top.hook_load=720200.0",
-        ],
-    );
+    let mut set = vec![
+        "top_drive.speed_setpoint=21.0",
+        "initial.angular_velocity=21.0",
+        "top.hook_load=720200.0",
+    ];
+    set.extend_from_slice(step);
+    let p = scenario(SCENARIO, &set);
     let mut sim = Simulator::new(&p).expect("simulator");
     let s = bit_speeds(&mut sim, 90.0);
     let (lo1, hi1, _) = range(&s, 30.0, 45.0);
     let (lo2, hi2, mean) = range(&s, 75.0, 90.0);
     let index = (hi2 - lo2) / (2.0 * mean);
     eprintln!(
-        "reference well, 200 rpm, 50 kN: bit swing {:.2} rad/s over 30-45 s, {:.2} over 75-90 s; index {index:.3}, mean {mean:.3}",
+        "reference well, 200 rpm, 50 kN, {step:?}: bit swing {:.2} rad/s over 30-45 s, {:.2} over 75-90 s; index {index:.3}, mean {mean:.3}",
         hi1 - lo1,
         hi2 - lo2
     );
