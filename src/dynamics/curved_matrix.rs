@@ -13,8 +13,10 @@
 //! leaves it unchanged), so it is rebuilt only when an axis has turned by
 //! a hundredth of a radian since, a support makes or breaks contact, or the
 //! bit's contact or torque slope changes by 5 %. Left out, for Newton to
-//! correct: gyroscopic terms, friction slopes and, in dynamics, the
-//! geometric stiffness of the axial forces (a static solve passes it in).
+//! correct: gyroscopic terms, friction slopes (at long steps the step's
+//! linear solve carries them and the contacts' direction, see
+//! `contact_slopes`) and, in dynamics, the geometric stiffness of the
+//! axial forces (a static solve passes it in).
 
 use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 

@@ -119,12 +119,44 @@ fn the_hung_string_in_a_build_and_hold_well_rests_on_the_wall_as_the_soft_string
     );
 }
 
+/// A 3 ms step, the reference well's fastest that keeps its validation
+/// (docs/performance.md), the VARD tool's frequencies kept within 5 steps
+/// per period.
+const STEP_3_MS: [&str; 3] = [
+    "simulation.time_step=0.003",
+    "vard.max_frequency=50.0",
+    "vard.frequency=50.0",
+];
+
+/// `well` with a step's settings added.
+fn well_at(step: &[&str], sets: &[&str]) -> Params {
+    let all: Vec<&str> = sets.iter().chain(step).copied().collect();
+    well(&all)
+}
+
 #[test]
 fn tripping_out_and_in_the_hook_load_is_the_soft_strings_within_3_percent() {
+    tripping(&[]);
+}
+
+#[test]
+fn at_a_3_ms_step_the_tripping_hook_loads_are_still_the_soft_strings() {
+    tripping(&STEP_3_MS);
+}
+
+#[test]
+fn at_a_3_ms_step_the_rotating_torque_is_still_the_soft_strings() {
+    rotating(&STEP_3_MS);
+}
+
+fn tripping(step: &[&str]) {
     let cases = [
-        (well(&[]), true),
+        (well_at(step, &[]), true),
         (
-            well(&["drawworks.block_velocity=-0.2", "top.hook_load=280000.0"]),
+            well_at(
+                step,
+                &["drawworks.block_velocity=-0.2", "top.hook_load=280000.0"],
+            ),
             false,
         ),
     ];
@@ -136,7 +168,7 @@ fn tripping_out_and_in_the_hook_load_is_the_soft_strings_within_3_percent() {
         let hook = mean(&window(&samples, 6.0, 10.0), |s| s.hook_load);
         let want = if out { ss.trip_out } else { ss.trip_in };
         eprintln!(
-            "tripping {}: hook {hook:.0} N, soft string {want:.0} N",
+            "tripping {}, {step:?}: hook {hook:.0} N, soft string {want:.0} N",
             if out { "out" } else { "in" }
         );
         assert!(rel(hook, want) < 0.03, "hook {hook} against {want}");
@@ -147,21 +179,28 @@ fn tripping_out_and_in_the_hook_load_is_the_soft_strings_within_3_percent() {
 
 #[test]
 fn rotating_off_bottom_the_surface_torque_is_the_soft_strings_within_3_percent() {
-    let p = well(&[
-        "top.axial=held",
-        "top.torsional=driven",
-        "drawworks.enabled=false",
-        "top_drive.enabled=true",
-        "top_drive.controller=stiff_pi",
-        "top_drive.speed_setpoint=6.0",
-        "initial.angular_velocity=6.0",
-        "initial.static_equilibrium=true",
-    ]);
+    rotating(&[]);
+}
+
+fn rotating(step: &[&str]) {
+    let p = well_at(
+        step,
+        &[
+            "top.axial=held",
+            "top.torsional=driven",
+            "drawworks.enabled=false",
+            "top_drive.enabled=true",
+            "top_drive.controller=stiff_pi",
+            "top_drive.speed_setpoint=6.0",
+            "initial.angular_velocity=6.0",
+            "initial.static_equilibrium=true",
+        ],
+    );
     let ss = soft(&p, 0.25);
     let samples = run(&p, 15.0, 10);
     let torque = mean(&window(&samples, 10.0, 15.0), |s| s.surface_torque);
     eprintln!(
-        "rotating: surface torque {torque:.0} N m, soft string {:.0} N m",
+        "rotating, {step:?}: surface torque {torque:.0} N m, soft string {:.0} N m",
         ss.torque_off_bottom
     );
     // The model sits below by about 1 - 1/sqrt(1 + mu^2) = 3 %: friction
