@@ -747,9 +747,9 @@ mod tests {
     /// axis, no friction) miss the step's Jacobian by 0.1-0.3 at the bodies
     /// on the wall of the reference well: a Newton iteration gains only
     /// 3-10x. One sweep of the inner solve with the slopes leaves |S^-1 F|^2
-    /// of that, about 0.04, and so the miss falls tenfold: below 0.04 at a
-    /// drill pipe body on the low side (200), a heavy-weight body (250) and
-    /// a collar at a stabilizer (320).
+    /// of that, about 0.04, and so the miss falls tenfold: below 0.04 at
+    /// two drill pipe bodies on the low side (200 and 250, at 2000 and
+    /// 2500 m) and the collar at the top stabilizer (320, at 2960 m).
     #[test]
     fn the_contacts_slopes_carry_the_wall_into_the_step() {
         let set: Vec<String> = [
