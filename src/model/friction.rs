@@ -29,8 +29,23 @@ pub struct FrictionLaw {
 impl FrictionLaw {
     /// The coefficient at sliding speed `v` (m/s, >= 0).
     pub fn coefficient(&self, v: f64) -> f64 {
+        self.dynamic + self.decay(v)
+    }
+
+    /// The Stribeck part of the coefficient, (mu_s - mu_d) exp(-(v/v_s)^2).
+    fn decay(&self, v: f64) -> f64 {
         let r = v / self.stribeck_velocity;
-        self.dynamic + (self.static_ - self.dynamic) * (-r * r).exp()
+        (self.static_ - self.dynamic) * (-r * r).exp()
+    }
+
+    /// g = mu(v) N / w (F = -g slide), with the decay it used, w and
+    /// w^2 = v^2 + v_r^2.
+    fn weight(&self, normal: f64, v: f64) -> (f64, f64, f64, f64) {
+        let decay = self.decay(v);
+        let vr = self.regularisation;
+        let w2 = v * v + vr * vr;
+        let w = w2.sqrt();
+        ((self.dynamic + decay) * normal / w, decay, w, w2)
     }
 
     /// The friction force for normal force `normal` (N, >= 0) and sliding
@@ -40,8 +55,7 @@ impl FrictionLaw {
         if normal <= 0.0 || v == 0.0 {
             return Vector3::zeros();
         }
-        let vr = self.regularisation;
-        -slide * (self.coefficient(v) * normal / (v * v + vr * vr).sqrt())
+        -slide * self.weight(normal, v).0
     }
 
     /// [`force`](Self::force) with the parts of its slope in the wall's
@@ -54,23 +68,18 @@ impl FrictionLaw {
         normal: f64,
         slide: &Vector3<f64>,
     ) -> (Vector3<f64>, f64, f64, Vector3<f64>) {
-        let force = self.force(normal, slide);
         if normal <= 0.0 {
-            return (force, 0.0, 0.0, Vector3::zeros());
+            return (Vector3::zeros(), 0.0, 0.0, Vector3::zeros());
         }
         let v = slide.norm();
-        let vr = self.regularisation;
-        let w2 = v * v + vr * vr;
-        let w = w2.sqrt();
-        let g = self.coefficient(v) * normal / w;
+        let (g, decay, w, w2) = self.weight(normal, v);
         if v == 0.0 {
-            return (force, g, 0.0, Vector3::zeros());
+            return (Vector3::zeros(), g, 0.0, Vector3::zeros());
         }
-        let r = v / self.stribeck_velocity;
-        let dmu =
-            (self.static_ - self.dynamic) * (-r * r).exp() * (-2.0 * r / self.stribeck_velocity);
+        let vs = self.stribeck_velocity;
+        let dmu = decay * (-2.0 * (v / vs) / vs);
         let dg = normal * dmu / w - g * v / w2;
-        (force, g, v * dg, slide / v)
+        (-slide * g, g, v * dg, slide / v)
     }
 }
 
