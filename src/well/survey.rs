@@ -56,37 +56,30 @@ pub struct Survey {
     directions: Vec<Vector3<f64>>,
     arcs: Vec<(f64, f64, f64)>,
     /// Each interval's arc as the foot of a perpendicular wants it.
-    feet: Vec<ArcFoot>,
+    feet: Vec<Option<ArcFoot>>,
 }
 
 /// An interval's arc in the form [`Survey::foot`] solves on: the unit
-/// normal towards its centre and its radius (none where it is straight).
+/// normal towards its centre and its radius.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct ArcFoot {
     normal: Vector3<f64>,
     radius: f64,
-    straight: bool,
 }
 
 impl ArcFoot {
+    /// The arc of an interval, or None where it is straight (to its
+    /// dogleg's O(beta^2), as `frame` takes it).
     fn new(
         t1: &Vector3<f64>,
         t2: &Vector3<f64>,
         (beta, sb, cb): (f64, f64, f64),
         length: f64,
-    ) -> ArcFoot {
-        if beta < 1e-9 {
-            return ArcFoot {
-                normal: Vector3::zeros(),
-                radius: f64::INFINITY,
-                straight: true,
-            };
-        }
-        ArcFoot {
+    ) -> Option<ArcFoot> {
+        (beta >= 1e-9).then(|| ArcFoot {
             normal: ((t2 - t1 * cb) / sb).normalize(),
             radius: length / beta,
-            straight: false,
-        }
+        })
     }
 }
 
@@ -298,13 +291,15 @@ impl Survey {
         loop {
             let (md0, p0, t1) = (self.stations[i].md, self.points[i], self.directions[i]);
             let d = p - p0;
-            let (s, length) = match (self.feet.get(i), self.stations.get(i + 1)) {
-                (Some(arc), Some(b)) if !arc.straight => {
-                    let angle = d.dot(&t1).atan2(arc.radius - d.dot(&arc.normal));
-                    (arc.radius * angle, b.md - md0)
-                }
-                (_, Some(b)) => (d.dot(&t1), b.md - md0),
-                (_, None) => (d.dot(&t1), f64::INFINITY),
+            // Past the last station there is no interval and no arc.
+            let arc = self.feet.get(i).copied().flatten();
+            let length = self
+                .stations
+                .get(i + 1)
+                .map_or(f64::INFINITY, |b| b.md - md0);
+            let s = match arc {
+                Some(arc) => arc.radius * d.dot(&t1).atan2(arc.radius - d.dot(&arc.normal)),
+                None => d.dot(&t1),
             };
             if s < 0.0 && i > 0 {
                 if moved_down == Some(true) {
@@ -322,13 +317,11 @@ impl Survey {
                 moved_down = Some(true);
                 continue;
             }
-            if s < 0.0 || i == last || self.feet[i].straight {
+            let Some(arc) = arc.filter(|_| s >= 0.0) else {
                 // Above the surface, beyond the last station, or a
-                // straight interval (to its dogleg's O(beta^2)): a line
-                // through the station.
+                // straight interval: a line through the station.
                 return (md0 + s, p0 + t1 * s, t1);
-            }
-            let arc = self.feet[i];
+            };
             let (sa, ca) = (s / arc.radius).sin_cos();
             // R (1 - cos a) as R sin^2 a / (1 + cos a): no cancellation at
             // small angles.
