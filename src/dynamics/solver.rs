@@ -193,6 +193,12 @@ fn carries_slopes(chain: &Chain, h: f64) -> bool {
             })
 }
 
+/// The largest component of a correction's two halves (velocities and
+/// angular velocities).
+fn largest(v: &[Vector3<f64>], w: &[Vector3<f64>]) -> f64 {
+    v.iter().chain(w).fold(0.0_f64, |m, x| m.max(x.amax()))
+}
+
 /// Mass weights of the Newton unknowns (m for velocities, the principal
 /// inertias for body-frame angular velocities).
 fn anderson_weights(chain: &Chain) -> Vec<f64> {
@@ -449,11 +455,7 @@ impl StepSolver {
             self.stats.iterations += 1;
             self.solve_with_slopes(depth, ctx.h);
             let sc = &self.scratch;
-            let correction = sc
-                .rv
-                .iter()
-                .chain(&sc.rw)
-                .fold(0.0_f64, |m, v| m.max(v.amax()));
+            let correction = largest(&sc.rv, &sc.rw);
             it.correction = correction;
             if !correction.is_finite() {
                 break;
@@ -517,10 +519,7 @@ impl StepSolver {
             sl.add_product(&scales, &sc.rv[i], &sc.rw[i], &mut sc.tv[i], &mut sc.tw[i]);
         }
         matrix.solve(&mut sc.tv, &mut sc.tw);
-        let amax = |a: &[Vector3<f64>], b: &[Vector3<f64>]| {
-            a.iter().chain(b).fold(0.0_f64, |m, v| m.max(v.amax()))
-        };
-        let size = amax(&sc.rv, &sc.rw);
+        let size = largest(&sc.rv, &sc.rw);
         let change = sc
             .tv
             .iter()
