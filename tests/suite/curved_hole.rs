@@ -14,7 +14,7 @@
 
 use crate::common;
 
-use common::{rel, run, window};
+use common::{rel, run, window, STEP_3_MS};
 use drillstring_sim::output::Sample;
 use drillstring_sim::well::drag::study;
 use drillstring_sim::well::soft_string::BitLoad;
@@ -118,15 +118,6 @@ fn the_hung_string_in_a_build_and_hold_well_rests_on_the_wall_as_the_soft_string
         total_normal(&s)
     );
 }
-
-/// A 3 ms step, the reference well's fastest that keeps its validation
-/// (docs/performance.md), the VARD tool's frequencies kept within 5 steps
-/// per period.
-const STEP_3_MS: [&str; 3] = [
-    "simulation.time_step=0.003",
-    "vard.max_frequency=50.0",
-    "vard.frequency=50.0",
-];
 
 /// `well` with a step's settings added.
 fn well_at(step: &[&str], sets: &[&str]) -> Params {

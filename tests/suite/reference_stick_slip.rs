@@ -7,7 +7,7 @@
 
 use crate::common;
 
-use common::{bit_speeds_to as bit_speeds, crossing_frequency, scenario};
+use common::{bit_speeds_to as bit_speeds, crossing_frequency, scenario, STEP_3_MS};
 use drillstring_sim::Simulator;
 
 const SCENARIO: &str = "wells/reference_stick_slip";
@@ -34,14 +34,6 @@ fn first_torsional_period(sim: &Simulator) -> f64 {
         .map_or(f64::NAN, |t| t.stick_slip_frequency);
     2.0 * std::f64::consts::PI / w
 }
-
-/// A step of 3 ms, the reference well's fastest that keeps these results
-/// (the VARD tool's frequencies kept within 5 steps per period).
-const STEP_3_MS: [&str; 3] = [
-    "simulation.time_step=0.003",
-    "vard.max_frequency=50.0",
-    "vard.frequency=50.0",
-];
 
 #[test]
 fn at_60_rpm_the_bit_sticks_and_slips_at_the_strings_first_torsional_period() {
