@@ -69,8 +69,8 @@ drillstring_sim:
     simulation:
       # 3 ms keeps this scenario's stick-slip validation to three digits and
       # runs 2.4 times faster (RTF about 14 against 6; docs/performance.md):
-      # --set simulation.time_step=0.003 with vard.max_frequency=50 and
-      # vard.frequency=50 (the tool needs 5 steps per period).
+      # --set simulation.time_step=0.003 (the VARD tool's defaults follow
+      # the step: 5 steps per period).
       time_step: 0.001
     node:
       publish_rate: 50.0

@@ -751,14 +751,7 @@ mod tests {
     /// 2500 m) and the collar at the top stabilizer (320, at 2960 m).
     #[test]
     fn the_contacts_slopes_carry_the_wall_into_the_step() {
-        let set: Vec<String> = [
-            "simulation.time_step=0.003",
-            "vard.max_frequency=50",
-            "vard.frequency=50",
-        ]
-        .iter()
-        .map(|s| s.to_string())
-        .collect();
+        let set = vec!["simulation.time_step=0.003".to_string()];
         let file = "params/wells/reference_drilling.yaml";
         for body in [200, 250, 320] {
             let without = jacobian_misses(file, &set, 1.0, body, false);

@@ -144,15 +144,38 @@ impl ParamSet {
         self.values.keys()
     }
 
-    /// The value of a key: given, or the schema default.
+    /// The value of a key: given, or its default (the schema's, or one that
+    /// follows another key: [`Self::following_default`]).
     pub fn value(&self, key: &str) -> Value {
         if let Some(v) = self.values.get(key) {
             return v.clone();
         }
         match lookup(key) {
-            Ok(s) => default_value(s),
+            Ok(s) => self
+                .following_default(key, s)
+                .unwrap_or_else(|| default_value(s)),
             Err(_) => Value::Str(String::new()),
         }
+    }
+
+    /// The defaults that follow another key. The VARD tool's command range
+    /// must keep 5 steps per period (`vard.max_frequency` at most
+    /// 0.2 / `simulation.time_step`, see `typed::vard`): not given, it is
+    /// the schema's 200 Hz or that bound if lower, and `vard.frequency` the
+    /// schema's 100 Hz or that range if lower. A longer step then runs as
+    /// it is asked instead of failing on a tool the user never set; a value
+    /// given beyond the bound is still refused, by name.
+    fn following_default(&self, key: &str, s: &Spec) -> Option<Value> {
+        let schema = |s: &Spec| match default_value(s) {
+            Value::Float(x) => x,
+            _ => f64::INFINITY,
+        };
+        let bound = match key {
+            "vard.max_frequency" => 0.2 / self.f64("simulation.time_step"),
+            "vard.frequency" => self.f64("vard.max_frequency"),
+            _ => return None,
+        };
+        Some(Value::Float(schema(s).min(bound)))
     }
 
     /// All parameters with their effective values (fixed keys, then each

@@ -257,10 +257,10 @@ pub const SPECS: &[Spec] = &[
     // --- VARD tool ---
     spec("vard.enabled", Kind::Bool, D::Bool(false), "-", "VARD tool on at start (also commanded at run time)."),
     spec("vard.amplitude", nonneg(1.0e7), D::Float(10000.0), "N", "Axial force amplitude A of A sin(2 pi f t) (thesis: 10 kN)."),
-    spec("vard.frequency", nonneg(1.0e4), D::Float(100.0), "Hz", "Frequency f (thesis: 100 Hz)."),
+    spec("vard.frequency", nonneg(1.0e4), D::Float(100.0), "Hz", "Frequency f (thesis: 100 Hz). Not given: 100 Hz, or vard.max_frequency if that is lower."),
     spec("vard.depth", nonneg(1.0e5), D::Float(59.0), "m", "Depth of the tool; the force acts on the body containing it, along its axis."),
     spec("vard.max_amplitude", pos(1.0e8), D::Float(100000.0), "N", "Largest amplitude a command may ask for."),
-    spec("vard.max_frequency", pos(1.0e5), D::Float(200.0), "Hz", "Largest frequency a command may ask for; must stay below 0.2/time_step (5 steps per period)."),
+    spec("vard.max_frequency", pos(1.0e5), D::Float(200.0), "Hz", "Largest frequency a command may ask for; at most 0.2/simulation.time_step (5 steps per period). Not given: 200 Hz, or that bound if it is lower (40 Hz at a 5 ms step)."),
     // --- scripted experiment loads ---
     spec("incidents.names", Kind::NameList, D::NameList, "-", "Names of scripted incidents; each name has its own group incidents.<name>.* (see below). They happen at their times, as if injected by the inject_incident service, and are published on the incidents topic."),
     spec("loads.names", Kind::NameList, D::NameList, "-", "Names of scripted loads; each name has its own group loads.<name>.* (see below)."),

@@ -12,14 +12,9 @@ use drillstring_sim::runner::Publication;
 use drillstring_sim::{Params, Simulator};
 
 /// Loads `params/<name>.yaml` with `key=value` overrides.
-/// A 3 ms step, the reference well's fastest that keeps its validation
-/// (docs/performance.md), the VARD tool's frequencies kept within 5 steps
-/// per period.
-pub const STEP_3_MS: [&str; 3] = [
-    "simulation.time_step=0.003",
-    "vard.max_frequency=50.0",
-    "vard.frequency=50.0",
-];
+/// A 3 ms step, at which the reference well keeps its validation
+/// (docs/performance.md); the VARD tool's defaults follow the step.
+pub const STEP_3_MS: [&str; 1] = ["simulation.time_step=0.003"];
 
 pub fn scenario(name: &str, sets: &[&str]) -> Params {
     let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();

@@ -119,6 +119,49 @@ fn cross_field_errors_name_the_conflict() {
     assert_eq!(e.key(), Some("loads.kik.magnitude"));
 }
 
+/// The VARD tool's command range keeps 5 steps per period. Not given, it
+/// follows the step (a longer step runs as asked, the tool's defaults
+/// lowered to the bound, and `ros2 param get` reports what is used);
+/// given beyond the bound it is refused by name.
+#[test]
+fn the_vard_tools_defaults_follow_the_step() {
+    let at = |h: f64| with(&format!("    simulation:\n      time_step: {h}\n"));
+    let p = at(0.001).expect("1 ms");
+    assert_eq!((p.vard.max_frequency, p.vard.frequency), (200.0, 100.0));
+    // 0.2 / 0.005 s: 40 Hz, the range and the frequency both.
+    let p = at(0.005).expect("5 ms");
+    assert!((p.vard.max_frequency - 40.0).abs() < 1e-9, "{:?}", p.vard);
+    assert_eq!(p.vard.frequency, p.vard.max_frequency);
+    // 2.5 ms: the range is 80 Hz, the frequency keeps its 100 Hz default
+    // only where the range allows it: 80 Hz.
+    let p = at(0.0025).expect("2.5 ms");
+    assert!((p.vard.frequency - 80.0).abs() < 1e-9, "{:?}", p.vard);
+    // A frequency given under the lowered range is kept.
+    let p = with("    simulation:\n      time_step: 0.005\n    vard:\n      frequency: 25.0\n")
+        .expect("25 Hz at 5 ms");
+    assert_eq!(p.vard.frequency, 25.0);
+    let mut set = ParamSet::new();
+    set.apply_override("simulation.time_step=0.005").unwrap();
+    let listed = set.effective();
+    let get = |k: &str| {
+        listed
+            .iter()
+            .find(|(key, _)| key == k)
+            .map(|(_, v)| v.to_string())
+    };
+    let listed = get("vard.max_frequency").and_then(|v| v.parse::<f64>().ok());
+    assert_eq!(listed, Some(p.vard.max_frequency));
+    // Given beyond the bound: refused, naming the key, the value and the bound.
+    let (e, m) = message(with(
+        "    simulation:\n      time_step: 0.005\n    vard:\n      max_frequency: 100.0\n",
+    ));
+    assert_eq!(e.key(), Some("vard.max_frequency"));
+    assert!(
+        m.contains("100.0") && m.contains("0.2 / simulation.time_step"),
+        "{m}"
+    );
+}
+
 #[test]
 fn ros_layout_sections_apply_in_rcl_order() {
     // `/**` first, then the node's own section overrides it.
