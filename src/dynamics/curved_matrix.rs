@@ -12,7 +12,10 @@
 //! configuration only through the axes (a string spinning in the hole
 //! leaves it unchanged), so it is rebuilt only when an axis has turned by
 //! a hundredth of a radian since, a support makes or breaks contact, or the
-//! bit's contact or torque slope changes by 5 %. Left out, for Newton to
+//! bit's contact or torque slope changes by 5 %; and then only from the
+//! first body whose blocks change down (the elimination runs down the
+//! chain, so the pivots above it stand): a stick-slipping bit's new torque
+//! slope refactors one pivot, not 330. Left out, for Newton to
 //! correct: gyroscopic terms, friction slopes (at long steps the step's
 //! linear solve carries them and the contacts' direction, see
 //! `contact_slopes`) and, in dynamics, the geometric stiffness of the
@@ -51,12 +54,52 @@ fn arm_stiffness(f: &Vector3<f64>, a: &Vector3<f64>) -> Matrix3<f64> {
     -(f.cross_matrix() * a.cross_matrix())
 }
 
-/// What S was built for.
+/// What S was built for: per body the rotation its blocks were built
+/// with (bodies above a partial rebuild keep older ones), the supports'
+/// contact states and the bit's terms.
 #[derive(Debug, Clone, PartialEq)]
 struct Built {
-    axes: Vec<Vector3<f64>>,
+    rotation: Vec<Matrix3<f64>>,
     contacts: Vec<bool>,
     bit: BitState,
+}
+
+impl Built {
+    /// The first body whose blocks must be rebuilt for `rotation`,
+    /// `contacts` and `bit` (None: S serves as it is), taking the new
+    /// rotations where they are needed. An axis turned by a hundredth of a
+    /// radian at body t: hinge t - 1's blocks reach body t - 1. A support
+    /// making or breaking contact: its body. The bit's terms changed by
+    /// 5 %: the last body. The bodies below the first one take the new
+    /// rotations (so do the first one when it turned itself, the top body
+    /// only); the bodies above keep theirs, and so their blocks and pivots.
+    fn first_change(
+        &mut self,
+        chain: &Chain,
+        rotation: &[Matrix3<f64>],
+        contacts: &[bool],
+        bit: &BitState,
+    ) -> Option<usize> {
+        let turned =
+            |(b, r): (&Matrix3<f64>, &Matrix3<f64>)| (b.column(2) - r.column(2)).amax() >= 1e-2;
+        let t = self.rotation.iter().zip(rotation).position(turned);
+        let mut from = t.map(|t| t.saturating_sub(1));
+        let mut at = |i: usize| from = Some(from.map_or(i, |f| f.min(i)));
+        let supports = chain.stabilizers.iter().chain(&chain.wall_contacts);
+        for ((sup, was), is) in supports.zip(&self.contacts).zip(contacts) {
+            if was != is {
+                at(sup.body);
+            }
+        }
+        if !self.bit.is_near_terms(bit) {
+            at(rotation.len() - 1);
+        }
+        if let Some(f) = from {
+            let fresh = t.map_or(f + 1, |t| t.min(f + 1));
+            self.rotation[fresh..].copy_from_slice(&rotation[fresh..]);
+        }
+        from
+    }
 }
 
 /// S of a string in a curved hole, factorized.
@@ -69,6 +112,8 @@ pub struct CurvedMatrix {
     upper: Vec<Matrix6<f64>>,
     inv_upper: Vec<Matrix6<f64>>,
     z: Vec<Vector6<f64>>,
+    /// The assembled blocks on the diagonal (before elimination).
+    diag: Vec<Matrix6<f64>>,
     built: Option<Built>,
 }
 
@@ -81,14 +126,16 @@ impl CurvedMatrix {
             upper: vec![Matrix6::zeros(); n.saturating_sub(1)],
             inv_upper: vec![Matrix6::zeros(); n.saturating_sub(1)],
             z: vec![Vector6::zeros(); n],
+            diag: vec![Matrix6::zeros(); n],
             built: None,
         }
     }
 
     /// Rebuilds and refactorizes S for the configuration's `rotation`s
     /// (body to inertial), the supports' contact states and the bit's
-    /// terms, unless the S in hand was built for nearly the same (see the
-    /// module's note); always with a `preload`.
+    /// terms, unless the S in hand was built for nearly the same, and then
+    /// from the first body whose blocks change (see the module's note);
+    /// with a `preload` always, and whole.
     pub fn update(
         &mut self,
         chain: &Chain,
@@ -98,36 +145,45 @@ impl CurvedMatrix {
         preload: Option<&Preload>,
     ) -> Result<(), Singular> {
         let contacts: Vec<bool> = contacts.collect();
-        if preload.is_none() {
-            if let Some(b) = &self.built {
-                let near = b.contacts == contacts
-                    && b.bit.is_near_terms(&bit)
-                    && b.axes
-                        .iter()
-                        .zip(rotation)
-                        .all(|(a, r)| (a - r.column(2)).amax() < 1e-2);
-                if near {
-                    return Ok(());
+        let (built, from) = match self.built.take() {
+            Some(mut b) if preload.is_none() => {
+                // What S was built for changes only with S: terms that
+                // creep by under 5 % a step still rebuild once they add up.
+                let from = b.first_change(chain, rotation, &contacts, &bit);
+                if from.is_some() {
+                    b.contacts = contacts;
+                    b.bit = bit;
                 }
+                (b, from)
             }
+            _ => (
+                Built {
+                    rotation: rotation.to_vec(),
+                    contacts,
+                    bit,
+                },
+                Some(0),
+            ),
+        };
+        if let Some(from) = from {
+            // Left unbuilt on failure, so that the next update starts over.
+            self.build(chain, &built, preload, from)?;
         }
-        self.build(chain, rotation, &contacts, &bit, preload)?;
-        self.built = Some(Built {
-            axes: rotation.iter().map(|r| r.column(2).into_owned()).collect(),
-            contacts,
-            bit,
-        });
+        self.built = Some(built);
         Ok(())
     }
 
+    /// Assembles the blocks of bodies `from` and below (and the hinges
+    /// that reach them) for `built`, and eliminates from `from` down; the
+    /// pivots above stand as they were.
     fn build(
         &mut self,
         chain: &Chain,
-        rotation: &[Matrix3<f64>],
-        contacts: &[bool],
-        bit: &BitState,
+        built: &Built,
         preload: Option<&Preload>,
+        from: usize,
     ) -> Result<(), Singular> {
+        let (rotation, contacts, bit) = (&built.rotation, &built.contacts, &built.bit);
         let s = self.scales;
         let (a, b, c) = (s.mass, s.damping, s.stiffness);
         let n = chain.body_count();
@@ -136,11 +192,12 @@ impl CurvedMatrix {
             let (t, bo) = chain.bodies[i].hinge_arms();
             (rotation[i] * t, rotation[i] * bo)
         };
-        let mut diag = vec![Matrix6::zeros(); n];
-        for (i, body) in chain.bodies.iter().enumerate() {
+        let diag = &mut self.diag;
+        for (i, body) in chain.bodies.iter().enumerate().skip(from) {
             let seg = &body.segment;
             let ax = axis(i);
             let d = &mut diag[i];
+            *d = Matrix6::zeros();
             let lin = axis_split(
                 a * seg.mass + b * body.drag_lateral,
                 a * seg.mass + b * body.drag_axial,
@@ -156,30 +213,39 @@ impl CurvedMatrix {
             add_rot(d, &(r * inertia * r.transpose() * a));
             add_rot(d, &(ax * ax.transpose() * (b * body.drag_torsional)));
         }
-        for (j, hinge) in chain.hinges.iter().enumerate() {
+        // Hinge from - 1 reaches body from (its own blocks are as before:
+        // bodies from - 1 and above keep their rotations).
+        for (j, hinge) in chain.hinges.iter().enumerate().skip(from.saturating_sub(1)) {
             let na = axis(j);
             let nb = axis(j + 1);
             let mean = (na + nb) * 0.5;
             let (k3, kr) = joint_blocks(hinge, &s, &mean);
             let ta = point_map(&arms(j).1);
             let tb = point_map(&arms(j + 1).0);
-            diag[j] += ta.transpose() * k3 * ta;
+            let above = j >= from;
+            if above {
+                diag[j] += ta.transpose() * k3 * ta;
+            }
             diag[j + 1] += tb.transpose() * k3 * tb;
             let mut u = -(ta.transpose() * k3 * tb);
             let mut ur = u.fixed_view_mut::<3, 3>(3, 3);
             ur -= kr;
             self.upper[j] = u;
-            add_rot(&mut diag[j], &kr);
+            if above {
+                add_rot(&mut diag[j], &kr);
+            }
             add_rot(&mut diag[j + 1], &kr);
             if let Some(p) = preload {
                 // The hinge force along the mean axis at each side's arm.
                 let f_b = -mean * (c * p.hinge[j]);
-                add_rot(&mut diag[j], &arm_stiffness(&-f_b, &arms(j).1));
+                if above {
+                    add_rot(&mut diag[j], &arm_stiffness(&-f_b, &arms(j).1));
+                }
                 add_rot(&mut diag[j + 1], &arm_stiffness(&f_b, &arms(j + 1).0));
             }
         }
         // The anchors hold the ends to their reference orientations.
-        if !chain.top_anchor.is_empty() {
+        if !chain.top_anchor.is_empty() && from == 0 {
             // Split along the hole's axis at the anchor (see forces).
             let ground = chain.reference_orientation(0) * Vector3::z();
             let (k3, kr) = joint_blocks(&chain.top_anchor, &s, &ground);
@@ -209,15 +275,17 @@ impl CurvedMatrix {
             &(bit_axis * bit_axis.transpose() * (b * bit.torque_slope)),
         );
         if let Some(p) = preload {
-            let (top_arm, _) = arms(0);
-            let f_top = Vector3::z() * (c * p.top_force) - axis(0) * (c * p.top_anchor);
-            add_rot(&mut diag[0], &arm_stiffness(&f_top, &top_arm));
+            if from == 0 {
+                let (top_arm, _) = arms(0);
+                let f_top = Vector3::z() * (c * p.top_force) - axis(0) * (c * p.top_anchor);
+                add_rot(&mut diag[0], &arm_stiffness(&f_top, &top_arm));
+            }
             let f_bottom = up * (c * p.bottom_force) + bit_axis * (c * p.bottom_anchor);
             add_rot(&mut diag[last], &arm_stiffness(&f_bottom, &bottom_arm));
         }
         let supports = chain.stabilizers.iter().chain(&chain.wall_contacts);
         for (sup, on) in supports.zip(contacts) {
-            if *on {
+            if *on && sup.body >= from {
                 let i = sup.body;
                 let ax = axis(i);
                 let local = Vector3::new(0.0, 0.0, sup.axial_offset) - chain.bodies[i].cg_offset;
@@ -228,7 +296,7 @@ impl CurvedMatrix {
             }
         }
         // Block elimination: P_0 = D_0, P_i = D_i - U_{i-1}^T P_{i-1}^-1 U_{i-1}.
-        for (i, d) in diag.iter().enumerate() {
+        for (i, d) in diag.iter().enumerate().skip(from) {
             let mut p = *d;
             if i > 0 {
                 p -= self.upper[i - 1].transpose() * self.inv_upper[i - 1];
@@ -260,5 +328,148 @@ impl CurvedMatrix {
             rv[i] = Vector3::new(x[0], x[1], x[2]);
             rw[i] = Vector3::new(x[3], x[4], x[5]);
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dynamics::Simulator;
+    use crate::params::Params;
+    use nalgebra::Rotation3;
+
+    /// A solve of S: the correction for one fixed right-hand side.
+    fn solution(m: &mut CurvedMatrix, n: usize) -> Vec<Vector3<f64>> {
+        let mut rv: Vec<_> = (0..n)
+            .map(|i| Vector3::new(1.0, -0.5, 0.25 * i as f64))
+            .collect();
+        let mut rw: Vec<_> = (0..n)
+            .map(|i| Vector3::new(0.1 * i as f64, 2.0, -1.0))
+            .collect();
+        m.solve(&mut rv, &mut rw);
+        rv.into_iter().chain(rw).collect()
+    }
+
+    /// S's solve is `want` and differs from the one `before` (so that the
+    /// comparison can fail), which it then becomes.
+    fn check(
+        m: &mut CurvedMatrix,
+        n: usize,
+        before: &mut Vec<Vector3<f64>>,
+        want: Vec<Vector3<f64>>,
+        what: &str,
+    ) {
+        let got = solution(m, n);
+        assert_eq!(got, want, "{what}");
+        assert_ne!(&got, before, "{what} changes nothing");
+        *before = got;
+    }
+
+    /// An S refactorized only from the first body whose blocks changed is
+    /// the S built whole for the same blocks, bit for bit: after a support
+    /// makes contact, after the bit's torque slope changes, and after an
+    /// axis turns (the bodies above it keeping the rotations they were
+    /// built with, the bodies from it down taking the new ones). And each
+    /// change changes the solve, so the comparison can fail.
+    #[test]
+    fn a_partial_refactorization_is_the_whole_one() {
+        let (p, _) = Params::load("params/wells/build_and_hold.yaml", &[]).unwrap();
+        let mut sim = Simulator::new(&p).unwrap();
+        sim.run_until(0.05).unwrap();
+        let chain = &sim.model().chain;
+        let n = chain.body_count();
+        let rotation: Vec<Matrix3<f64>> = sim
+            .state()
+            .bodies
+            .iter()
+            .map(|b| b.orientation.to_rotation_matrix().into_inner())
+            .collect();
+        let supports = chain.stabilizers.len() + chain.wall_contacts.len();
+        assert!(supports > 10, "{supports} supports");
+        let mut contacts = vec![false; supports];
+        let bit = BitState {
+            rotation: rotation[n - 1],
+            rotation_above: rotation[n - 2],
+            omega: Vector3::zeros(),
+            contact_stiffness: 1e8,
+            contact_damping: 1e4,
+            torque_slope: 100.0,
+        };
+        let scales = Scales::midpoint(0.003);
+        let whole = |r: &[Matrix3<f64>], c: &[bool], b: BitState| {
+            let mut m = CurvedMatrix::new(chain, scales);
+            m.update(chain, r, c.iter().copied(), b, None).unwrap();
+            solution(&mut m, n)
+        };
+        let mut m = CurvedMatrix::new(chain, scales);
+        m.update(chain, &rotation, contacts.iter().copied(), bit, None)
+            .unwrap();
+        let mut before = solution(&mut m, n);
+        // A support halfway down makes contact.
+        let k = supports / 2;
+        contacts[k] = true;
+        m.update(chain, &rotation, contacts.iter().copied(), bit, None)
+            .unwrap();
+        check(
+            &mut m,
+            n,
+            &mut before,
+            whole(&rotation, &contacts, bit),
+            "a contact",
+        );
+        // The bit's torque slope doubles.
+        let bit2 = BitState {
+            torque_slope: 200.0,
+            ..bit
+        };
+        m.update(chain, &rotation, contacts.iter().copied(), bit2, None)
+            .unwrap();
+        check(
+            &mut m,
+            n,
+            &mut before,
+            whole(&rotation, &contacts, bit2),
+            "the bit's slope",
+        );
+        // A slope that creeps by 3 % an update: S stands for the first (it
+        // is within 5 % of what S was built for) and is rebuilt at the
+        // second (6.1 % from it), not left behind by a step-to-step test.
+        let creep = |k: i32| BitState {
+            torque_slope: 200.0 * 1.03_f64.powi(k),
+            ..bit
+        };
+        m.update(chain, &rotation, contacts.iter().copied(), creep(1), None)
+            .unwrap();
+        assert_eq!(solution(&mut m, n), before, "a 3 % creep rebuilds");
+        m.update(chain, &rotation, contacts.iter().copied(), creep(2), None)
+            .unwrap();
+        check(
+            &mut m,
+            n,
+            &mut before,
+            whole(&rotation, &contacts, creep(2)),
+            "a creeping slope",
+        );
+        let bit2 = creep(2);
+        // Every axis turns a little (below the threshold), and body t's by
+        // 0.02 rad: S takes the new rotations from t down only.
+        let t = n / 3;
+        let tilt = |r: &Matrix3<f64>, a: f64| {
+            Rotation3::from_axis_angle(&Vector3::x_axis(), a).into_inner() * r
+        };
+        let mut turned: Vec<Matrix3<f64>> = rotation.iter().map(|r| tilt(r, 0.002)).collect();
+        turned[t] = tilt(&rotation[t], 0.02);
+        m.update(chain, &turned, contacts.iter().copied(), bit2, None)
+            .unwrap();
+        let mixed: Vec<Matrix3<f64>> = (0..n)
+            .map(|i| if i < t { rotation[i] } else { turned[i] })
+            .collect();
+        check(
+            &mut m,
+            n,
+            &mut before,
+            whole(&mixed, &contacts, bit2),
+            "a turned axis",
+        );
     }
 }
