@@ -67,10 +67,10 @@ drillstring_sim:
     vard:
       depth: 2999.0
     simulation:
-      # 3 ms keeps this scenario's stick-slip validation to three digits and
-      # runs 2.4 times faster (RTF about 14 against 6; docs/performance.md):
-      # --set simulation.time_step=0.003 (the VARD tool's defaults follow
-      # the step: 5 steps per period).
+      # The long step keeps this scenario's stick-slip validation to three
+      # digits and runs about three times faster (docs/performance.md):
+      # --set simulation.time_step=0.004 --set simulation.tolerance=1e-7
+      # (the VARD tool's defaults follow the step: 5 steps per period).
       time_step: 0.001
     node:
       publish_rate: 50.0

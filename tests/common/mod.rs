@@ -12,9 +12,12 @@ use drillstring_sim::runner::Publication;
 use drillstring_sim::{Params, Simulator};
 
 /// Loads `params/<name>.yaml` with `key=value` overrides.
-/// A 3 ms step, at which the reference well keeps its validation
-/// (docs/performance.md); the VARD tool's defaults follow the step.
-pub const STEP_3_MS: [&str; 1] = ["simulation.time_step=0.003"];
+/// The reference well's long step: 4 ms, with the Newton iteration
+/// stopped at 1e-7 m/s (rad/s) instead of 1e-9, at which it keeps its
+/// validation and runs about three times faster than at 1 ms (the
+/// tolerance's effect on the outputs is below the step's own:
+/// docs/performance.md). The VARD tool's defaults follow the step.
+pub const LONG_STEP: [&str; 2] = ["simulation.time_step=0.004", "simulation.tolerance=1e-7"];
 
 pub fn scenario(name: &str, sets: &[&str]) -> Params {
     let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();

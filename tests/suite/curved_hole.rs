@@ -14,7 +14,7 @@
 
 use crate::common;
 
-use common::{rel, run, window, STEP_3_MS};
+use common::{rel, run, window, LONG_STEP};
 use drillstring_sim::output::Sample;
 use drillstring_sim::well::drag::study;
 use drillstring_sim::well::soft_string::BitLoad;
@@ -131,13 +131,13 @@ fn tripping_out_and_in_the_hook_load_is_the_soft_strings_within_3_percent() {
 }
 
 #[test]
-fn at_a_3_ms_step_the_tripping_hook_loads_are_still_the_soft_strings() {
-    tripping(&STEP_3_MS);
+fn at_the_long_step_the_tripping_hook_loads_are_still_the_soft_strings() {
+    tripping(&LONG_STEP);
 }
 
 #[test]
-fn at_a_3_ms_step_the_rotating_torque_is_still_the_soft_strings() {
-    rotating(&STEP_3_MS);
+fn at_the_long_step_the_rotating_torque_is_still_the_soft_strings() {
+    rotating(&LONG_STEP);
 }
 
 fn tripping(step: &[&str]) {

@@ -7,7 +7,7 @@
 
 use crate::common;
 
-use common::{bit_speeds_to as bit_speeds, crossing_frequency, scenario, STEP_3_MS};
+use common::{bit_speeds_to as bit_speeds, crossing_frequency, scenario, LONG_STEP};
 use drillstring_sim::Simulator;
 
 const SCENARIO: &str = "wells/reference_stick_slip";
@@ -41,13 +41,13 @@ fn at_60_rpm_the_bit_sticks_and_slips_at_the_strings_first_torsional_period() {
 }
 
 #[test]
-fn at_a_3_ms_step_the_bit_still_sticks_and_slips() {
-    sticks_and_slips(&STEP_3_MS);
+fn at_the_long_step_the_bit_still_sticks_and_slips() {
+    sticks_and_slips(&LONG_STEP);
 }
 
 #[test]
-fn at_a_3_ms_step_the_bit_still_turns_smoothly_at_200_rpm() {
-    turns_smoothly(&STEP_3_MS);
+fn at_the_long_step_the_bit_still_turns_smoothly_at_200_rpm() {
+    turns_smoothly(&LONG_STEP);
 }
 
 fn sticks_and_slips(step: &[&str]) {
