@@ -145,7 +145,7 @@ impl ParamSet {
     }
 
     /// The value of a key: given, or its default (the schema's, or one that
-    /// follows another key: [`Self::following_default`]).
+    /// follows another key, as the VARD tool's range follows the step).
     pub fn value(&self, key: &str) -> Value {
         if let Some(v) = self.values.get(key) {
             return v.clone();
