@@ -7,6 +7,7 @@ use std::collections::BTreeMap;
 use super::error::ParamError;
 use super::qos;
 use super::spec::{self, Kind, Spec};
+use super::typed;
 use super::value::Value;
 
 /// The node name whose section of a params file is read.
@@ -160,7 +161,7 @@ impl ParamSet {
 
     /// The defaults that follow another key. The VARD tool's command range
     /// must keep 5 steps per period (`vard.max_frequency` at most
-    /// 0.2 / `simulation.time_step`, see `typed::vard`): not given, it is
+    /// 0.2 / `simulation.time_step`, `typed::vard_frequency_bound`): not given, it is
     /// the schema's 200 Hz or that bound if lower, and `vard.frequency` the
     /// schema's 100 Hz or that range if lower. A longer step then runs as
     /// it is asked instead of failing on a tool the user never set; a value
@@ -171,7 +172,7 @@ impl ParamSet {
             _ => f64::INFINITY,
         };
         let bound = match key {
-            "vard.max_frequency" => 0.2 / self.f64("simulation.time_step"),
+            "vard.max_frequency" => typed::vard_frequency_bound(self.f64("simulation.time_step")),
             "vard.frequency" => self.f64("vard.max_frequency"),
             _ => return None,
         };

@@ -834,6 +834,13 @@ fn numerics(set: &ParamSet) -> Result<Numerics, ParamError> {
     Ok(simulation)
 }
 
+/// The highest VARD frequency a step of `time_step` seconds resolves: 5
+/// steps per period. The check below and the defaults that follow the step
+/// (`ParamSet::value`) both use it, so a default always passes the check.
+pub(super) fn vard_frequency_bound(time_step: f64) -> f64 {
+    0.2 / time_step
+}
+
 /// The VARD tool and its rated limits.
 fn vard(set: &ParamSet, string: &StringParams, simulation: &Numerics) -> Result<Vard, ParamError> {
     let vard = Vard {
@@ -865,7 +872,7 @@ fn vard(set: &ParamSet, string: &StringParams, simulation: &Numerics) -> Result<
             format!("exceeds vard.max_frequency = {:?} Hz", vard.max_frequency),
         ));
     }
-    let nyquist_guard = 0.2 / simulation.time_step;
+    let nyquist_guard = vard_frequency_bound(simulation.time_step);
     if vard.max_frequency > nyquist_guard {
         return Err(invalid(
             "vard.max_frequency",
