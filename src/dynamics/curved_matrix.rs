@@ -396,20 +396,21 @@ mod tests {
             torque_slope: 100.0,
         };
         let scales = Scales::midpoint(0.003);
+        let update = |m: &mut CurvedMatrix, r: &[Matrix3<f64>], c: &[bool], b: BitState| {
+            m.update(chain, r, c.iter().copied(), b, None).unwrap();
+        };
         let whole = |r: &[Matrix3<f64>], c: &[bool], b: BitState| {
             let mut m = CurvedMatrix::new(chain, scales);
-            m.update(chain, r, c.iter().copied(), b, None).unwrap();
+            update(&mut m, r, c, b);
             solution(&mut m, n)
         };
         let mut m = CurvedMatrix::new(chain, scales);
-        m.update(chain, &rotation, contacts.iter().copied(), bit, None)
-            .unwrap();
+        update(&mut m, &rotation, &contacts, bit);
         let mut before = solution(&mut m, n);
         // A support halfway down makes contact.
         let k = supports / 2;
         contacts[k] = true;
-        m.update(chain, &rotation, contacts.iter().copied(), bit, None)
-            .unwrap();
+        update(&mut m, &rotation, &contacts, bit);
         check(
             &mut m,
             n,
@@ -422,8 +423,7 @@ mod tests {
             torque_slope: 200.0,
             ..bit
         };
-        m.update(chain, &rotation, contacts.iter().copied(), bit2, None)
-            .unwrap();
+        update(&mut m, &rotation, &contacts, bit2);
         check(
             &mut m,
             n,
@@ -438,11 +438,9 @@ mod tests {
             torque_slope: 200.0 * 1.03_f64.powi(k),
             ..bit
         };
-        m.update(chain, &rotation, contacts.iter().copied(), creep(1), None)
-            .unwrap();
+        update(&mut m, &rotation, &contacts, creep(1));
         assert_eq!(solution(&mut m, n), before, "a 3 % creep rebuilds");
-        m.update(chain, &rotation, contacts.iter().copied(), creep(2), None)
-            .unwrap();
+        update(&mut m, &rotation, &contacts, creep(2));
         check(
             &mut m,
             n,
@@ -459,8 +457,7 @@ mod tests {
         };
         let mut turned: Vec<Matrix3<f64>> = rotation.iter().map(|r| tilt(r, 0.002)).collect();
         turned[t] = tilt(&rotation[t], 0.02);
-        m.update(chain, &turned, contacts.iter().copied(), bit2, None)
-            .unwrap();
+        update(&mut m, &turned, &contacts, bit2);
         let mixed: Vec<Matrix3<f64>> = (0..n)
             .map(|i| if i < t { rotation[i] } else { turned[i] })
             .collect();
