@@ -56,8 +56,8 @@ impl DeltaHistory {
     /// Records the step just taken and picks the model for the next.
     #[inline]
     pub fn push(&mut self, actual: Vector3<f64>) {
-        let miss_linear = (actual - self.linear()).amax();
-        let miss_alternating = (actual - self.alternating()).amax();
+        let miss_linear = amax(&(actual - self.linear()));
+        let miss_alternating = amax(&(actual - self.alternating()));
         self.alternating = miss_alternating < miss_linear;
         self.prev2 = self.prev;
         self.prev = self.last;
@@ -65,9 +65,34 @@ impl DeltaHistory {
     }
 }
 
+/// The largest absolute component, as nalgebra's `amax` folds it (the
+/// same comparisons in the same order, so the same result, NaN included),
+/// written out: nalgebra's generic fold stays a loop with a branch per
+/// component in the commit's per-body loop.
+#[inline(always)]
+pub fn amax(v: &Vector3<f64>) -> f64 {
+    let larger = |a: f64, b: f64| if a >= b { a } else { b };
+    larger(larger(v.x.abs(), v.y.abs()), v.z.abs())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// `amax` is nalgebra's, on signed values, ties, zeros and NaN in
+    /// every position.
+    #[test]
+    fn amax_is_nalgebras() {
+        let values = [0.0, -0.0, 1.0, -1.0, 2.5, -3.0, f64::NAN, f64::INFINITY];
+        for &x in &values {
+            for &y in &values {
+                for &z in &values {
+                    let v = Vector3::new(x, y, z);
+                    assert_eq!(amax(&v).to_bits(), v.amax().to_bits(), "{v:?}");
+                }
+            }
+        }
+    }
 
     /// Feeds the sequence for `steps` steps; returns the history and the
     /// largest miss of its predictions once it has three values.

@@ -26,6 +26,7 @@ use super::anderson::{self, Anderson};
 use super::forces::{Config, ForceEval, Forces, StepContext};
 use super::iteration_matrix::{BitState, Scales, Singular};
 use super::lanes;
+use super::predictor::amax;
 use super::state::{count_wraps, State};
 use super::step_matrix::StepMatrix;
 use crate::inputs::Inputs;
@@ -196,7 +197,7 @@ fn carries_slopes(chain: &Chain, h: f64) -> bool {
 /// The largest component of a correction's two halves (velocities and
 /// angular velocities).
 fn largest(v: &[Vector3<f64>], w: &[Vector3<f64>]) -> f64 {
-    v.iter().chain(w).fold(0.0_f64, |m, x| m.max(x.amax()))
+    v.iter().chain(w).fold(0.0_f64, |m, x| m.max(amax(x)))
 }
 
 /// Mass weights of the Newton unknowns (m for velocities, the principal
