@@ -20,6 +20,8 @@ pub struct Anderson {
     has_prev: bool,
     dx: VecDeque<Vec<f64>>,
     df: VecDeque<Vec<f64>>,
+    /// The mix's correction sum dX gamma + dF gamma, per unknown.
+    corr: Vec<f64>,
 }
 
 impl Anderson {
@@ -33,6 +35,7 @@ impl Anderson {
             has_prev: false,
             dx: VecDeque::with_capacity(depth),
             df: VecDeque::with_capacity(depth),
+            corr: Vec::with_capacity(n),
         }
     }
 
@@ -48,15 +51,18 @@ impl Anderson {
     /// Replaces `x` by the next iterate given the correction `f` at `x`.
     pub fn update(&mut self, x: &mut [f64], f: &[f64]) {
         if self.has_prev {
-            let mut dx = if self.dx.len() == self.depth {
-                self.df.pop_front();
-                self.dx.pop_front().unwrap_or_default()
+            let (mut dx, mut df) = if self.dx.len() == self.depth {
+                (
+                    self.dx.pop_front().unwrap_or_default(),
+                    self.df.pop_front().unwrap_or_default(),
+                )
             } else {
-                Vec::with_capacity(x.len())
+                (Vec::with_capacity(x.len()), Vec::with_capacity(x.len()))
             };
             dx.clear();
             dx.extend(x.iter().zip(&self.x_prev).map(|(a, b)| a - b));
-            let df: Vec<f64> = f.iter().zip(&self.f_prev).map(|(a, b)| a - b).collect();
+            df.clear();
+            df.extend(f.iter().zip(&self.f_prev).map(|(a, b)| a - b));
             self.dx.push_back(dx);
             self.df.push_back(df);
         }
@@ -86,12 +92,20 @@ impl Anderson {
         }
         let g = g + DMatrix::identity(m, m) * (1e-10 * trace);
         let gamma = g.lu().solve(&rhs).unwrap_or_else(|| DVector::zeros(m));
-        for k in 0..x.len() {
-            let mut corr = 0.0;
-            for (i, gi) in gamma.iter().enumerate().take(m) {
-                corr += gi * (self.dx[i][k] + self.df[i][k]);
+        // Per unknown k, corr_k = sum over i (in order, from 0) of
+        // gamma_i (dx_ik + df_ik); summed history by history so that each
+        // pass runs down whole arrays.
+        let n = x.len();
+        self.corr.clear();
+        self.corr.resize(n, 0.0);
+        let corr = &mut self.corr;
+        for ((gi, dx), df) in gamma.iter().zip(&self.dx).zip(&self.df) {
+            for ((c, a), b) in corr.iter_mut().zip(&dx[..n]).zip(&df[..n]) {
+                *c += gi * (a + b);
             }
-            x[k] += f[k] - corr;
+        }
+        for ((xi, fi), c) in x.iter_mut().zip(f).zip(corr.iter()) {
+            *xi += fi - c;
         }
     }
 }
