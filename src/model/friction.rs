@@ -34,6 +34,12 @@ impl FrictionLaw {
 
     /// The Stribeck part of the coefficient, (mu_s - mu_d) exp(-(v/v_s)^2).
     fn decay(&self, v: f64) -> f64 {
+        if self.static_ == self.dynamic {
+            // No Stribeck part (the wells' wall friction): (mu_s - mu_d) is
+            // +0 and so is the product for any finite exponential, which
+            // is then not worth its time in every support's evaluation.
+            return 0.0;
+        }
         let r = v / self.stribeck_velocity;
         (self.static_ - self.dynamic) * (-r * r).exp()
     }
@@ -152,6 +158,41 @@ mod tests {
             law().force(-5.0, &Vector3::new(1.0, 0.0, 0.0)),
             Vector3::zeros()
         );
+    }
+
+    /// Without a Stribeck part (static = dynamic) the force and its
+    /// slope are the full law's bit for bit: the skipped term is
+    /// (mu_s - mu_d) exp(-(v/v_s)^2) = +0 exactly.
+    #[test]
+    fn coulomb_without_stribeck_is_the_full_law() {
+        let flat = FrictionLaw {
+            static_: 0.2,
+            ..law()
+        };
+        let full = |v: f64, slide: &Vector3<f64>| {
+            let r = v / flat.stribeck_velocity;
+            let decay = (flat.static_ - flat.dynamic) * (-r * r).exp();
+            let w2 = v * v + flat.regularisation * flat.regularisation;
+            let w = w2.sqrt();
+            let g = (flat.dynamic + decay) * 1000.0 / w;
+            let dmu = decay * (-2.0 * (v / flat.stribeck_velocity) / flat.stribeck_velocity);
+            let dg = 1000.0 * dmu / w - g * v / w2;
+            (-slide * g, g, v * dg, slide / v)
+        };
+        let bits = |v: &Vector3<f64>| v.map(f64::to_bits);
+        for slide in [
+            Vector3::new(1e-6, 0.0, 0.0),
+            Vector3::new(0.004, -0.003, 0.0),
+            Vector3::new(0.05, 0.0, -0.12),
+            Vector3::new(-1.5, 0.2, 0.0),
+        ] {
+            let (f, g, vdg, dir) = flat.force_and_slope(1000.0, &slide);
+            let (wf, wg, wvdg, wdir) = full(slide.norm(), &slide);
+            assert_eq!(bits(&f), bits(&wf), "{slide:?}");
+            assert_eq!(bits(&dir), bits(&wdir), "{slide:?}");
+            assert_eq!((g.to_bits(), vdg.to_bits()), (wg.to_bits(), wvdg.to_bits()));
+            assert_eq!(bits(&flat.force(1000.0, &slide)), bits(&wf), "{slide:?}");
+        }
     }
 
     #[test]
