@@ -111,6 +111,9 @@ pub struct CurvedMatrix {
     inverse: Vec<Matrix6<f64>>,
     upper: Vec<Matrix6<f64>>,
     inv_upper: Vec<Matrix6<f64>>,
+    /// Per body below the top, inv * U^T of the block above: the forward
+    /// sweep's one product on the chain's critical path (see `solve`).
+    inv_lower: Vec<Matrix6<f64>>,
     z: Vec<Vector6<f64>>,
     /// The assembled blocks on the diagonal (before elimination).
     diag: Vec<Matrix6<f64>>,
@@ -125,6 +128,7 @@ impl CurvedMatrix {
             inverse: vec![Matrix6::zeros(); n],
             upper: vec![Matrix6::zeros(); n.saturating_sub(1)],
             inv_upper: vec![Matrix6::zeros(); n.saturating_sub(1)],
+            inv_lower: vec![Matrix6::zeros(); n],
             z: vec![Vector6::zeros(); n],
             diag: vec![Matrix6::zeros(); n],
             built: None,
@@ -302,6 +306,9 @@ impl CurvedMatrix {
                 p -= self.upper[i - 1].transpose() * self.inv_upper[i - 1];
             }
             self.inverse[i] = p.try_inverse().ok_or(Singular)?;
+            if i > 0 {
+                self.inv_lower[i] = self.inverse[i] * self.upper[i - 1].transpose();
+            }
             if i < last {
                 self.inv_upper[i] = self.inverse[i] * self.upper[i];
             }
@@ -310,25 +317,45 @@ impl CurvedMatrix {
     }
 
     /// Solves S [dv; dw] = -[rv; rw] in place (inertial components).
+    ///
+    /// Each sweep waits on the body before: z_i needs z_{i-1}, x_i needs
+    /// x_{i+1}, so the solve's time is the chain's latency, not its
+    /// arithmetic. The forward sweep therefore takes z_i = inv_i (-r_i) -
+    /// (inv_i U_{i-1}^T) z_{i-1} (the first product off the chain, one on
+    /// it, instead of two on it), and each product on the chain sums its
+    /// six columns pairwise ([`mul6`]).
     pub fn solve(&mut self, rv: &mut [Vector3<f64>], rw: &mut [Vector3<f64>]) {
         let n = rv.len();
+        let mut previous = Vector6::zeros();
         for i in 0..n {
-            let mut y = -Vector6::new(rv[i].x, rv[i].y, rv[i].z, rw[i].x, rw[i].y, rw[i].z);
+            let r = Vector6::new(rv[i].x, rv[i].y, rv[i].z, rw[i].x, rw[i].y, rw[i].z);
+            let mut z = -mul6(&self.inverse[i], &r);
             if i > 0 {
-                y -= self.upper[i - 1].transpose() * self.z[i - 1];
+                z -= mul6(&self.inv_lower[i], &previous);
             }
-            self.z[i] = self.inverse[i] * y;
+            self.z[i] = z;
+            previous = z;
         }
         for i in (0..n).rev() {
             let mut x = self.z[i];
             if i + 1 < n {
-                x -= self.inv_upper[i] * self.z[i + 1];
+                x -= mul6(&self.inv_upper[i], &previous);
             }
-            self.z[i] = x;
+            previous = x;
             rv[i] = Vector3::new(x[0], x[1], x[2]);
             rw[i] = Vector3::new(x[3], x[4], x[5]);
         }
     }
+}
+
+/// m x with the six column products summed pairwise, ((c0 x0 + c1 x1) +
+/// (c2 x2 + c3 x3)) + (c4 x4 + c5 x5): three additions deep where
+/// nalgebra's product (a column at a time into one accumulator) is six,
+/// which is what the solve's sweeps wait on.
+#[inline(always)]
+fn mul6(m: &Matrix6<f64>, x: &Vector6<f64>) -> Vector6<f64> {
+    let c = |j: usize| m.column(j) * x[j];
+    (c(0) + c(1)) + (c(2) + c(3)) + (c(4) + c(5))
 }
 
 #[cfg(test)]
@@ -468,5 +495,84 @@ mod tests {
             whole(&mixed, &contacts, bit2),
             "a turned axis",
         );
+    }
+
+    /// The pairwise product is nalgebra's to rounding: the two sum the same
+    /// six products in other orders, so they differ by at most a few
+    /// roundings of the sum of the products' sizes (6 eps bounds either
+    /// sum's error).
+    #[test]
+    fn the_pairwise_product_is_the_product() {
+        let m = Matrix6::from_fn(|r, c| ((r * 7 + c * 3) % 11) as f64 - 5.3 + 0.1 * (r as f64));
+        let x = Vector6::from_fn(|r, _| 1.0 / (r as f64 + 0.7) - 0.4);
+        let got = mul6(&m, &x);
+        let want = m * x;
+        let size = m.abs() * x.abs();
+        for r in 0..6 {
+            let bound = 12.0 * f64::EPSILON * size[r];
+            assert!(
+                (got[r] - want[r]).abs() <= bound,
+                "row {r}: {} {}",
+                got[r],
+                want[r]
+            );
+        }
+    }
+
+    /// The solve solves S: S times the solution is minus the right-hand
+    /// side, with S multiplied out from its assembled blocks (D_i on the
+    /// diagonal, U_i beside it), on a curved string with every other
+    /// support in contact. The elimination is backward stable for this
+    /// positive definite S, so the residual is rounding times S's size
+    /// times the solution's: 1e-9 of the right-hand side's largest entry
+    /// leaves room for S's spread of scales (mass to stiffness, 1e6).
+    #[test]
+    fn the_solve_solves_s() {
+        let (p, _) = Params::load("params/wells/build_and_hold.yaml", &[]).unwrap();
+        let mut sim = Simulator::new(&p).unwrap();
+        sim.run_until(0.05).unwrap();
+        let chain = &sim.model().chain;
+        let n = chain.body_count();
+        let rotation: Vec<Matrix3<f64>> = sim
+            .state()
+            .bodies
+            .iter()
+            .map(|b| b.orientation.to_rotation_matrix().into_inner())
+            .collect();
+        let supports = chain.stabilizers.len() + chain.wall_contacts.len();
+        let bit = BitState {
+            rotation: rotation[n - 1],
+            rotation_above: rotation[n - 2],
+            omega: Vector3::zeros(),
+            contact_stiffness: 1e8,
+            contact_damping: 1e4,
+            torque_slope: 100.0,
+        };
+        let mut m = CurvedMatrix::new(chain, Scales::midpoint(0.004));
+        let contacts = (0..supports).map(|k| k % 2 == 0);
+        m.update(chain, &rotation, contacts, bit, None).unwrap();
+        let rhs: Vec<Vector6<f64>> = (0..n)
+            .map(|i| Vector6::from_fn(|r, _| ((i * 5 + r * 3) % 7) as f64 - 3.0))
+            .collect();
+        let mut rv: Vec<Vector3<f64>> = rhs.iter().map(|r| r.fixed_rows::<3>(0).into()).collect();
+        let mut rw: Vec<Vector3<f64>> = rhs.iter().map(|r| r.fixed_rows::<3>(3).into()).collect();
+        m.solve(&mut rv, &mut rw);
+        let x: Vec<Vector6<f64>> = (0..n)
+            .map(|i| Vector6::new(rv[i].x, rv[i].y, rv[i].z, rw[i].x, rw[i].y, rw[i].z))
+            .collect();
+        let worst = (0..n)
+            .map(|i| {
+                let mut sx = m.diag[i] * x[i];
+                if i + 1 < n {
+                    sx += m.upper[i] * x[i + 1];
+                }
+                if i > 0 {
+                    sx += m.upper[i - 1].transpose() * x[i - 1];
+                }
+                (sx + rhs[i]).amax()
+            })
+            .fold(0.0_f64, f64::max);
+        let scale = rhs.iter().map(|r| r.amax()).fold(0.0_f64, f64::max);
+        assert!(worst <= 1e-9 * scale, "residual {worst} against {scale}");
     }
 }
