@@ -68,8 +68,8 @@ drillstring_sim:
       depth: 2999.0
     simulation:
       # The long step keeps this scenario's stick-slip validation to three
-      # digits and runs about three times faster (docs/performance.md):
-      # --set simulation.time_step=0.004 --set simulation.tolerance=1e-7
+      # digits and runs about four times faster (docs/performance.md):
+      # --set simulation.time_step=0.006 --set simulation.tolerance=1e-7
       # (the VARD tool's defaults follow the step: 5 steps per period).
       time_step: 0.001
     node:

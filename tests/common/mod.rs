@@ -11,14 +11,16 @@ use drillstring_sim::output::Sample;
 use drillstring_sim::runner::Publication;
 use drillstring_sim::{Params, Simulator};
 
-/// Loads `params/<name>.yaml` with `key=value` overrides.
-/// The reference well's long step: 4 ms, with the Newton iteration
+/// The reference well's long step: 6 ms, with the Newton iteration
 /// stopped at 1e-7 m/s (rad/s) instead of 1e-9, at which it keeps its
-/// validation and runs about three times faster than at 1 ms (the
-/// tolerance's effect on the outputs is below the step's own:
-/// docs/performance.md). The VARD tool's defaults follow the step.
-pub const LONG_STEP: [&str; 2] = ["simulation.time_step=0.004", "simulation.tolerance=1e-7"];
+/// validation (its figures those of 1 ms to three digits) and runs
+/// about four times faster than at 1 ms; the step's and the tolerance's
+/// effects on the outputs are each within 1e-3 of their ranges, the wall's
+/// axial friction's within 1e-2 (docs/performance.md). The VARD tool's
+/// defaults follow the step.
+pub const LONG_STEP: [&str; 2] = ["simulation.time_step=0.006", "simulation.tolerance=1e-7"];
 
+/// Loads `params/<name>.yaml` with `key=value` overrides.
 pub fn scenario(name: &str, sets: &[&str]) -> Params {
     let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
     match Params::load(&format!("params/{name}.yaml"), &sets) {
