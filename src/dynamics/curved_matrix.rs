@@ -10,8 +10,10 @@
 //! its mass, world inertia and drag, and each engaged support adds its
 //! lateral stiffness across the body's axis. S depends on the
 //! configuration only through the axes (a string spinning in the hole
-//! leaves it unchanged), so it is rebuilt only when an axis has turned by
-//! a hundredth of a radian since, a support makes or breaks contact, or the
+//! leaves it unchanged), so it is rebuilt only when an axis has turned
+//! since by its body's limit (a tenth of its polar over its transverse
+//! inertia, at most a hundredth of a radian: `turn_limit`), a support
+//! makes or breaks contact, or the
 //! bit's contact or torque slope changes by 5 %; and then only from the
 //! first body whose blocks change down (the elimination runs down the
 //! chain, so the pivots above it stand): a stick-slipping bit's new torque
@@ -67,8 +69,9 @@ struct Built {
 impl Built {
     /// The first body whose blocks must be rebuilt for `rotation`,
     /// `contacts` and `bit` (None: S serves as it is), taking the new
-    /// rotations where they are needed. An axis turned by a hundredth of a
-    /// radian at body t: hinge t - 1's blocks reach body t - 1. A support
+    /// rotations where they are needed. An axis turned by its body's limit
+    /// (`limits`, see [`turn_limit`]) at body t: hinge t - 1's blocks reach
+    /// body t - 1. A support
     /// making or breaking contact: its body. The bit's terms changed by
     /// 5 %: the last body. The bodies below the first one take the new
     /// rotations (so do the first one when it turned itself, the top body
@@ -79,10 +82,17 @@ impl Built {
         rotation: &[Matrix3<f64>],
         contacts: &[bool],
         bit: &BitState,
+        limits: &[f64],
     ) -> Option<usize> {
-        let turned =
-            |(b, r): (&Matrix3<f64>, &Matrix3<f64>)| (b.column(2) - r.column(2)).amax() >= 1e-2;
-        let t = self.rotation.iter().zip(rotation).position(turned);
+        let turned = |((b, r), limit): ((&Matrix3<f64>, &Matrix3<f64>), &f64)| {
+            (b.column(2) - r.column(2)).amax() >= *limit
+        };
+        let t = self
+            .rotation
+            .iter()
+            .zip(rotation)
+            .zip(limits)
+            .position(turned);
         let mut from = t.map(|t| t.saturating_sub(1));
         let mut at = |i: usize| from = Some(from.map_or(i, |f| f.min(i)));
         let supports = chain.stabilizers.iter().chain(&chain.wall_contacts);
@@ -118,6 +128,29 @@ pub struct CurvedMatrix {
     /// The assembled blocks on the diagonal (before elimination).
     diag: Vec<Matrix6<f64>>,
     built: Option<Built>,
+    /// Per body the turn of its axis that rebuilds S (see [`turn_limit`]).
+    turn_limits: Vec<f64>,
+}
+
+/// The share of a body's polar over its transverse inertia that its axis
+/// may turn by (rad) before S is rebuilt for it (see [`turn_limit`]).
+const TURN_SHARE: f64 = 0.1;
+
+/// The turn of a body's axis (rad) that S is rebuilt for: a hundredth of a
+/// radian, or a tenth of the body's polar over its transverse inertia
+/// where that is less. S holds each body's world inertia
+/// Jt I + (Jp - Jt) n n^T for the axis n it was built with; an axis off by
+/// d couples the spin to the tilt by (Jt - Jp) d, which beside the spin's
+/// own Jp is d Jt / Jp. A 10 m pipe body has Jt / Jp = 2600, so at a
+/// hundredth of a radian S missed its spin by more than the spin itself:
+/// on the drilling well at 6 ms the first correction's contraction rate
+/// rose past 1 (bodies at the top of the build leading), 2.43 iterations
+/// per step. Limits of 1e-3, 3e-4, 1e-4 and 3e-5 rad for every body gave
+/// 2.34, 1.97, 1.79 and 1.73 there and left the other wells' iterations
+/// as they were; a tenth of Jp / Jt is 3.8e-5 rad for the pipe and
+/// 4e-4 for the 8 in collars.
+fn turn_limit(polar: f64, transverse: f64) -> f64 {
+    (TURN_SHARE * polar / transverse).min(1e-2)
 }
 
 impl CurvedMatrix {
@@ -132,6 +165,11 @@ impl CurvedMatrix {
             z: vec![Vector6::zeros(); n],
             diag: vec![Matrix6::zeros(); n],
             built: None,
+            turn_limits: chain
+                .bodies
+                .iter()
+                .map(|b| turn_limit(b.segment.polar_inertia, b.segment.transverse_inertia))
+                .collect(),
         }
     }
 
@@ -153,7 +191,7 @@ impl CurvedMatrix {
             Some(mut b) if preload.is_none() => {
                 // What S was built for changes only with S: terms that
                 // creep by under 5 % a step still rebuild once they add up.
-                let from = b.first_change(chain, rotation, &contacts, &bit);
+                let from = b.first_change(chain, rotation, &contacts, &bit, &self.turn_limits);
                 if from.is_some() {
                     b.contacts = contacts;
                     b.bit = bit;
@@ -476,13 +514,15 @@ mod tests {
             "a creeping slope",
         );
         let bit2 = creep(2);
-        // Every axis turns a little (below the threshold), and body t's by
-        // 0.02 rad: S takes the new rotations from t down only.
+        // Every axis turns a little (below every body's limit), and body
+        // t's by 0.02 rad: S takes the new rotations from t down only.
         let t = n / 3;
         let tilt = |r: &Matrix3<f64>, a: f64| {
             Rotation3::from_axis_angle(&Vector3::x_axis(), a).into_inner() * r
         };
-        let mut turned: Vec<Matrix3<f64>> = rotation.iter().map(|r| tilt(r, 0.002)).collect();
+        let least = m.turn_limits.iter().fold(f64::INFINITY, |a, &b| a.min(b));
+        assert!(least > 0.0 && least < 1e-3, "least limit {least}");
+        let mut turned: Vec<Matrix3<f64>> = rotation.iter().map(|r| tilt(r, 0.5 * least)).collect();
         turned[t] = tilt(&rotation[t], 0.02);
         update(&mut m, &turned, &contacts, bit2);
         let mixed: Vec<Matrix3<f64>> = (0..n)
@@ -574,5 +614,25 @@ mod tests {
             .fold(0.0_f64, f64::max);
         let scale = rhs.iter().map(|r| r.amax()).fold(0.0_f64, f64::max);
         assert!(worst <= 1e-9 * scale, "residual {worst} against {scale}");
+    }
+
+    /// The turn that rebuilds S is a tenth of the body's polar over its
+    /// transverse inertia, at most a hundredth of a radian: a 10 m pipe
+    /// body's is below 1e-4 rad (its Jt / Jp is in the thousands), a short
+    /// stubby body's is the hundredth.
+    #[test]
+    fn the_turn_limit_follows_the_bodys_inertias() {
+        assert_eq!(turn_limit(1.0, 2600.0), 0.1 / 2600.0);
+        assert_eq!(turn_limit(1.0, 2.0), 1e-2);
+        let (p, _) = Params::load("params/wells/reference_drilling.yaml", &[]).unwrap();
+        let sim = Simulator::new(&p).unwrap();
+        let chain = &sim.model().chain;
+        let m = CurvedMatrix::new(chain, Scales::midpoint(0.006));
+        assert_eq!(
+            chain.bodies[100].segment.length, 10.0,
+            "body 100 a pipe body"
+        );
+        let pipe = m.turn_limits[100];
+        assert!(pipe > 1e-5 && pipe < 1e-4, "pipe body's limit {pipe}");
     }
 }
