@@ -361,7 +361,7 @@ impl CurvedMatrix {
     /// arithmetic. The forward sweep therefore takes z_i = inv_i (-r_i) -
     /// (inv_i U_{i-1}^T) z_{i-1} (the first product off the chain, one on
     /// it, instead of two on it), and each product on the chain sums its
-    /// six columns pairwise ([`mul6`]).
+    /// six columns pairwise (`mul6`).
     pub fn solve(&mut self, rv: &mut [Vector3<f64>], rw: &mut [Vector3<f64>]) {
         let n = rv.len();
         let mut previous = Vector6::zeros();
