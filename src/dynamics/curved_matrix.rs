@@ -13,12 +13,11 @@
 //! leaves it unchanged), so it is rebuilt only when an axis has turned
 //! since by its body's limit (a tenth of its polar over its transverse
 //! inertia, at most a hundredth of a radian: `turn_limit`), a support
-//! makes or breaks contact, or the
-//! bit's contact or torque slope changes by 5 %; and then only from the
-//! first body whose blocks change down (the elimination runs down the
-//! chain, so the pivots above it stand): a stick-slipping bit's new torque
-//! slope refactors one pivot, not 330. Left out, for Newton to
-//! correct: gyroscopic terms, friction slopes (at long steps the step's
+//! makes or breaks contact, or the bit's contact or torque slope changes
+//! by 5 %; and then only from the first body whose blocks change down
+//! (the elimination runs down the chain, so the pivots above it stand): a
+//! stick-slipping bit's new torque slope refactors one pivot, not 330.
+//! Left out, for Newton to correct: gyroscopic terms, friction slopes (at long steps the step's
 //! linear solve carries them and the contacts' direction, see
 //! `contact_slopes`) and, in dynamics, the geometric stiffness of the
 //! axial forces (a static solve passes it in).
@@ -71,8 +70,7 @@ impl Built {
     /// `contacts` and `bit` (None: S serves as it is), taking the new
     /// rotations where they are needed. An axis turned by its body's limit
     /// (`limits`, see [`turn_limit`]) at body t: hinge t - 1's blocks reach
-    /// body t - 1. A support
-    /// making or breaking contact: its body. The bit's terms changed by
+    /// body t - 1. A support making or breaking contact: its body. The bit's terms changed by
     /// 5 %: the last body. The bodies below the first one take the new
     /// rotations (so do the first one when it turned itself, the top body
     /// only); the bodies above keep theirs, and so their blocks and pivots.
@@ -403,6 +401,30 @@ mod tests {
     use crate::params::Params;
     use nalgebra::Rotation3;
 
+    /// The build-and-hold well's string 0.05 s in, its bodies' rotations,
+    /// and a bit on the rock (contact terms and a torque slope).
+    fn curved_string() -> (Simulator, Vec<Matrix3<f64>>, BitState) {
+        let (p, _) = Params::load("params/wells/build_and_hold.yaml", &[]).unwrap();
+        let mut sim = Simulator::new(&p).unwrap();
+        sim.run_until(0.05).unwrap();
+        let rotation: Vec<Matrix3<f64>> = sim
+            .state()
+            .bodies
+            .iter()
+            .map(|b| b.orientation.to_rotation_matrix().into_inner())
+            .collect();
+        let n = rotation.len();
+        let bit = BitState {
+            rotation: rotation[n - 1],
+            rotation_above: rotation[n - 2],
+            omega: Vector3::zeros(),
+            contact_stiffness: 1e8,
+            contact_damping: 1e4,
+            torque_slope: 100.0,
+        };
+        (sim, rotation, bit)
+    }
+
     /// A solve of S: the correction for one fixed right-hand side.
     fn solution(m: &mut CurvedMatrix, n: usize) -> Vec<Vector3<f64>> {
         let mut rv: Vec<_> = (0..n)
@@ -438,28 +460,12 @@ mod tests {
     /// change changes the solve, so the comparison can fail.
     #[test]
     fn a_partial_refactorization_is_the_whole_one() {
-        let (p, _) = Params::load("params/wells/build_and_hold.yaml", &[]).unwrap();
-        let mut sim = Simulator::new(&p).unwrap();
-        sim.run_until(0.05).unwrap();
+        let (sim, rotation, bit) = curved_string();
         let chain = &sim.model().chain;
         let n = chain.body_count();
-        let rotation: Vec<Matrix3<f64>> = sim
-            .state()
-            .bodies
-            .iter()
-            .map(|b| b.orientation.to_rotation_matrix().into_inner())
-            .collect();
         let supports = chain.stabilizers.len() + chain.wall_contacts.len();
         assert!(supports > 10, "{supports} supports");
         let mut contacts = vec![false; supports];
-        let bit = BitState {
-            rotation: rotation[n - 1],
-            rotation_above: rotation[n - 2],
-            omega: Vector3::zeros(),
-            contact_stiffness: 1e8,
-            contact_damping: 1e4,
-            torque_slope: 100.0,
-        };
         let scales = Scales::midpoint(0.003);
         let update = |m: &mut CurvedMatrix, r: &[Matrix3<f64>], c: &[bool], b: BitState| {
             m.update(chain, r, c.iter().copied(), b, None).unwrap();
@@ -568,26 +574,10 @@ mod tests {
     /// leaves room for S's spread of scales (mass to stiffness, 1e6).
     #[test]
     fn the_solve_solves_s() {
-        let (p, _) = Params::load("params/wells/build_and_hold.yaml", &[]).unwrap();
-        let mut sim = Simulator::new(&p).unwrap();
-        sim.run_until(0.05).unwrap();
+        let (sim, rotation, bit) = curved_string();
         let chain = &sim.model().chain;
         let n = chain.body_count();
-        let rotation: Vec<Matrix3<f64>> = sim
-            .state()
-            .bodies
-            .iter()
-            .map(|b| b.orientation.to_rotation_matrix().into_inner())
-            .collect();
         let supports = chain.stabilizers.len() + chain.wall_contacts.len();
-        let bit = BitState {
-            rotation: rotation[n - 1],
-            rotation_above: rotation[n - 2],
-            omega: Vector3::zeros(),
-            contact_stiffness: 1e8,
-            contact_damping: 1e4,
-            torque_slope: 100.0,
-        };
         let mut m = CurvedMatrix::new(chain, Scales::midpoint(0.004));
         let contacts = (0..supports).map(|k| k % 2 == 0);
         m.update(chain, &rotation, contacts, bit, None).unwrap();
