@@ -9,6 +9,7 @@ pub mod curved_matrix;
 pub mod forces;
 pub mod hinges;
 pub mod iteration_matrix;
+pub mod krylov;
 pub mod lanes;
 pub mod predictor;
 pub mod rotation;

@@ -25,6 +25,7 @@ use thiserror::Error;
 use super::anderson::{self, Anderson};
 use super::forces::{Config, ForceEval, Forces, StepContext};
 use super::iteration_matrix::{BitState, Scales, Singular};
+use super::krylov::Krylov;
 use super::lanes;
 use super::predictor::amax;
 use super::state::{count_wraps, State};
@@ -42,6 +43,19 @@ const ANDERSON_DEPTH: usize = 3;
 /// stiffness and damping, scaled as in S, reach this share of its body's
 /// mass (see [`carries_slopes`]).
 const SLOPE_SHARE: f64 = 0.25;
+/// The Newton contraction rate above which the linear solve with the
+/// contacts' slopes takes two steps of GMRES instead of one sweep (see
+/// `solve_with_slopes`): the last rate measured (the step's last, or the
+/// state's estimate for its first iteration). GMRES costs one block solve
+/// more than the sweep; where the iteration already contracts fast it
+/// rarely saves an iteration. On the reference well's four runs at 6 ms
+/// (30 s each), thresholds of 0.02, 0.03, 0.05, 0.07, 0.1 and 0.2 and
+/// GMRES never: iterations per step fell with the threshold (rotating off
+/// bottom 1.78 never, 1.55 at 0.2, 1.30 at 0.05, 1.26 at 0.02); the time
+/// per step was least at 0.05-0.07 rotating (0.78 of the sweep's alone,
+/// farm-bench), and on the other three runs at 0.05 even with GMRES never
+/// within their noise, lower thresholds costlier (docs/performance.md).
+const KRYLOV_RATE: f64 = 0.05;
 
 /// Why a step failed. The state is left as it was before the step.
 #[derive(Debug, Error, Clone, PartialEq)]
@@ -116,7 +130,7 @@ struct Scratch {
     /// The commit's mean angular velocities and end orientations.
     w_commit: Vec<Vector3<f64>>,
     q_commit: Vec<UnitQuaternion<f64>>,
-    /// The right-hand side of the sweep with the contacts' slopes (see
+    /// Working memory of the linear solve with the contacts' slopes (see
     /// `solve_with_slopes`).
     tv: Vec<Vector3<f64>>,
     tw: Vec<Vector3<f64>>,
@@ -163,6 +177,8 @@ pub struct StepSolver {
     stats: SolverStats,
     scratch: Scratch,
     anderson: Anderson,
+    /// The basis of the linear solve with the contacts' slopes.
+    krylov: Krylov,
     /// Whether the step at each depth carries the contacts' slopes.
     carry_slopes: Vec<bool>,
 }
@@ -231,6 +247,7 @@ impl StepSolver {
             stats: SolverStats::default(),
             scratch: Scratch::new(chain.body_count()),
             anderson: Anderson::new(anderson_weights(chain), ANDERSON_DEPTH),
+            krylov: Krylov::new(chain.body_count()),
             carry_slopes: vec![carries_slopes(chain, settings.time_step)],
         })
     }
@@ -450,11 +467,12 @@ impl StepSolver {
         };
         let mut previous = f64::INFINITY;
         let mut mixing = false;
+        let mut rate = state.newton_rate;
         self.anderson.reset();
         for k in 0..self.settings.max_iterations {
             self.residual(model, inputs, state, ctx, depth)?;
             self.stats.iterations += 1;
-            self.solve_with_slopes(depth, ctx.h);
+            self.solve_with_slopes(depth, ctx.h, rate > KRYLOV_RATE);
             let sc = &self.scratch;
             let correction = largest(&sc.rv, &sc.rw);
             it.correction = correction;
@@ -471,6 +489,7 @@ impl StepSolver {
                 it.rate = it.rate.max(t);
                 t
             };
+            rate = theta;
             if k >= 1 && theta > 0.2 {
                 mixing = true;
             }
@@ -496,14 +515,14 @@ impl StepSolver {
     /// Solves for the Newton correction in place of the residual (rv, rw):
     /// with S alone, or, where the step carries the contacts' slopes F
     /// that S leaves out (see `contact_slopes` and [`carries_slopes`]),
-    /// with one sweep of the splitting S x_1 = -(r + F x_0) from
-    /// x_0 = -S^-1 r towards (S + F) x = -r. The sweep leaves |S^-1 F|^2 of
-    /// S's miss instead of |S^-1 F| (a 3 ms step on the reference well:
-    /// 0.2 becomes 0.02) for one more block solve; a second sweep gained
-    /// less than it cost (docs/performance.md). A sweep that moves x by more
-    /// than x itself is outside the splitting's reach (F beyond S) and is
-    /// dropped.
-    fn solve_with_slopes(&mut self, depth: usize, h: f64) {
+    /// towards (S + F) x = -r: with one sweep of the splitting
+    /// S x_1 = -(r + F x_0) from x_0 = -S^-1 r (two block solves), or
+    /// where `krylov` (the iteration contracts slowly: [`KRYLOV_RATE`]) by
+    /// two steps of GMRES on (I + S^-1 F) x = -S^-1 r (three; see
+    /// `krylov`). The sweep leaves |S^-1 F|^2 of S's miss instead of
+    /// |S^-1 F|; one that moves x by more than x itself is outside the
+    /// splitting's reach (F beyond S) and is dropped.
+    fn solve_with_slopes(&mut self, depth: usize, h: f64, krylov: bool) {
         let sc = &mut self.scratch;
         let slopes = &self.forces.eval.slopes;
         let matrix = &mut self.matrices[depth];
@@ -512,6 +531,24 @@ impl StepSolver {
             return;
         }
         let scales = Scales::midpoint(h);
+        if krylov {
+            matrix.solve(&mut sc.rv, &mut sc.rw);
+            let minus_p = |v: &[Vector3<f64>],
+                           w: &[Vector3<f64>],
+                           ov: &mut [Vector3<f64>],
+                           ow: &mut [Vector3<f64>]| {
+                ov.fill(Vector3::zeros());
+                ow.fill(Vector3::zeros());
+                for sl in slopes {
+                    let i = sl.body;
+                    sl.add_product(&scales, &v[i], &w[i], &mut ov[i], &mut ow[i]);
+                }
+                matrix.solve(ov, ow);
+            };
+            self.krylov
+                .solve(&mut sc.rv, &mut sc.rw, &mut sc.tv, &mut sc.tw, minus_p);
+            return;
+        }
         sc.tv.copy_from_slice(&sc.rv);
         sc.tw.copy_from_slice(&sc.rw);
         matrix.solve(&mut sc.rv, &mut sc.rw);
@@ -733,7 +770,7 @@ mod tests {
     /// Checks -S^-1 J e_k = e_k for the six unknowns of `body` (the bit's
     /// for usize::MAX) after running `until` seconds.
     fn jacobian_check_with(set: &[String], until: f64, body: usize, bound: f64) {
-        let misses = jacobian_misses("params/default.yaml", set, until, body, false);
+        let misses = jacobian_misses("params/default.yaml", set, until, body, Linear::Plain);
         for (dof, (miss, at)) in misses.iter().enumerate() {
             assert!(
                 *miss < bound,
@@ -755,11 +792,88 @@ mod tests {
         let set = vec!["simulation.time_step=0.003".to_string()];
         let file = "params/wells/reference_drilling.yaml";
         for body in [200, 250, 320] {
-            let without = jacobian_misses(file, &set, 1.0, body, false);
-            let with = jacobian_misses(file, &set, 1.0, body, true);
+            let without = jacobian_misses(file, &set, 1.0, body, Linear::Plain);
+            let with = jacobian_misses(file, &set, 1.0, body, Linear::Sweep);
             let worst = |m: &[(f64, usize); 6]| m.iter().fold(0.0_f64, |w, (x, _)| w.max(*x));
             assert!(worst(&without) > 0.1, "body {body}: S alone {without:?}");
             assert!(worst(&with) < 0.04, "body {body}: with the slopes {with:?}");
+        }
+    }
+
+    /// The step's linear solve: S alone, with the slopes' sweep, with GMRES.
+    #[derive(Debug, Clone, Copy, PartialEq)]
+    enum Linear {
+        Plain,
+        Sweep,
+        Krylov,
+    }
+
+    /// The contraction of one Newton iteration from the predictor after
+    /// `until` s of `file` with `set`: the plain solve's size of the
+    /// residual after the correction of `solve` over that of the first.
+    fn contraction(file: &str, set: &[String], until: f64, solve: Linear) -> f64 {
+        let (p, _) = Params::load(file, set).unwrap();
+        let mut sim = Simulator::new(&p).unwrap();
+        sim.run_until(until).unwrap();
+        let (model, state, inputs) = (sim.model().clone(), sim.state().clone(), *sim.inputs());
+        let mut solver = StepSolver::new(&model, SolverSettings::new(&p)).unwrap();
+        let n = model.chain.body_count();
+        let h = p.simulation.time_step;
+        let ctx = StepContext {
+            t0: state.time,
+            h,
+            vard_phase: 0.0,
+            hole_bottom: state.hole_bottom,
+            bit_angle: state.spin_angle(&model.chain, n - 1),
+            drum: None,
+            incidents: state.incidents,
+        };
+        solver.predict(&state, h);
+        solver.forces.record_slopes = true;
+        solver.forces.freeze(&model.chain, |i| {
+            (state.bodies[i].position, state.bodies[i].orientation)
+        });
+        solver.residual(&model, &inputs, &state, &ctx, 0).unwrap();
+        solver.solve_with_slopes(0, h, false);
+        let first = largest(&solver.scratch.rv, &solver.scratch.rw);
+        solver.residual(&model, &inputs, &state, &ctx, 0).unwrap();
+        match solve {
+            Linear::Plain => {
+                solver.forces.eval.slopes.clear();
+                solver.solve_with_slopes(0, h, false);
+            }
+            _ => solver.solve_with_slopes(0, h, solve == Linear::Krylov),
+        }
+        solver.correct();
+        solver.residual(&model, &inputs, &state, &ctx, 0).unwrap();
+        solver.forces.eval.slopes.clear();
+        solver.solve_with_slopes(0, h, false);
+        largest(&solver.scratch.rv, &solver.scratch.rw) / first
+    }
+
+    /// On the reference well rotating off bottom at the long step (6 ms),
+    /// where the drill pipe's wall contacts put S^-1 F near a half, one
+    /// Newton iteration from the predictor with two steps of GMRES leaves
+    /// a third or less of what it leaves with the splitting's sweep
+    /// (measured 0.32 at 1 s and 0.28 at 1.5 s; the sweep leaves 0.6 of
+    /// S alone's). Below 0.6 leaves room for rounding on another machine;
+    /// a Krylov step that gained nothing over the sweep would give 1.
+    #[test]
+    fn gmres_takes_the_wall_into_the_step_beyond_the_sweep() {
+        let set = vec!["simulation.time_step=0.006".to_string()];
+        let file = "params/wells/reference_rotating_off_bottom.yaml";
+        for until in [1.0, 1.5] {
+            let plain = contraction(file, &set, until, Linear::Plain);
+            let sweep = contraction(file, &set, until, Linear::Sweep);
+            let krylov = contraction(file, &set, until, Linear::Krylov);
+            assert!(
+                sweep < plain,
+                "{until} s: sweep {sweep:e}, S alone {plain:e}"
+            );
+            assert!(
+                krylov < 0.6 * sweep,
+                "{until} s: GMRES {krylov:e}, sweep {sweep:e}"
+            );
         }
     }
 
@@ -772,7 +886,7 @@ mod tests {
         set: &[String],
         until: f64,
         body: usize,
-        slopes: bool,
+        solve: Linear,
     ) -> [(f64, usize); 6] {
         let (p, _) = Params::load(file, set).unwrap();
         let mut sim = Simulator::new(&p).unwrap();
@@ -795,7 +909,7 @@ mod tests {
             solver.scratch.w1[i] = state.bodies[i].omega + state.history_w[i].last();
         }
         let k = body.min(n - 1);
-        solver.forces.record_slopes = slopes;
+        solver.forces.record_slopes = solve != Linear::Plain;
         solver.forces.freeze(&model.chain, |i| {
             (state.bodies[i].position, state.bodies[i].orientation)
         });
@@ -820,7 +934,7 @@ mod tests {
             // The slopes of the unperturbed configuration.
             solver.forces.eval.slopes.clone_from(&base_slopes);
             // Both return -S^-1 J e_k.
-            solver.solve_with_slopes(0, h);
+            solver.solve_with_slopes(0, h, solve == Linear::Krylov);
             let sc = &solver.scratch;
             for i in 0..n {
                 for (got, want) in [(sc.rv[i], unit[0]), (sc.rw[i], unit[1])] {
