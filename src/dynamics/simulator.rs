@@ -191,11 +191,10 @@ impl Simulator {
         inputs
     }
 
-    /// Advances one fixed step (see [`StepSolver::step`]); with a top
-    /// drive, its controller and torque loop first set the torque held
-    /// over the step, from the quill speed and the string torque at the
-    /// step's start.
-    pub fn step(&mut self) -> Result<(), StepError> {
+    /// Brings the top drive and the drawworks up to the step about to be
+    /// taken (from the last step's string torque and hook load) and
+    /// returns the inputs the string sees in it.
+    pub(crate) fn update_rig(&mut self) -> Inputs {
         if let Some(td) = &self.model.top_drive {
             let h = self.solver.settings().time_step;
             let omega = self.state.bodies[0].omega.z;
@@ -220,7 +219,15 @@ impl Simulator {
             let hook = self.solver.last_forces().top_axial_force;
             dw.update(&mut self.state.hoist, self.inputs.hoist, hook, h);
         }
-        let inputs = self.applied_inputs();
+        self.applied_inputs()
+    }
+
+    /// Advances one fixed step (see [`StepSolver::step`]); with a top
+    /// drive, its controller and torque loop first set the torque held
+    /// over the step, from the quill speed and the string torque at the
+    /// step's start.
+    pub fn step(&mut self) -> Result<(), StepError> {
+        let inputs = self.update_rig();
         self.solver.step(&self.model, &inputs, &mut self.state)?;
         let h = self.solver.settings().time_step;
         self.state.hoist.drum += self.state.hoist.velocity * h;

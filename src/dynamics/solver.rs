@@ -210,6 +210,39 @@ fn carries_slopes(chain: &Chain, h: f64) -> bool {
             })
 }
 
+/// The context of a (sub)step of length `h` from `t0` (the forces' view of
+/// its midpoint), and the VARD phase at its end.
+fn step_context(
+    model: &Model,
+    inputs: &Inputs,
+    state: &State,
+    t0: f64,
+    h: f64,
+) -> (StepContext, f64) {
+    let n = model.chain.body_count();
+    let vard_f = if inputs.vard.enabled {
+        inputs.vard.frequency
+    } else {
+        0.0
+    };
+    let (phase_mid, phase_end) = vard_phase(state.vard_phase, vard_f, h);
+    let ctx = StepContext {
+        t0,
+        h,
+        vard_phase: phase_mid,
+        hole_bottom: state.hole_bottom,
+        bit_angle: state.spin_angle(&model.chain, n - 1) + 0.5 * h * state.bodies[n - 1].omega.z,
+        // The drum moves at the step's velocity from the step's start
+        // (state.time; t0 is a sub-step's start).
+        drum: model.drawworks.as_ref().map(|_| {
+            let v = state.hoist.velocity;
+            (state.hoist.drum + v * (t0 + 0.5 * h - state.time), v)
+        }),
+        incidents: state.incidents,
+    };
+    (ctx, phase_end)
+}
+
 /// The largest component of a correction's two halves (velocities and
 /// angular velocities).
 fn largest(v: &[Vector3<f64>], w: &[Vector3<f64>]) -> f64 {
@@ -370,28 +403,7 @@ impl StepSolver {
             self.matrices.push(iteration_matrix(&model.chain, hk)?);
             self.carry_slopes.push(carries_slopes(&model.chain, hk));
         }
-        let n = model.chain.body_count();
-        let vard_f = if inputs.vard.enabled {
-            inputs.vard.frequency
-        } else {
-            0.0
-        };
-        let (phase_mid, phase_end) = vard_phase(state.vard_phase, vard_f, h);
-        let ctx = StepContext {
-            t0,
-            h,
-            vard_phase: phase_mid,
-            hole_bottom: state.hole_bottom,
-            bit_angle: state.spin_angle(&model.chain, n - 1)
-                + 0.5 * h * state.bodies[n - 1].omega.z,
-            // The drum moves at the step's velocity from the step's start
-            // (state.time; t0 is a sub-step's start).
-            drum: model.drawworks.as_ref().map(|_| {
-                let v = state.hoist.velocity;
-                (state.hoist.drum + v * (t0 + 0.5 * h - state.time), v)
-            }),
-            incidents: state.incidents,
-        };
+        let (ctx, phase_end) = step_context(model, inputs, state, t0, h);
         self.predict(state, h);
         self.forces.record_slopes = self.carry_slopes[depth];
         self.forces.freeze(&model.chain, |i| {
@@ -808,26 +820,20 @@ mod tests {
         Krylov,
     }
 
-    /// The contraction of one Newton iteration from the predictor after
-    /// `until` s of `file` with `set`: the plain solve's size of the
-    /// residual after the correction of `solve` over that of the first.
+    /// The contraction of one Newton iteration from the predictor of the
+    /// step after `until` s of `file` with `set` (the rig brought up to
+    /// that step as `Simulator::step` does): the size of the plain solve
+    /// of the residual after the correction of `solve`, over that first
+    /// correction's.
     fn contraction(file: &str, set: &[String], until: f64, solve: Linear) -> f64 {
         let (p, _) = Params::load(file, set).unwrap();
         let mut sim = Simulator::new(&p).unwrap();
         sim.run_until(until).unwrap();
-        let (model, state, inputs) = (sim.model().clone(), sim.state().clone(), *sim.inputs());
+        let inputs = sim.update_rig();
+        let (model, state) = (sim.model().clone(), sim.state().clone());
         let mut solver = StepSolver::new(&model, SolverSettings::new(&p)).unwrap();
-        let n = model.chain.body_count();
         let h = p.simulation.time_step;
-        let ctx = StepContext {
-            t0: state.time,
-            h,
-            vard_phase: 0.0,
-            hole_bottom: state.hole_bottom,
-            bit_angle: state.spin_angle(&model.chain, n - 1),
-            drum: None,
-            incidents: state.incidents,
-        };
+        let (ctx, _) = step_context(&model, &inputs, &state, state.time, h);
         solver.predict(&state, h);
         solver.forces.record_slopes = true;
         solver.forces.freeze(&model.chain, |i| {
@@ -854,10 +860,11 @@ mod tests {
     /// On the reference well rotating off bottom at the long step (6 ms),
     /// where the drill pipe's wall contacts put S^-1 F near a half, one
     /// Newton iteration from the predictor with two steps of GMRES leaves
-    /// a third or less of what it leaves with the splitting's sweep
-    /// (measured 0.32 at 1 s and 0.28 at 1.5 s; the sweep leaves 0.6 of
-    /// S alone's). Below 0.6 leaves room for rounding on another machine;
-    /// a Krylov step that gained nothing over the sweep would give 1.
+    /// two fifths of what it leaves with the splitting's sweep (the
+    /// contraction 0.043 against 0.109 at 1 s, 0.054 against 0.132 at
+    /// 1.5 s; S alone 0.119 and 0.202). Below 0.6 leaves room for rounding
+    /// on another machine; a Krylov step that gained nothing over the
+    /// sweep would give 1.
     #[test]
     fn gmres_takes_the_wall_into_the_step_beyond_the_sweep() {
         let set = vec!["simulation.time_step=0.006".to_string()];
