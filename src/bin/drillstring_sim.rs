@@ -76,9 +76,16 @@ enum Command {
         /// Segment counts to run.
         #[arg(long, value_delimiter = ',', default_value = "30,100,300")]
         segments: Vec<usize>,
-        /// Sim seconds per run (after a 0.5 s warm-up that is not timed).
+        /// Sim seconds per run (after the warm-up, which is not timed).
         #[arg(long, default_value_t = 4.0)]
         duration: f64,
+        /// Sim seconds run before the timing starts: the start from the
+        /// static equilibrium (a string spinning up against the wall's
+        /// static friction costs several Newton iterations a step for its
+        /// first second or so) is then left out, so that the figure is
+        /// the steady state's.
+        #[arg(long, default_value_t = 0.5)]
+        warmup: f64,
         /// Timed runs per segment count: the best and the median are
         /// printed (the machine may be shared; the best is the machine's,
         /// the median what a busy one gives).
@@ -226,8 +233,9 @@ fn main() {
             set,
             segments,
             duration,
+            warmup,
             repeat,
-        } => bench(&params, &set, &segments, duration, repeat),
+        } => bench(&params, &set, &segments, duration, warmup, repeat),
         Command::Plot {
             input,
             output_dir,
@@ -726,16 +734,20 @@ fn bench(
     set: &[String],
     segments: &[usize],
     duration: f64,
+    warmup: f64,
     repeat: usize,
 ) -> Result<()> {
     if !(duration.is_finite() && duration > 0.0) {
         bail!("--duration {duration} must be a positive number of seconds");
     }
+    if !(warmup.is_finite() && warmup >= 0.0) {
+        bail!("--warmup {warmup} must be a number of seconds, zero or more");
+    }
     if repeat == 0 {
         bail!("--repeat 0: at least one timed run is needed");
     }
     println!(
-        "drillstring_sim bench: {path}, {duration} s of sim time per run, best and median of {repeat} runs, one thread"
+        "drillstring_sim bench: {path}, {duration} s of sim time per run after {warmup} s untimed, best and median of {repeat} runs, one thread"
     );
     println!(
         "{:>8}  {:>10}  {:>10}  {:>10}  {:>12}  {:>14}  {:>10}",
@@ -768,7 +780,7 @@ fn bench(
         let steps = (duration / h).round().max(1.0) as u64;
         for _ in 0..repeat {
             let mut sim = Simulator::new(&params)?;
-            sim.run_until(0.5)?;
+            sim.run_until(warmup)?;
             let before = sim.stats();
             let start = std::time::Instant::now();
             for _ in 0..steps {

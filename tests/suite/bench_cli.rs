@@ -91,6 +91,8 @@ fn bench_refuses_zero_runs_and_a_bad_duration_naming_the_flag() {
     for (args, flag) in [
         (["--repeat=0", "--duration=1"], "--repeat"),
         (["--duration=-1", "--repeat=1"], "--duration"),
+        (["--warmup=-1", "--repeat=1"], "--warmup"),
+        (["--warmup=NaN", "--repeat=1"], "--warmup"),
     ] {
         let out = bench(&args);
         assert!(!out.status.success());
