@@ -109,6 +109,8 @@ impl Krylov {
 
     /// Replaces b (in `xv`, `xw`) by the x of span{b, P b} that minimises
     /// |b - (I + P) x|; `tv`, `tw` are working memory of the same length.
+    /// Where that x is not finite (a non-finite P, or I + P singular on
+    /// b), b is left as it is: the plain solve, as the sweep falls back to.
     pub fn solve(
         &mut self,
         xv: &mut [Vector3<f64>],
@@ -140,6 +142,9 @@ impl Krylov {
         if h21 <= 1e-14 * h11.abs() {
             // (I + P) b is along b: x = b / h11 is exact.
             let y = beta / h11;
+            if !y.is_finite() {
+                return;
+            }
             for (x, v) in xv
                 .iter_mut()
                 .zip(v1.iter())
@@ -176,6 +181,9 @@ impl Krylov {
         } else {
             (one(h11, h21), 0.0)
         };
+        if !(y1.is_finite() && y2.is_finite()) {
+            return;
+        }
         for ((x, a), b) in xv
             .iter_mut()
             .zip(v1.iter())
@@ -250,6 +258,23 @@ mod tests {
         let a = DMatrix::identity(6 * n, 6 * n) + &p;
         let miss = (&a * &x - &b).norm() / b.norm();
         assert!(miss < 1e-12, "relative residual {miss:e}");
+    }
+
+    /// A P that gives NaN (or b in the null space of I + P) leaves the
+    /// plain solve b as it was, bit for bit.
+    #[test]
+    fn a_non_finite_step_leaves_the_plain_solve() {
+        let n = 4;
+        let mut r = noise(5);
+        let (xv0, xw0) = (vectors(n, &mut r), vectors(n, &mut r));
+        let nan = DMatrix::from_element(6 * n, 6 * n, f64::NAN);
+        let minus_one = -DMatrix::identity(6 * n, 6 * n);
+        for p in [nan, minus_one] {
+            let (mut xv, mut xw) = (xv0.clone(), xw0.clone());
+            let (mut tv, mut tw) = (vec![Vector3::zeros(); n], vec![Vector3::zeros(); n]);
+            Krylov::new(n).solve(&mut xv, &mut xw, &mut tv, &mut tw, Dense(&p));
+            assert_eq!((xv, xw), (xv0.clone(), xw0.clone()));
+        }
     }
 
     /// For a general P the result is the least-squares solution over
