@@ -17,10 +17,10 @@
 //! by 5 %; and then only from the first body whose blocks change down
 //! (the elimination runs down the chain, so the pivots above it stand): a
 //! stick-slipping bit's new torque slope refactors one pivot, not 330.
-//! Left out, for Newton to correct: gyroscopic terms, friction slopes (at long steps the step's
-//! linear solve carries them and the contacts' direction, see
-//! `contact_slopes`) and, in dynamics, the geometric stiffness of the
-//! axial forces (a static solve passes it in).
+//! Left out, for Newton to correct: gyroscopic terms, friction slopes (at
+//! long steps the step's linear solve carries them and the contacts'
+//! direction, see `contact_slopes` and `krylov`) and, in dynamics, the
+//! geometric stiffness of the axial forces (a static solve passes it in).
 
 use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 
@@ -70,8 +70,8 @@ impl Built {
     /// `contacts` and `bit` (None: S serves as it is), taking the new
     /// rotations where they are needed. An axis turned by its body's limit
     /// (`limits`, see [`turn_limit`]) at body t: hinge t - 1's blocks reach
-    /// body t - 1. A support making or breaking contact: its body. The bit's terms changed by
-    /// 5 %: the last body. The bodies below the first one take the new
+    /// body t - 1. A support making or breaking contact: its body. The
+    /// bit's terms changed by 5 %: the last body. The bodies below the first one take the new
     /// rotations (so do the first one when it turned itself, the top body
     /// only); the bodies above keep theirs, and so their blocks and pivots.
     fn first_change(

@@ -69,6 +69,19 @@ fn dot(av: &[Vector3<f64>], aw: &[Vector3<f64>], bv: &[Vector3<f64>], bw: &[Vect
     v + w
 }
 
+/// d <- s / den on both halves.
+fn divided(
+    dv: &mut [Vector3<f64>],
+    dw: &mut [Vector3<f64>],
+    sv: &[Vector3<f64>],
+    sw: &[Vector3<f64>],
+    den: f64,
+) {
+    for (d, s) in dv.iter_mut().zip(sv).chain(dw.iter_mut().zip(sw)) {
+        *d = s / den;
+    }
+}
+
 /// a <- a - s b on both halves.
 fn sub_scaled(
     av: &mut [Vector3<f64>],
@@ -126,13 +139,7 @@ impl Krylov {
         // Arnoldi with modified Gram-Schmidt: v1 = b / beta,
         // (I + P) v1 = h11 v1 + h21 v2, (I + P) v2 = h12 v1 + h22 v2 + h32 v3.
         let (v1, w1, v2, w2) = (&mut self.v1, &mut self.w1, &mut self.v2, &mut self.w2);
-        for (d, s) in v1
-            .iter_mut()
-            .zip(xv.iter())
-            .chain(w1.iter_mut().zip(xw.iter()))
-        {
-            *d = s / beta;
-        }
+        divided(v1, w1, xv, xw, beta);
         Self::apply(v1, w1, tv, tw, &mut minus_p);
         let h11 = dot(tv, tw, v1, w1);
         sub_scaled(tv, tw, h11, v1, w1);
@@ -154,13 +161,7 @@ impl Krylov {
             }
             return;
         }
-        for (d, s) in v2
-            .iter_mut()
-            .zip(tv.iter())
-            .chain(w2.iter_mut().zip(tw.iter()))
-        {
-            *d = s / h21;
-        }
+        divided(v2, w2, tv, tw, h21);
         Self::apply(v2, w2, tv, tw, &mut minus_p);
         let h12 = dot(tv, tw, v1, w1);
         sub_scaled(tv, tw, h12, v1, w1);

@@ -820,20 +820,33 @@ mod tests {
         Krylov,
     }
 
-    /// The contraction of one Newton iteration from the predictor of the
-    /// step after `until` s of `file` with `set` (the rig brought up to
-    /// that step as `Simulator::step` does): the size of the plain solve
-    /// of the residual after the correction of `solve`, over that first
-    /// correction's.
-    fn contraction(file: &str, set: &[String], until: f64, solve: Linear) -> f64 {
+    /// The step after `until` s of `file` with `set`, set up as
+    /// `Simulator::step` sets it up (the rig brought up to it): the model,
+    /// the state, the inputs the string sees, a fresh solver and the
+    /// step's context.
+    fn saved_step(
+        file: &str,
+        set: &[String],
+        until: f64,
+    ) -> (Model, State, Inputs, StepSolver, StepContext) {
         let (p, _) = Params::load(file, set).unwrap();
         let mut sim = Simulator::new(&p).unwrap();
         sim.run_until(until).unwrap();
         let inputs = sim.update_rig();
         let (model, state) = (sim.model().clone(), sim.state().clone());
-        let mut solver = StepSolver::new(&model, SolverSettings::new(&p)).unwrap();
+        let solver = StepSolver::new(&model, SolverSettings::new(&p)).unwrap();
         let h = p.simulation.time_step;
         let (ctx, _) = step_context(&model, &inputs, &state, state.time, h);
+        (model, state, inputs, solver, ctx)
+    }
+
+    /// The contraction of one Newton iteration from the predictor of the
+    /// step after `until` s of `file` with `set` (see `saved_step`): the size of the plain solve
+    /// of the residual after the correction of `solve`, over that first
+    /// correction's.
+    fn contraction(file: &str, set: &[String], until: f64, solve: Linear) -> f64 {
+        let (model, state, inputs, mut solver, ctx) = saved_step(file, set, until);
+        let h = ctx.h;
         solver.predict(&state, h);
         solver.forces.record_slopes = true;
         solver.forces.freeze(&model.chain, |i| {
@@ -895,22 +908,9 @@ mod tests {
         body: usize,
         solve: Linear,
     ) -> [(f64, usize); 6] {
-        let (p, _) = Params::load(file, set).unwrap();
-        let mut sim = Simulator::new(&p).unwrap();
-        sim.run_until(until).unwrap();
-        let (model, state, inputs) = (sim.model().clone(), sim.state().clone(), *sim.inputs());
-        let mut solver = StepSolver::new(&model, SolverSettings::new(&p)).unwrap();
+        let (model, state, inputs, mut solver, ctx) = saved_step(file, set, until);
         let n = model.chain.body_count();
-        let h = p.simulation.time_step;
-        let ctx = StepContext {
-            t0: state.time,
-            h,
-            vard_phase: 0.0,
-            hole_bottom: state.hole_bottom,
-            bit_angle: state.spin_angle(&model.chain, n - 1),
-            drum: None,
-            incidents: state.incidents,
-        };
+        let h = ctx.h;
         for i in 0..n {
             solver.scratch.v1[i] = state.bodies[i].velocity + state.history_v[i].last();
             solver.scratch.w1[i] = state.bodies[i].omega + state.history_w[i].last();
