@@ -24,7 +24,9 @@
 
 use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 
-use super::iteration_matrix::{axis_split, point_map, BitState, Preload, Scales, Singular};
+use super::iteration_matrix::{
+    axis_split, point_map, rock_coupling, BitState, Preload, Scales, Singular,
+};
 use crate::model::{Chain, Joint};
 
 fn add_rot(m: &mut Matrix6<f64>, k: &Matrix3<f64>) {
@@ -310,6 +312,7 @@ impl CurvedMatrix {
             add_rot(&mut diag[last], &kr);
         }
         diag[last] += tbot.transpose() * k_bottom * tbot;
+        diag[last] += rock_coupling(&s, bit, &tbot, &up, &bit_axis);
         add_rot(
             &mut diag[last],
             &(bit_axis * bit_axis.transpose() * (b * bit.torque_slope)),
@@ -421,6 +424,8 @@ mod tests {
             contact_stiffness: 1e8,
             contact_damping: 1e4,
             torque_slope: 100.0,
+            torque_per_weight: 0.0,
+            weight_slope: 0.0,
         };
         (sim, rotation, bit)
     }

@@ -76,6 +76,11 @@ pub struct BitState {
     pub contact_damping: f64,
     /// d(torque on bit)/d(omega), N m s/rad.
     pub torque_slope: f64,
+    /// d(torque on bit)/d(weight on bit) (m) and d(weight on bit)/d(omega)
+    /// (N s/rad): the rock law's coupling of the bit's axial motion and
+    /// its spin (0 without one).
+    pub torque_per_weight: f64,
+    pub weight_slope: f64,
 }
 
 impl BitState {
@@ -86,6 +91,8 @@ impl BitState {
         near(s.contact_stiffness, self.contact_stiffness)
             && near(s.contact_damping, self.contact_damping)
             && near(s.torque_slope, self.torque_slope)
+            && near(s.torque_per_weight, self.torque_per_weight)
+            && near(s.weight_slope, self.weight_slope)
     }
 
     /// True when S built for `self` still serves `s`.
@@ -97,6 +104,8 @@ impl BitState {
             && near(s.contact_stiffness, self.contact_stiffness)
             && near(s.contact_damping, self.contact_damping)
             && near(s.torque_slope, self.torque_slope)
+            && near(s.torque_per_weight, self.torque_per_weight)
+            && near(s.weight_slope, self.weight_slope)
     }
 }
 
@@ -240,6 +249,27 @@ pub(super) fn point_map(a: &Vector3<f64>) -> nalgebra::Matrix3x6<f64> {
     t.fixed_view_mut::<3, 3>(0, 3)
         .copy_from(&(-a.cross_matrix()));
     t
+}
+
+/// The rock law's coupling of the bit's axial motion and its spin in S
+/// (scales `s`): the weight W acts up at the bit's face (point map
+/// `face_map`, `up` the hole's axis there) and falls with the spin
+/// (d W / d Omega); the torque T acts about `axis`, against the spin
+/// (Omega the angular velocity along `axis`), and follows the weight
+/// (d T / d W, with -d W / d(face height and velocity) the contact's
+/// slopes).
+pub(super) fn rock_coupling(
+    s: &Scales,
+    bit: &BitState,
+    face_map: &nalgebra::Matrix3x6<f64>,
+    up: &Vector3<f64>,
+    axis: &Vector3<f64>,
+) -> Matrix6<f64> {
+    let face = face_map.transpose() * up;
+    let spin = Vector6::new(0.0, 0.0, 0.0, axis.x, axis.y, axis.z);
+    let weight = s.stiffness * bit.contact_stiffness + s.damping * bit.contact_damping;
+    face * spin.transpose() * (-s.damping * bit.weight_slope)
+        - spin * face.transpose() * (bit.torque_per_weight * weight)
 }
 
 /// k_t I + (k_a - k_t) n n^T.
@@ -437,6 +467,8 @@ impl IterationMatrix {
             contact_stiffness: 0.0,
             contact_damping: 0.0,
             torque_slope: 0.0,
+            torque_per_weight: 0.0,
+            weight_slope: 0.0,
         })?;
         Ok(m)
     }
@@ -562,6 +594,7 @@ impl IterationMatrix {
             * Vector3::z().transpose()
             * (c * s.contact_stiffness + b * s.contact_damping);
         sbb += tbot.transpose() * k_an * tbot;
+        sbb += rock_coupling(&self.scales, s, &tbot, &Vector3::z(), &Vector3::z());
         rot += axis_split(
             c * an.k_bending + b * an.c_bending,
             c * an.k_torsional + b * an.c_torsional,

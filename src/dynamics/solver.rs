@@ -663,6 +663,8 @@ impl StepSolver {
             contact_stiffness: eval.bit.contact_stiffness,
             contact_damping: eval.bit.contact_damping,
             torque_slope: eval.bit.tob_slope + eval.thesis_tob_slope,
+            torque_per_weight: eval.bit.tob_per_wob,
+            weight_slope: eval.bit.wob_slope,
         };
         matrix.update(&model.chain, &eval.rotation, eval.contacts(), bit, None)?;
         // Residuals in inertial components: R (J dw + h wm x J wm) - h T.
@@ -809,6 +811,42 @@ mod tests {
             let worst = |m: &[(f64, usize); 6]| m.iter().fold(0.0_f64, |w, (x, _)| w.max(*x));
             assert!(worst(&without) > 0.1, "body {body}: S alone {without:?}");
             assert!(worst(&with) < 0.04, "body {body}: with the slopes {with:?}");
+        }
+    }
+
+    /// The rock law couples the bit's axial motion and its spin: the
+    /// weight on bit follows the face's height through the contact in
+    /// series with the cutting, the torque follows the weight, and a
+    /// faster bit cuts thinner (`rock`). S carries those slopes
+    /// (`iteration_matrix::rock_coupling`), so that -S^-1 J e_k is e_k at
+    /// the bit's six unknowns, 2 s into a drilling run: within 0.05 on the
+    /// vertical drilling string at 1 ms (S alone: its banded solve has no
+    /// wall slopes), and within 0.1 on the reference well at its long step
+    /// with the step's GMRES solve (what is left, 0.04-0.06, is the wall's
+    /// slopes at the bit's contact, which S alone misses by 0.15). With
+    /// the contact's own stiffness in S and no coupling the misses were
+    /// 9.2 in the vertical string's axial unknown and 0.28, 0.18, 0.24 in
+    /// the reference well's translations (the bit's axis there is 50 deg
+    /// from the vertical).
+    #[test]
+    fn the_rock_laws_slopes_carry_the_cutting_into_s() {
+        let long = vec!["simulation.time_step=0.006".to_string()];
+        for (file, set, solve, bound) in [
+            ("params/drilling.yaml", vec![], Linear::Plain, 0.05),
+            (
+                "params/wells/reference_drilling.yaml",
+                long,
+                Linear::Krylov,
+                0.1,
+            ),
+        ] {
+            let misses = jacobian_misses(file, &set, 2.0, usize::MAX, solve);
+            for (dof, (miss, at)) in misses.iter().enumerate() {
+                assert!(
+                    *miss < bound,
+                    "{file}: the bit's unknown {dof}: off by {miss} at body {at}"
+                );
+            }
         }
     }
 

@@ -115,6 +115,8 @@ pub fn equilibrium(
             contact_stiffness: forces.eval.bit.contact_stiffness,
             contact_damping: 0.0,
             torque_slope: 0.0,
+            torque_per_weight: 0.0,
+            weight_slope: 0.0,
         };
         let e = &forces.eval;
         matrix.update(chain, &e.rotation, e.contacts(), bit, Some(&preload))?;

@@ -43,12 +43,20 @@ pub struct BitRockState {
     /// Depth of cut per revolution the weight on bit sustains (m).
     pub depth_of_cut: f64,
     pub in_contact: bool,
-    /// d WOB / d(bit height), negative of the contact stiffness, for the
-    /// iteration matrix (N/m, >= 0 as a stiffness).
+    /// The law's slopes, for the iteration matrix: -d WOB / d(bit
+    /// height) and -d WOB / d(bit velocity), with the hole bottom's
+    /// advance over the step solved with them (N/m and N s/m, >= 0; while
+    /// cutting the contact in series with the cutting, k / (1 + alpha K)).
     pub contact_stiffness: f64,
     pub contact_damping: f64,
-    /// d TOB / d Omega (N m s/rad).
+    /// d TOB / d Omega at the bit's height and velocity (N m s/rad).
     pub tob_slope: f64,
+    /// d TOB / d WOB at the bit's speed (m): what the bit's axial motion
+    /// does to its torque, through the weight.
+    pub tob_per_wob: f64,
+    /// d WOB / d Omega at the bit's height and velocity (N s/rad): a
+    /// faster bit cuts the same advance thinner.
+    pub wob_slope: f64,
 }
 
 impl BitRock {
@@ -116,9 +124,12 @@ impl BitRock {
         } else {
             0.0
         };
+        // The contact's stiffness over the step, K = k h / 2 + c: the hole
+        // bottom advances against it.
+        let stiff = k * h / 2.0 + c;
         let rop = if alpha > 0.0 {
             let drive = alpha * (k * (hole_bottom - z_bit) - c * v_bit - wf_max);
-            (drive / (1.0 + alpha * (k * h / 2.0 + c))).max(0.0)
+            (drive / (1.0 + alpha * stiff)).max(0.0)
         } else {
             0.0
         };
@@ -142,15 +153,35 @@ impl BitRock {
         let (mu, dmu) = self.friction(omega);
         let t_friction = mu * self.gamma * self.radius * w_friction / 2.0;
         let dt_friction = dmu * self.gamma * self.radius * w_friction / 2.0;
+        // The slopes. While cutting, W = W_f,max + E / (1 + alpha K) (E the
+        // contact's excess over the wear flats' capacity): the contact is
+        // in series with the cutting, and alpha grows with Omega,
+        // d W / d Omega = -K ROP / ((1 + alpha K) Omega). The extra
+        // weight cuts (T_c = a W_c / (2 zeta)); below the wear flats'
+        // capacity it rubs (T_f = mu gamma a W_f / 2).
+        let (series, wob_slope, tob_per_wob) = if !in_contact {
+            (0.0, 0.0, 0.0)
+        } else if rop > 0.0 {
+            let s = 1.0 / (1.0 + alpha * stiff);
+            (s, -stiff * rop * s / omega, self.radius / (2.0 * self.zeta))
+        } else if wob < wf_max {
+            (1.0, 0.0, mu * self.gamma * self.radius / 2.0)
+        } else {
+            (1.0, 0.0, self.radius / (2.0 * self.zeta))
+        };
         BitRockState {
             wob,
             tob: (t_cut + t_friction) * sign,
             rop,
             depth_of_cut,
             in_contact,
-            contact_stiffness: if in_contact { k } else { 0.0 },
-            contact_damping: if in_contact { c } else { 0.0 },
-            tob_slope: (t_cut + t_friction) * dsign + dt_friction * sign,
+            contact_stiffness: k * series,
+            contact_damping: c * series,
+            tob_slope: (t_cut + t_friction) * dsign
+                + dt_friction * sign
+                + tob_per_wob * sign * wob_slope,
+            tob_per_wob: tob_per_wob * sign,
+            wob_slope,
         }
     }
 
@@ -207,6 +238,75 @@ mod tests {
         let wob = 0.5 * b.friction_capacity();
         let z = -wob / b.contact_stiffness;
         b.evaluate(z, 0.0, omega, 0.0, 1e-3)
+    }
+
+    /// The slopes the law reports are its derivatives, by central
+    /// differences, while cutting (the contact in series with the
+    /// cutting: the weight's stiffness k / (1 + alpha K), a third of k
+    /// here) and while only rubbing (below the wear flats' capacity):
+    /// -dW/dz, -dW/dv, dW/dOmega, dT/dOmega, and dT/dz = (dT/dW) dW/dz,
+    /// dT/dv = (dT/dW) dW/dv. Differences of 1e-7 relative step are good
+    /// to about 1e-6 of each slope on these smooth branches.
+    #[test]
+    fn the_slopes_are_the_laws_derivatives() {
+        let b = law(Some((0.4, 5.0)));
+        let h = 6e-3;
+        let wf = b.friction_capacity();
+        let cutting = -(3.0 * wf) / b.contact_stiffness;
+        let rubbing = -(0.5 * wf) / b.contact_stiffness;
+        for (z, v, omega, what) in [
+            (cutting, -0.01, 12.0, "cutting"),
+            (rubbing, 0.001, 3.0, "rubbing"),
+        ] {
+            let at = |z: f64, v: f64, w: f64| b.evaluate(z, v, w, 0.0, h);
+            let s = at(z, v, omega);
+            assert!(s.in_contact, "{what}");
+            assert_eq!(s.rop > 0.0, what == "cutting", "{what}: rop {}", s.rop);
+            let d = |f: &dyn Fn(f64) -> f64, x: f64, step: f64| {
+                (f(x + step) - f(x - step)) / (2.0 * step)
+            };
+            let (dz, dv, dw) = (1e-7 * z.abs(), 1e-7, 1e-7 * omega);
+            let checks = [
+                (
+                    "-dW/dz",
+                    -d(&|z| at(z, v, omega).wob, z, dz),
+                    s.contact_stiffness,
+                ),
+                (
+                    "-dW/dv",
+                    -d(&|v| at(z, v, omega).wob, v, dv),
+                    s.contact_damping,
+                ),
+                ("dW/dOmega", d(&|w| at(z, v, w).wob, omega, dw), s.wob_slope),
+                ("dT/dOmega", d(&|w| at(z, v, w).tob, omega, dw), s.tob_slope),
+                (
+                    "dT/dz",
+                    d(&|z| at(z, v, omega).tob, z, dz),
+                    -s.tob_per_wob * s.contact_stiffness,
+                ),
+                (
+                    "dT/dv",
+                    d(&|v| at(z, v, omega).tob, v, dv),
+                    -s.tob_per_wob * s.contact_damping,
+                ),
+            ];
+            for (name, fd, got) in checks {
+                let scale = fd.abs().max(1e-9 * s.contact_stiffness.abs());
+                assert!(
+                    (got - fd).abs() <= 1e-5 * scale,
+                    "{what}: {name} {got} vs {fd}"
+                );
+            }
+            if what == "cutting" {
+                let k = b.contact_stiffness;
+                assert!(
+                    s.contact_stiffness < 0.5 * k,
+                    "in series: {} of {k}",
+                    s.contact_stiffness
+                );
+                assert!(s.wob_slope < 0.0, "a faster bit cuts thinner");
+            }
+        }
     }
 
     #[test]
