@@ -166,6 +166,17 @@ impl Scratch {
     }
 }
 
+/// The least contraction rate a single Newton correction is judged by
+/// (see `iterate`): the last step's measured rate can be far below what
+/// this step's will be (a nearly linear step from rest measures a rate
+/// far below the floor), and a remaining error estimated from it would accept a
+/// correction of any size. With the floor one correction is accepted
+/// only when it is below 1e4 times the tolerance; above that a second
+/// measures the rate. 1e-3 cost 8 % more iterations at 300 bodies,
+/// 1e-4 costs 2 %, and both leave the reference wells (rates 0.02-0.1)
+/// as they were.
+const RATE_FLOOR: f64 = 1e-4;
+
 /// The step solver's working memory.
 #[derive(Debug, Clone)]
 pub struct StepSolver {
@@ -493,9 +504,10 @@ impl StepSolver {
             }
             // Remaining error after this correction, estimated from the
             // contraction rate theta (Hairer & Wanner, Solving ODEs II,
-            // IV.8): theta / (1 - theta) * |correction|.
+            // IV.8): theta / (1 - theta) * |correction|; for the first,
+            // the last step's rate, at least RATE_FLOOR.
             let theta = if k == 0 {
-                state.newton_rate
+                state.newton_rate.max(RATE_FLOOR)
             } else {
                 let t = correction / previous;
                 it.rate = it.rate.max(t);
@@ -845,6 +857,42 @@ mod tests {
                 assert!(
                     *miss < bound,
                     "{file}: the bit's unknown {dof}: off by {miss} at body {at}"
+                );
+            }
+        }
+    }
+
+    /// One correction is accepted only when the rate it is judged by is
+    /// at least [`RATE_FLOOR`]. The spin-up from rest (`thesis_spin_up`)
+    /// starts with a nearly linear step, whose measured rate says nothing
+    /// of the next, where the top drive's torque reaches the string:
+    /// without the floor that second step was accepted after one
+    /// correction with the top hinge's torque at 12 999.7 N m where the
+    /// converged step has 4 755.5. Over the first 20 steps each hinge
+    /// torque at the default tolerance is the one at a tolerance a hundred
+    /// times tighter within 1e-3 of the largest (a velocity error of
+    /// 1e-9 rad/s over a 1 ms step against a torsional stiffness of
+    /// 1e6-1e7 N m/rad is 1e-5 N m).
+    #[test]
+    fn one_correction_is_not_judged_by_a_rate_below_the_floor() {
+        let torques = |set: &[String]| {
+            let (p, _) = Params::load("params/thesis_spin_up.yaml", set).unwrap();
+            let mut sim = Simulator::new(&p).unwrap();
+            (0..20)
+                .map(|_| {
+                    sim.step().unwrap();
+                    sim.last_forces().hinge_torque.clone()
+                })
+                .collect::<Vec<_>>()
+        };
+        let loose = torques(&[]);
+        let tight = torques(&["simulation.tolerance=1e-11".to_string()]);
+        let largest = tight.iter().flatten().fold(0.0_f64, |m, t| m.max(t.abs()));
+        for (k, (a, b)) in loose.iter().zip(&tight).enumerate() {
+            for (j, (x, y)) in a.iter().zip(b).enumerate() {
+                assert!(
+                    (x - y).abs() <= 1e-3 * largest,
+                    "step {k}, hinge {j}: {x} against {y} N m (largest {largest})"
                 );
             }
         }
