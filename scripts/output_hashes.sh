@@ -10,6 +10,10 @@
 # bags are byte for byte those before it), the CSV lines unchanged):
 #   scripts/output_hashes.sh | diff - tests/output_hashes.txt
 # A change meant to change the physics re-records that file in its commit.
+# Re-recorded 2026-12-22 for two solver changes that move outputs by
+# more than rounding (docs/performance.md, that date): the rock law's
+# slopes in S (drilling, stick_slip) and the floor under the first
+# correction's rate (the starts of eight scenarios).
 # Usage: scripts/output_hashes.sh [BINARY]
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
