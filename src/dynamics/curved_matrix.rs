@@ -73,9 +73,10 @@ impl Built {
     /// rotations where they are needed. An axis turned by its body's limit
     /// (`limits`, see [`turn_limit`]) at body t: hinge t - 1's blocks reach
     /// body t - 1. A support making or breaking contact: its body. The
-    /// bit's terms changed by 5 %: the last body. The bodies below the first one take the new
-    /// rotations (so do the first one when it turned itself, the top body
-    /// only); the bodies above keep theirs, and so their blocks and pivots.
+    /// bit's terms changed by 5 %: the last body. The bodies below the
+    /// first one take the new rotations (so do the first one when it
+    /// turned itself, the top body only); the bodies above keep theirs, and
+    /// so their blocks and pivots.
     fn first_change(
         &mut self,
         chain: &Chain,

@@ -95,17 +95,13 @@ impl BitState {
             && near(s.weight_slope, self.weight_slope)
     }
 
-    /// True when S built for `self` still serves `s`.
+    /// True when S built for `self` still serves `s`: the rotations and
+    /// the angular velocity near, and the terms (`is_near_terms`).
     fn is_near(&self, s: &BitState) -> bool {
-        let near = |a: f64, b: f64| (a - b).abs() <= 0.05 * a.abs().max(b.abs());
         (s.rotation - self.rotation).amax() < 1e-2
             && (s.rotation_above - self.rotation_above).amax() < 1e-2
             && (s.omega - self.omega).amax() < 0.05 * (1.0 + self.omega.amax())
-            && near(s.contact_stiffness, self.contact_stiffness)
-            && near(s.contact_damping, self.contact_damping)
-            && near(s.torque_slope, self.torque_slope)
-            && near(s.torque_per_weight, self.torque_per_weight)
-            && near(s.weight_slope, self.weight_slope)
+            && self.is_near_terms(s)
     }
 }
 

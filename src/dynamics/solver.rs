@@ -169,12 +169,12 @@ impl Scratch {
 /// The least contraction rate a single Newton correction is judged by
 /// (see `iterate`): the last step's measured rate can be far below what
 /// this step's will be (a nearly linear step from rest measures a rate
-/// far below the floor), and a remaining error estimated from it would accept a
-/// correction of any size. With the floor one correction is accepted
-/// only when it is below 1e4 times the tolerance; above that a second
-/// measures the rate. 1e-3 cost 8 % more iterations at 300 bodies,
-/// 1e-4 costs 2 %, and both leave the reference wells (rates 0.02-0.1)
-/// as they were.
+/// far below the floor), and a remaining error estimated from it would
+/// accept a correction of any size. With the floor one correction is
+/// accepted only when it is below 1e4 times the tolerance; above that a
+/// second measures the rate. 1e-3 cost 8 % more iterations at 300
+/// bodies, 1e-4 costs 2 %, and both leave the reference wells (rates
+/// 0.02-0.1) as they were.
 const RATE_FLOOR: f64 = 1e-4;
 
 /// The step solver's working memory.
@@ -927,9 +927,9 @@ mod tests {
     }
 
     /// The contraction of one Newton iteration from the predictor of the
-    /// step after `until` s of `file` with `set` (see `saved_step`): the size of the plain solve
-    /// of the residual after the correction of `solve`, over that first
-    /// correction's.
+    /// step after `until` s of `file` with `set` (see `saved_step`): the
+    /// size of the plain solve of the residual after the correction of
+    /// `solve`, over that first correction's.
     fn contraction(file: &str, set: &[String], until: f64, solve: Linear) -> f64 {
         let (model, state, inputs, mut solver, ctx) = saved_step(file, set, until);
         let h = ctx.h;
