@@ -13,7 +13,10 @@
 # Re-recorded 2026-12-22 for two solver changes that move outputs by
 # more than rounding (docs/performance.md, that date): the rock law's
 # slopes in S (drilling, stick_slip) and the floor under the first
-# correction's rate (the starts of eight scenarios).
+# correction's rate (the starts of eight scenarios); and again that day
+# for the predictor's per-component choice among four models (every
+# scenario, each output within the Newton tolerance's own effect: see
+# docs/performance.md, "2026-12-22 (second sitting)").
 # Usage: scripts/output_hashes.sh [BINARY]
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"

@@ -460,14 +460,14 @@ impl StepSolver {
     fn predict(&mut self, state: &State, h: f64) {
         let scale = h / state.last_step;
         let sc = &mut self.scratch;
+        let (hv, hw) = (&state.history_v, &state.history_w);
         let it = state
             .bodies
             .iter()
-            .zip(state.history_v.iter().zip(&state.history_w))
             .zip(sc.v1.iter_mut().zip(sc.w1.iter_mut()));
-        for ((b, (hv, hw)), (v1, w1)) in it {
-            *v1 = b.velocity + hv.predict() * scale;
-            *w1 = b.omega + hw.predict() * scale;
+        for (i, (b, (v1, w1))) in it.enumerate() {
+            *v1 = b.velocity + hv.predict(i) * scale;
+            *w1 = b.omega + hw.predict(i) * scale;
         }
     }
 
@@ -721,27 +721,29 @@ impl StepSolver {
             &mut sc.q_commit,
         );
         let st = &mut *state;
+        let (hv, hw) = (&mut st.history_v, &mut st.history_w);
         let it = st
             .bodies
             .iter_mut()
             .zip(sc.v1.iter().zip(&sc.w1))
             .zip(st.half_turn_wraps.iter_mut())
-            .zip(st.history_v.iter_mut().zip(st.history_w.iter_mut()))
             .zip(&sc.q_commit);
-        for (i, ((((b, (v1, w1)), wraps), (hv, hw)), &q1)) in it.enumerate() {
+        for (i, (((b, (v1, w1)), wraps), &q1)) in it.enumerate() {
             let vm = (b.velocity + v1) * 0.5;
             let (old, new) = (
                 chain.spin_quaternion(i, &b.orientation),
                 chain.spin_quaternion(i, &q1),
             );
             count_wraps(old.quaternion(), new.quaternion(), wraps);
-            hv.push(v1 - b.velocity);
-            hw.push(w1 - b.omega);
+            hv.set(i, v1 - b.velocity);
+            hw.set(i, w1 - b.omega);
             b.position += vm * h;
             b.velocity = *v1;
             b.orientation = q1;
             b.omega = *w1;
         }
+        hv.push();
+        hw.push();
         state.last_step = h;
         state.hole_bottom -= h * self.forces.eval.bit.rop;
         state.vard_phase = phase_end;
@@ -926,18 +928,46 @@ mod tests {
         (model, state, inputs, solver, ctx)
     }
 
-    /// The contraction of one Newton iteration from the predictor of the
-    /// step after `until` s of `file` with `set` (see `saved_step`): the
+    /// The contraction of one Newton iteration of the step after `until` s
+    /// of `file` with `set` (see `saved_step`) on an error in the
+    /// direction the predictor misses the converged step, scaled to 1e-5
+    /// (the predictor's own miss can be too small to measure a contraction
+    /// on; 1e-5 is small enough that the residual is linear in it): the
     /// size of the plain solve of the residual after the correction of
     /// `solve`, over that first correction's.
     fn contraction(file: &str, set: &[String], until: f64, solve: Linear) -> f64 {
         let (model, state, inputs, mut solver, ctx) = saved_step(file, set, until);
         let h = ctx.h;
-        solver.predict(&state, h);
         solver.forces.record_slopes = true;
         solver.forces.freeze(&model.chain, |i| {
             (state.bodies[i].position, state.bodies[i].orientation)
         });
+        solver.predict(&state, h);
+        for _ in 0..30 {
+            solver.residual(&model, &inputs, &state, &ctx, 0).unwrap();
+            solver.solve_with_slopes(0, h, true);
+            solver.correct();
+            if largest(&solver.scratch.rv, &solver.scratch.rw) < 1e-13 {
+                break;
+            }
+        }
+        let sc = &mut solver.scratch;
+        let (ev, ew): (Vec<_>, Vec<_>) = state
+            .bodies
+            .iter()
+            .enumerate()
+            .map(|(i, b)| {
+                (
+                    b.velocity + state.history_v.predict(i) - sc.v1[i],
+                    b.omega + state.history_w.predict(i) - sc.w1[i],
+                )
+            })
+            .unzip();
+        let scale = 1e-5 / largest(&ev, &ew);
+        for i in 0..ev.len() {
+            sc.v1[i] += ev[i] * scale;
+            sc.w1[i] += ew[i] * scale;
+        }
         solver.residual(&model, &inputs, &state, &ctx, 0).unwrap();
         solver.solve_with_slopes(0, h, false);
         let first = largest(&solver.scratch.rv, &solver.scratch.rw);
@@ -957,30 +987,36 @@ mod tests {
     }
 
     /// On the reference well rotating off bottom at the long step (6 ms),
-    /// where the drill pipe's wall contacts put S^-1 F near a half, one
-    /// Newton iteration from the predictor with two steps of GMRES leaves
-    /// two fifths of what it leaves with the splitting's sweep (the
-    /// contraction 0.043 against 0.109 at 1 s, 0.054 against 0.132 at
-    /// 1.5 s; S alone 0.119 and 0.202). Below 0.6 leaves room for rounding
-    /// on another machine; a Krylov step that gained nothing over the
-    /// sweep would give 1.
+    /// where the drill pipe's wall contacts put S^-1 F near a half: while
+    /// the string spins up (1 s, the pipe breaking free of the wall's
+    /// static friction) one Newton iteration with two steps of GMRES
+    /// leaves a seventh of what the splitting's sweep or S alone leave
+    /// (0.068 against 0.525 and 0.482); turning steadily (3 s) the sweep
+    /// and GMRES both take the wall in (0.026 and 0.027 against S alone's
+    /// 0.043) down to what S leaves out besides the contacts' slopes. So
+    /// GMRES is worth its third block solve only while the iteration
+    /// contracts slowly (`KRYLOV_RATE`). The bounds (0.6 of the sweep's
+    /// and S's while spinning up, measured 0.13; 0.8 of S's when steady,
+    /// measured 0.6) leave room for rounding on another machine; a solve
+    /// that gained nothing over S alone would give 1.
     #[test]
     fn gmres_takes_the_wall_into_the_step_beyond_the_sweep() {
         let set = vec!["simulation.time_step=0.006".to_string()];
         let file = "params/wells/reference_rotating_off_bottom.yaml";
-        for until in [1.0, 1.5] {
-            let plain = contraction(file, &set, until, Linear::Plain);
-            let sweep = contraction(file, &set, until, Linear::Sweep);
-            let krylov = contraction(file, &set, until, Linear::Krylov);
-            assert!(
-                sweep < plain,
-                "{until} s: sweep {sweep:e}, S alone {plain:e}"
-            );
-            assert!(
-                krylov < 0.6 * sweep,
-                "{until} s: GMRES {krylov:e}, sweep {sweep:e}"
-            );
-        }
+        let at = |until| {
+            [Linear::Plain, Linear::Sweep, Linear::Krylov]
+                .map(|s| contraction(file, &set, until, s))
+        };
+        let [plain, sweep, krylov] = at(1.0);
+        assert!(
+            krylov < 0.6 * sweep && krylov < 0.6 * plain,
+            "spinning up: GMRES {krylov:e}, sweep {sweep:e}, S alone {plain:e}"
+        );
+        let [plain, sweep, krylov] = at(3.0);
+        assert!(
+            sweep < 0.8 * plain && krylov < 0.8 * plain,
+            "steady: GMRES {krylov:e}, sweep {sweep:e}, S alone {plain:e}"
+        );
     }
 
     /// For each of the six unknowns of `body` (the bit's for usize::MAX)
@@ -998,8 +1034,8 @@ mod tests {
         let n = model.chain.body_count();
         let h = ctx.h;
         for i in 0..n {
-            solver.scratch.v1[i] = state.bodies[i].velocity + state.history_v[i].last();
-            solver.scratch.w1[i] = state.bodies[i].omega + state.history_w[i].last();
+            solver.scratch.v1[i] = state.bodies[i].velocity + state.history_v.last(i);
+            solver.scratch.w1[i] = state.bodies[i].omega + state.history_w.last(i);
         }
         let k = body.min(n - 1);
         solver.forces.record_slopes = solve != Linear::Plain;

@@ -5,7 +5,7 @@
 
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 
-use super::predictor::DeltaHistory;
+use super::predictor::Predictor;
 use crate::model::Chain;
 use crate::params::{DriveController, HoistMode};
 use crate::rig::{DriveState, HoistState, IncidentState};
@@ -39,10 +39,10 @@ pub struct State {
     pub hole_bottom: f64,
     /// Phase of the VARD oscillation (rad, kept in [0, 2 pi)).
     pub vard_phase: f64,
-    /// Per body, the velocity changes of the last three steps
+    /// Every body's velocity changes of the last four steps
     /// (translational, angular in the body frame): the Newton predictor.
-    pub history_v: Vec<DeltaHistory>,
-    pub history_w: Vec<DeltaHistory>,
+    pub history_v: Predictor,
+    pub history_w: Predictor,
     /// Length of the last (sub)step (s), to scale the predictor.
     pub last_step: f64,
     /// Contraction rate of the Newton iteration seen in recent steps, used
@@ -89,8 +89,8 @@ impl State {
             half_turn_wraps: vec![0; n],
             hole_bottom: -chain.length(),
             vard_phase: 0.0,
-            history_v: vec![DeltaHistory::default(); n],
-            history_w: vec![DeltaHistory::default(); n],
+            history_v: Predictor::new(n),
+            history_w: Predictor::new(n),
             last_step: 1.0,
             newton_rate: 1.0,
             drive: DriveState::initial(DriveController::Torque, spin, 0.0),
