@@ -15,8 +15,8 @@
 //!   alone mispredicts by four times its amplitude.
 //!
 //! (A linear trend, 2 d_1 - d_2, the predictor's first model, was a fourth:
-//! it took no component the quadratic trend did not predict as well, and
-//! left every run's iterations as they were to 0.01 per step.)
+//! with or without it every measured run's iterations per step were the
+//! same to 0.01.)
 //!
 //! Each of a body's six components (three of its velocity, three of its
 //! angular velocity) takes the model with the least recent misses for
@@ -63,9 +63,8 @@ type Column = Vec<f64>;
 /// Every body's last four velocity changes of one kind (translation, or
 /// rotation in the body frame), each model's score and the prediction for
 /// the next step, by component, four bodies to a SIMD lane: the choice is
-/// data-dependent per component, and as a branch per component and body
-/// (or even per body in lanes of its three components) it cost about as
-/// much as the iterations it saved at 30 bodies.
+/// data-dependent per component, and in lanes it is a blend, not a
+/// branch, with all four lanes of each vector in use.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Predictor {
     /// The four last changes as a ring: slot `(head + j) % 4` holds
