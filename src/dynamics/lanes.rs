@@ -12,9 +12,9 @@
 //! side overlap.
 
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
-use wide::{f64x4, CmpGe};
+use wide::{f64x4, CmpLt};
 
-use super::rotation::expmap;
+use super::rotation::{expmap, LONG_RANGE, SHORT_RANGE};
 
 /// Bodies (or hinges) per SIMD vector.
 pub const LANES: usize = 4;
@@ -76,15 +76,34 @@ pub fn mul(a: Q4, b: Q4) -> Q4 {
     ]
 }
 
-/// The exponential map of `rotation::expmap`, its series branch, for four
-/// rotation vectors; None when a lane is beyond the series' range (the
-/// caller then maps each body on its own).
+/// The exponential map of `rotation::expmap`, its series branches, for
+/// four rotation vectors, each lane by the branch the scalar map takes
+/// for it; None when a lane is beyond the long series' range (the caller
+/// then maps each body on its own).
 #[inline(always)]
 fn expmap_series(th: V3) -> Option<Q4> {
     let x2 = f64x4::splat(0.25) * (th[0] * th[0] + th[1] * th[1] + th[2] * th[2]);
-    if x2.cmp_ge(f64x4::splat(1e-3)).any() || !x2.is_finite().all() {
+    if !x2.is_finite().all() {
         return None;
     }
+    let k = f64x4::splat;
+    let short = x2.cmp_lt(k(SHORT_RANGE));
+    let (c, sinc) = if short.all() {
+        series_short(x2)
+    } else if x2.cmp_lt(k(LONG_RANGE)).all() {
+        let (cs, ss) = series_short(x2);
+        let (cl, sl) = series_long(x2);
+        (short.blend(cs, cl), short.blend(ss, sl))
+    } else {
+        return None;
+    };
+    let half = k(0.5) * sinc;
+    Some([c, th[0] * half, th[1] * half, th[2] * half])
+}
+
+/// `rotation::expmap`'s short series, cos x and sin(x)/x from x^2.
+#[inline(always)]
+fn series_short(x2: f64x4) -> (f64x4, f64x4) {
     let k = f64x4::splat;
     let one = k(1.0);
     let c = one
@@ -93,13 +112,28 @@ fn expmap_series(th: V3) -> Option<Q4> {
     let sinc = one
         - x2 * (k(1.0 / 6.0)
             - x2 * (k(1.0 / 120.0) - x2 * (k(1.0 / 5040.0) - x2 * k(1.0 / 362880.0))));
-    let half = k(0.5) * sinc;
-    Some([c, th[0] * half, th[1] * half, th[2] * half])
+    (c, sinc)
+}
+
+/// `rotation::series_long` in lanes.
+#[inline(always)]
+fn series_long(x2: f64x4) -> (f64x4, f64x4) {
+    let k = f64x4::splat;
+    let one = k(1.0);
+    let c = one
+        - x2 * (k(1.0 / 2.0)
+            - x2 * (k(1.0 / 24.0)
+                - x2 * (k(1.0 / 720.0) - x2 * (k(1.0 / 40320.0) - x2 * k(1.0 / 3628800.0)))));
+    let sinc = one
+        - x2 * (k(1.0 / 6.0)
+            - x2 * (k(1.0 / 120.0)
+                - x2 * (k(1.0 / 5040.0) - x2 * (k(1.0 / 362880.0) - x2 * k(1.0 / 39916800.0)))));
+    (c, sinc)
 }
 
 /// For every body i, `out[i] = q(i) exp(w[i] s)`, renormalised as the
 /// step's commit does (q (3 - |q|^2) / 2) when `renormalise`; four bodies
-/// at a time, the rest (and any lane whose rotation is beyond the series'
+/// at a time, the rest (and any lane whose rotation is beyond the long series'
 /// range) one at a time through `rotation::expmap`.
 pub fn turn_all(
     q: impl Fn(usize) -> UnitQuaternion<f64>,
@@ -179,7 +213,7 @@ mod tests {
                 ))
             })
             .collect();
-        for spin in [0.0, 1.0, 20.0, 60.0, 200.0] {
+        for spin in [0.0, 1.0, 20.0, 60.0, 100.0, 200.0, 400.0, 1000.0] {
             let w: Vec<_> = (0..n)
                 .map(|i| Vector3::new(wobble(i, 3), wobble(i, 4), spin * (1.0 + wobble(i, 5))))
                 .collect();
