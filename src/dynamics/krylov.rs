@@ -64,12 +64,36 @@ pub struct Krylov {
 
 /// The dot product of two vectors held as their two halves.
 fn dot(av: &[Vector3<f64>], aw: &[Vector3<f64>], bv: &[Vector3<f64>], bw: &[Vector3<f64>]) -> f64 {
-    let v: f64 = av.iter().zip(bv).map(|(a, b)| a.dot(b)).sum();
-    let w: f64 = aw.iter().zip(bw).map(|(a, b)| a.dot(b)).sum();
-    v + w
+    dot_half(av, bv) + dot_half(aw, bw)
 }
 
-/// d <- s / den on both halves.
+/// a . b over bodies, in six running sums (two bodies' three components)
+/// added at the end: one sum over every body would be a chain of 3 N
+/// dependent additions (at 330 bodies about a microsecond, several times
+/// per Newton iteration), six overlap. A different rounding from one
+/// sum, the same from run to run.
+fn dot_half(a: &[Vector3<f64>], b: &[Vector3<f64>]) -> f64 {
+    let mut s = [0.0; 6];
+    let (pa, pb) = (a.chunks_exact(2), b.chunks_exact(2));
+    let (ra, rb) = (pa.remainder(), pb.remainder());
+    for (x, y) in pa.zip(pb) {
+        s[0] += x[0].x * y[0].x;
+        s[1] += x[0].y * y[0].y;
+        s[2] += x[0].z * y[0].z;
+        s[3] += x[1].x * y[1].x;
+        s[4] += x[1].y * y[1].y;
+        s[5] += x[1].z * y[1].z;
+    }
+    for (x, y) in ra.iter().zip(rb) {
+        s[0] += x.x * y.x;
+        s[1] += x.y * y.y;
+        s[2] += x.z * y.z;
+    }
+    ((s[0] + s[3]) + (s[1] + s[4])) + (s[2] + s[5])
+}
+
+/// d <- s / den on both halves, as s times 1 / den: a basis vector's
+/// scale is free, and one division instead of 3 N.
 fn divided(
     dv: &mut [Vector3<f64>],
     dw: &mut [Vector3<f64>],
@@ -77,8 +101,9 @@ fn divided(
     sw: &[Vector3<f64>],
     den: f64,
 ) {
+    let r = 1.0 / den;
     for (d, s) in dv.iter_mut().zip(sv).chain(dw.iter_mut().zip(sw)) {
-        *d = s / den;
+        *d = s * r;
     }
 }
 
