@@ -980,7 +980,10 @@ impl Forces {
         if r <= gap {
             return (Vector3::zeros(), WallForce::default());
         }
-        let n = e / r;
+        // One division for the normal and the geometric stiffness (every
+        // wall contact, every Newton iteration).
+        let inv_r = 1.0 / r;
+        let n = e * inv_r;
         let push = (k * (r - gap) + c * n.dot(&u)).max(0.0);
         if push <= 0.0 {
             return (Vector3::zeros(), WallForce::default());
@@ -1004,11 +1007,11 @@ impl Forces {
             round: frame.tangent.cross(&n),
             stiffness: k,
             damping: c,
-            geometric: push / r,
+            geometric: push * inv_r,
             friction_g: rub.g,
             friction_vdg: rub.vdg,
             slide_direction: rub.direction,
-            friction_per_push: rub.force / push,
+            friction_per_push: rub.force * (1.0 / push),
         });
         (f, wall)
     }

@@ -44,14 +44,19 @@ impl FrictionLaw {
         (self.static_ - self.dynamic) * (-r * r).exp()
     }
 
-    /// g = mu(v) N / w (F = -g slide), with the decay it used, w and
-    /// w^2 = v^2 + v_r^2.
+    /// g = mu(v) N / w (F = -g slide), with the decay it used, 1 / w and
+    /// 1 / w^2, w^2 = v^2 + v_r^2 (one division: every wall contact
+    /// evaluates this at every Newton iteration).
     fn weight(&self, normal: f64, v: f64) -> (f64, f64, f64, f64) {
         let decay = self.decay(v);
         let vr = self.regularisation;
-        let w2 = v * v + vr * vr;
-        let w = w2.sqrt();
-        ((self.dynamic + decay) * normal / w, decay, w, w2)
+        let inv_w = 1.0 / (v * v + vr * vr).sqrt();
+        (
+            (self.dynamic + decay) * normal * inv_w,
+            decay,
+            inv_w,
+            inv_w * inv_w,
+        )
     }
 
     /// The friction force for normal force `normal` (N, >= 0) and sliding
@@ -78,14 +83,14 @@ impl FrictionLaw {
             return (Vector3::zeros(), 0.0, 0.0, Vector3::zeros());
         }
         let v = slide.norm();
-        let (g, decay, w, w2) = self.weight(normal, v);
+        let (g, decay, inv_w, inv_w2) = self.weight(normal, v);
         if v == 0.0 {
             return (Vector3::zeros(), g, 0.0, Vector3::zeros());
         }
         let vs = self.stribeck_velocity;
         let dmu = decay * (-2.0 * (v / vs) / vs);
-        let dg = normal * dmu / w - g * v / w2;
-        (-slide * g, g, v * dg, slide / v)
+        let dg = normal * dmu * inv_w - g * v * inv_w2;
+        (-slide * g, g, v * dg, slide * (1.0 / v))
     }
 }
 
@@ -172,12 +177,11 @@ mod tests {
         let full = |v: f64, slide: &Vector3<f64>| {
             let r = v / flat.stribeck_velocity;
             let decay = (flat.static_ - flat.dynamic) * (-r * r).exp();
-            let w2 = v * v + flat.regularisation * flat.regularisation;
-            let w = w2.sqrt();
-            let g = (flat.dynamic + decay) * 1000.0 / w;
+            let inv_w = 1.0 / (v * v + flat.regularisation * flat.regularisation).sqrt();
+            let g = (flat.dynamic + decay) * 1000.0 * inv_w;
             let dmu = decay * (-2.0 * (v / flat.stribeck_velocity) / flat.stribeck_velocity);
-            let dg = 1000.0 * dmu / w - g * v / w2;
-            (-slide * g, g, v * dg, slide / v)
+            let dg = 1000.0 * dmu * inv_w - g * v * (inv_w * inv_w);
+            (-slide * g, g, v * dg, slide * (1.0 / v))
         };
         let bits = |v: &Vector3<f64>| v.map(f64::to_bits);
         for slide in [
