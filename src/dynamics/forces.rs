@@ -309,15 +309,17 @@ pub struct Forces {
     hinge_table: Option<HingeTable>,
     hinge_out: HingeOut,
     /// In a curved hole (empty in the vertical one): each support's frame
-    /// of the axis at its reference depth, where its projection starts,
-    /// and the frame at the foot of the perpendicular from its contact
-    /// point (stabilizers, then wall contacts).
-    reference_frames: Vec<AxisFrame>,
+    /// at the foot of the perpendicular from its contact point
+    /// (stabilizers, then wall contacts), until the first evaluation the
+    /// frame at its reference depth.
     frames: Vec<AxisFrame>,
     /// The contact point each frame was found from: a frame depends on
     /// nothing else, so the same point (an output evaluation at a state,
     /// then the step from it) reuses it.
     found_from: Vec<Vector3<f64>>,
+    /// The survey interval each frame was found in, where the next search
+    /// for it starts (the frame is the same from any start).
+    intervals: Vec<usize>,
     /// Whether `frames` are held (a step's, from its start) or found anew
     /// from each evaluated configuration.
     frozen: bool,
@@ -359,6 +361,10 @@ impl Forces {
             None => (Vec::new(), None),
         };
         let arms: Vec<_> = chain.bodies.iter().map(|b| b.hinge_arms()).collect();
+        let intervals = match &chain.hole {
+            Some(h) => reference_frames.iter().map(|f| h.interval(f.md)).collect(),
+            None => Vec::new(),
+        };
         Forces {
             eval: ForceEval::new(chain),
             sides: Sides::new(n),
@@ -366,9 +372,9 @@ impl Forces {
             local_bottom: arms.iter().map(|a| [a.1.x, a.1.y, a.1.z]).collect(),
             hinge_table: HingeTable::new(&chain.hinges),
             hinge_out: HingeOut::new(chain.hinges.len()),
-            frames: reference_frames.clone(),
             found_from: vec![Vector3::repeat(f64::NAN); reference_frames.len()],
-            reference_frames,
+            intervals,
+            frames: reference_frames,
             frozen: false,
             record_slopes: false,
             ends,
@@ -406,12 +412,12 @@ impl Forces {
         };
         let supports = chain.stabilizers.iter().chain(&chain.wall_contacts);
         let frames = self.frames.iter_mut().zip(self.found_from.iter_mut());
-        for ((sup, r), (f, from)) in supports.zip(&self.reference_frames).zip(frames) {
+        for ((sup, interval), (f, from)) in supports.zip(self.intervals.iter_mut()).zip(frames) {
             let (x, q) = body(sup.body);
             let local = Vector3::new(0.0, 0.0, sup.axial_offset) - chain.bodies[sup.body].cg_offset;
             let p = x + q * local;
             if p != *from {
-                *f = hole.project(&p, r.md + r.tangent.dot(&(p - r.point)));
+                (*f, *interval) = hole.project_from(&p, *interval);
                 *from = p;
             }
         }

@@ -85,6 +85,19 @@ impl HoleAxis {
         AxisFrame { md, point, tangent }
     }
 
+    /// [`project`](Self::project) with the search starting in the survey's
+    /// interval `start`, and the interval the foot is in (see
+    /// [`Survey::foot_from`]): the same frame for any start.
+    pub fn project_from(&self, p: &Vector3<f64>, start: usize) -> (AxisFrame, usize) {
+        let (md, point, tangent, i) = self.survey.foot_from(p, start);
+        (AxisFrame { md, point, tangent }, i)
+    }
+
+    /// The survey interval that holds measured depth `md`.
+    pub fn interval(&self, md: f64) -> usize {
+        self.survey.interval(md)
+    }
+
     /// The hole's frame at `md`: x the high side (the direction across the
     /// axis that points most nearly up; north where the hole is vertical),
     /// y = x cross the tangent (east where vertical), z up the hole.

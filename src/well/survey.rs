@@ -213,6 +213,11 @@ impl Survey {
     /// The interval holding `md`: the index of its upper station and the
     /// fraction of the way to the next (beyond the last station the hole
     /// goes straight on in the last direction).
+    /// The interval (its top station's index) that holds `md`.
+    pub fn interval(&self, md: f64) -> usize {
+        self.locate(md).0
+    }
+
     fn locate(&self, md: f64) -> (usize, f64) {
         let i = self
             .stations
@@ -284,8 +289,22 @@ impl Survey {
     /// station is the foot. The guess only picks where the search starts:
     /// the foot is a function of `p`.
     pub fn foot(&self, p: &Vector3<f64>, guess: f64) -> (f64, Vector3<f64>, Vector3<f64>) {
+        let (md, point, tangent, _) = self.foot_from(p, self.locate(guess).0);
+        (md, point, tangent)
+    }
+
+    /// [`foot`](Self::foot) with the search starting in interval `start`
+    /// (clamped to the survey), and the interval the foot was found in:
+    /// a caller that projects nearby points step after step passes the
+    /// last one back and skips the search for the guess's interval.
+    pub fn foot_from(
+        &self,
+        p: &Vector3<f64>,
+        start: usize,
+    ) -> (f64, Vector3<f64>, Vector3<f64>, usize) {
         let last = self.stations.len() - 1;
-        let (mut i, _) = self.locate(guess);
+        let mut i = start.min(last);
+        let with = |(md, q, t): (f64, Vector3<f64>, Vector3<f64>), i| (md, q, t, i);
         // Which way the search last moved (true: down the hole).
         let mut moved_down: Option<bool> = None;
         loop {
@@ -303,7 +322,7 @@ impl Survey {
             };
             if s < 0.0 && i > 0 {
                 if moved_down == Some(true) {
-                    return self.station_frame(i);
+                    return with(self.station_frame(i), i);
                 }
                 i -= 1;
                 moved_down = Some(false);
@@ -311,7 +330,7 @@ impl Survey {
             }
             if s > length && i < last {
                 if moved_down == Some(false) {
-                    return self.station_frame(i + 1);
+                    return with(self.station_frame(i + 1), i + 1);
                 }
                 i += 1;
                 moved_down = Some(true);
@@ -320,14 +339,14 @@ impl Survey {
             let Some(arc) = arc.filter(|_| s >= 0.0) else {
                 // Above the surface, beyond the last station, or a
                 // straight interval: a line through the station.
-                return (md0 + s, p0 + t1 * s, t1);
+                return (md0 + s, p0 + t1 * s, t1, i);
             };
             let (sa, ca) = (s / arc.radius).sin_cos();
             // R (1 - cos a) as R sin^2 a / (1 + cos a): no cancellation at
             // small angles.
             let point =
                 p0 + t1 * (arc.radius * sa) + arc.normal * (arc.radius * sa * sa / (1.0 + ca));
-            return (md0 + s, point, t1 * ca + arc.normal * sa);
+            return (md0 + s, point, t1 * ca + arc.normal * sa, i);
         }
     }
 
@@ -423,7 +442,7 @@ mod tests {
     }
 
     #[test]
-    fn the_foot_of_a_perpendicular_is_found_from_any_guess() {
+    fn the_foot_of_a_perpendicular_is_found_from_any_guess_or_start() {
         // Build, turn and hold, then a drop: arcs of several planes, a
         // straight interval, and the lines above the surface and below the
         // last station.
@@ -461,6 +480,20 @@ mod tests {
             for guess in [md - 400.0, md - 3.0, md + 2.0, md + 900.0, 5000.0, -20.0] {
                 let (m, q, t) = s.foot(&p, guess);
                 assert_eq!((m, q, t), first, "md {md}, guess {guess}");
+            }
+            // From every interval as a start (and one beyond the last),
+            // the same frame, and the interval returned holds it.
+            for start in 0..=s.stations.len() {
+                let (m, q, t, i) = s.foot_from(&p, start);
+                assert_eq!((m, q, t), first, "md {md}, start {start}");
+                let (top, bottom) = (
+                    s.stations[i].md,
+                    s.stations.get(i + 1).map_or(f64::INFINITY, |b| b.md),
+                );
+                assert!(
+                    (i == 0 || m >= top) && m <= bottom,
+                    "md {md}, start {start}: interval {i} ({top}-{bottom})"
+                );
             }
             let (m, q, t) = first;
             assert!((m - md).abs() < 1e-9, "md {md}: foot at {m}");
