@@ -9,6 +9,7 @@ use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 use super::contact_slopes::ContactSlope;
 use super::hinges::{self, HingeOut, HingeTable, Sides};
 use super::soa::{cross, mat_vec, matrix, rotation};
+use super::wall_lanes::WallLanes;
 use crate::inputs::Inputs;
 use crate::loads::rock::{thesis_torque, BitRockState};
 use crate::model::{AxisFrame, Chain, Joint, LoadSetup, Support};
@@ -323,6 +324,9 @@ pub struct Forces {
     /// Whether `frames` are held (a step's, from its start) or found anew
     /// from each evaluated configuration.
     frozen: bool,
+    /// A curved hole's wall contacts, four at a time (None: one at a
+    /// time, as in the vertical hole).
+    wall_lanes: Option<WallLanes>,
     /// Whether evaluations record the supports' slopes in
     /// [`ForceEval::slopes`] (the step solver sets it per step).
     pub record_slopes: bool,
@@ -377,6 +381,7 @@ impl Forces {
             frames: reference_frames,
             frozen: false,
             record_slopes: false,
+            wall_lanes: ends.and(WallLanes::new(chain)),
             ends,
         }
     }
@@ -848,6 +853,38 @@ impl Forces {
     /// Every body's contact with the hole wall.
     fn wall_contacts(&mut self, chain: &Chain, cfg: &Config) {
         let first = chain.stabilizers.len();
+        if let Some(wl) = self.wall_lanes.as_mut() {
+            let sd = &self.sides;
+            wl.evaluate(
+                &self.eval.rotation,
+                cfg,
+                &sd.omega,
+                &sd.axis,
+                &self.frames[first..],
+            );
+            let ev = &mut self.eval;
+            // Added to the bodies in the contacts' order, as the scalar
+            // loop below adds them.
+            for k in 0..wl.count() {
+                let Some(i) = wl.pushing(k) else {
+                    ev.wall[k] = WallForce::default();
+                    continue;
+                };
+                let (f, t) = wl.push_load(k);
+                ev.force[i] += f;
+                ev.torque[i] += t;
+                let friction = wl.friction_load(k);
+                if let Some((ff, tf)) = friction {
+                    ev.force[i] += ff;
+                    ev.torque[i] += tf;
+                }
+                ev.wall[k] = wl.wall_force(k, friction.map(|(_, tf)| tf));
+                if self.record_slopes {
+                    ev.slopes.push(wl.slope(k));
+                }
+            }
+            return;
+        }
         for (k, sup) in chain.wall_contacts.iter().enumerate() {
             self.eval.wall[k] = self.support(chain, sup, first + k, cfg).1;
         }
@@ -1239,6 +1276,80 @@ mod tests {
                 "{segments} bodies"
             );
             assert!(at_once.eval.hinge_torque.iter().any(|t| t.abs() > 1.0));
+        }
+    }
+
+    /// A curved hole's wall contacts four at a time (`wall_lanes`) give
+    /// the one-at-a-time code's forces, torques, wall forces and slopes
+    /// bit for bit, with the slopes recorded and not: on the reference
+    /// well and the build-and-hold well a short way into a run, every
+    /// body then moved across the hole by a different amount (some onto
+    /// the wall, some off it, one still) and given its own velocity.
+    #[test]
+    fn the_wall_contacts_at_once_are_the_contacts_one_at_a_time() {
+        for file in [
+            "params/wells/reference_whirl.yaml",
+            "params/wells/build_and_hold.yaml",
+        ] {
+            let set = ["simulation.time_step=0.006".to_string()];
+            let (p, _) = Params::load(file, &set).unwrap();
+            let mut sim = Simulator::new(&p).unwrap();
+            sim.run_until(0.12).unwrap();
+            let (model, state, inputs) = (sim.model(), sim.state(), sim.inputs());
+            let n = model.chain.body_count();
+            let wobble = |i: usize, k: usize| ((i * 7 + k * 13) as f64 * 0.37).sin();
+            let b = &state.bodies;
+            let position: Vec<_> = (0..n)
+                .map(|i| {
+                    b[i].position + Vector3::new(wobble(i, 0), wobble(i, 1), wobble(i, 2)) * 0.03
+                })
+                .collect();
+            let velocity: Vec<_> = (0..n)
+                .map(|i| match i % 9 {
+                    0 => Vector3::zeros(),
+                    _ => Vector3::new(wobble(i, 3), wobble(i, 4), wobble(i, 5)) * 0.2,
+                })
+                .collect();
+            let orientation: Vec<_> = (0..n).map(|i| b[i].orientation).collect();
+            let omega: Vec<_> = (0..n)
+                .map(|i| match i % 9 {
+                    0 => Vector3::zeros(),
+                    _ => Vector3::new(wobble(i, 9), wobble(i, 10), 10.0 * wobble(i, 11)),
+                })
+                .collect();
+            let cfg = Config {
+                position: &position,
+                velocity: &velocity,
+                orientation: &orientation,
+                omega: &omega,
+            };
+            let ctx = StepContext::quiet(0.006, state.hole_bottom);
+            for record in [false, true] {
+                let mut at_once = Forces::new(&model.chain);
+                assert!(at_once.wall_lanes.is_some(), "{file}");
+                at_once.record_slopes = record;
+                at_once.evaluate(&model.chain, &model.setup, inputs, &ctx, &cfg);
+                let mut one_by_one = Forces::new(&model.chain);
+                one_by_one.wall_lanes = None;
+                one_by_one.record_slopes = record;
+                one_by_one.evaluate(&model.chain, &model.setup, inputs, &ctx, &cfg);
+                // Debug prints each f64 as the shortest text that reads
+                // back to it, sign of zero included: equal text, equal bits.
+                assert_eq!(
+                    format!("{:?}", at_once.eval),
+                    format!("{:?}", one_by_one.eval),
+                    "{file}, slopes recorded: {record}"
+                );
+                let wall = &at_once.eval.wall;
+                let touching = wall.iter().filter(|w| w.in_contact).count();
+                let sliding = wall.iter().filter(|w| w.axial_friction != 0.0).count();
+                assert!(
+                    touching > 10 && touching + 10 < wall.len() && sliding > 10,
+                    "{file}: {touching} of {} on the wall, {sliding} sliding",
+                    wall.len()
+                );
+                assert_eq!(at_once.eval.slopes.is_empty(), !record);
+            }
         }
     }
 }

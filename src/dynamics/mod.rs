@@ -19,6 +19,7 @@ pub mod solver;
 pub mod state;
 pub mod statics;
 pub mod step_matrix;
+pub mod wall_lanes;
 
 pub use simulator::Simulator;
 pub use solver::{SolverSettings, SolverStats, StepError, StepSolver};

@@ -33,7 +33,7 @@ impl FrictionLaw {
     }
 
     /// The Stribeck part of the coefficient, (mu_s - mu_d) exp(-(v/v_s)^2).
-    fn decay(&self, v: f64) -> f64 {
+    pub(crate) fn decay(&self, v: f64) -> f64 {
         if self.static_ == self.dynamic {
             // No Stribeck part (the wells' wall friction): (mu_s - mu_d) is
             // +0 and so is the product for any finite exponential, which

@@ -1,0 +1,395 @@
+//! The wall contacts of a string in a curved hole, four at a time: each
+//! contact's push, friction, wall force and slopes computed in SIMD lanes
+//! without a branch, for `forces` to add to its bodies in order.
+//!
+//! One contact at a time, the evaluation waits on a square root and a
+//! division and then branches on whether the body touches the wall and
+//! whether it pushes (a pipe body in the vertical section or the build
+//! comes and goes); the mispredicted branches flush the work of the
+//! contacts around it, and on the reference well the wall contacts were a
+//! fifth of a step. Here every lane computes everything and masks decide
+//! what counts. Each lane does `Forces::support`'s IEEE operations in its
+//! order (`lanes`' helpers are nalgebra's), so the forces are the scalar
+//! code's bit for bit; the test in `forces` checks it on the reference
+//! well.
+
+use nalgebra::{Matrix3, Vector3};
+use wide::{f64x4, CmpEq, CmpGt};
+
+use super::contact_slopes::ContactSlope;
+use super::forces::{Config, WallForce};
+use super::lanes::{cross, dot, lane, neg, store, LANES, V3};
+use super::soa::Vec3s;
+use crate::model::hole_axis::AxisFrame;
+use crate::model::{Chain, FrictionLaw};
+
+/// Three arrays of per-contact components.
+#[derive(Debug, Clone, Default)]
+struct Arrays3 {
+    x: Vec<f64>,
+    y: Vec<f64>,
+    z: Vec<f64>,
+}
+
+impl Arrays3 {
+    fn zeros(n: usize) -> Arrays3 {
+        Arrays3 {
+            x: vec![0.0; n],
+            y: vec![0.0; n],
+            z: vec![0.0; n],
+        }
+    }
+
+    #[inline(always)]
+    fn load(&self, j: usize) -> V3 {
+        [lane(&self.x, j), lane(&self.y, j), lane(&self.z, j)]
+    }
+
+    #[inline(always)]
+    fn put(&mut self, j: usize, v: V3) {
+        store(&mut self.x, j, v[0]);
+        store(&mut self.y, j, v[1]);
+        store(&mut self.z, j, v[2]);
+    }
+
+    #[inline(always)]
+    fn get(&self, k: usize) -> Vector3<f64> {
+        Vector3::new(self.x[k], self.y[k], self.z[k])
+    }
+}
+
+/// The wall contacts' fixed data (padded to whole lanes with contacts
+/// that never touch: infinite clearance) and what an evaluation found.
+#[derive(Debug, Clone)]
+pub struct WallLanes {
+    count: usize,
+    body: Vec<usize>,
+    /// The contact point's arm from its body's centre of gravity in the
+    /// body's frame.
+    local: Arrays3,
+    stiffness: Vec<f64>,
+    damping: Vec<f64>,
+    clearance: Vec<f64>,
+    radius: Vec<f64>,
+    /// 1 where the contact has friction, 0 where not; each law (a
+    /// frictionless one where none).
+    frictional: Vec<f64>,
+    laws: Vec<FrictionLaw>,
+    // Gathered per evaluation.
+    rot: [Arrays3; 3],
+    x: Arrays3,
+    v: Arrays3,
+    w: Arrays3,
+    axis: Arrays3,
+    point: Arrays3,
+    tangent: Arrays3,
+    // Found per evaluation.
+    arm: Arrays3,
+    normal: Arrays3,
+    push: Vec<f64>,
+    /// 1 where the contact pushes.
+    pushing: Vec<f64>,
+    inv_r: Vec<f64>,
+    wall_arm: Arrays3,
+    slide: Arrays3,
+    speed: Vec<f64>,
+    friction: Arrays3,
+    g: Vec<f64>,
+    vdg: Vec<f64>,
+    direction: Arrays3,
+}
+
+/// A frictionless law for the padding and for contacts without friction
+/// (its results are masked off).
+const NO_FRICTION: FrictionLaw = FrictionLaw {
+    dynamic: 0.0,
+    static_: 0.0,
+    stribeck_velocity: 1.0,
+    regularisation: 1.0,
+};
+
+impl WallLanes {
+    /// For `chain`'s wall contacts; None where the lanes do not apply (a
+    /// contact with zero clearance, which `Forces::support` treats as a
+    /// spring to the axis: the scalar code then does them all).
+    pub fn new(chain: &Chain) -> Option<WallLanes> {
+        let walls = &chain.wall_contacts;
+        if walls.is_empty() || walls.iter().any(|s| s.clearance == 0.0) {
+            return None;
+        }
+        let count = walls.len();
+        let n = count.div_ceil(LANES) * LANES;
+        let pad = |f: &dyn Fn(usize) -> f64, fill: f64| -> Vec<f64> {
+            (0..n)
+                .map(|k| if k < count { f(k) } else { fill })
+                .collect()
+        };
+        let local = |k: usize| {
+            let s = &walls[k];
+            Vector3::new(0.0, 0.0, s.axial_offset) - chain.bodies[s.body].cg_offset
+        };
+        let last = walls[count - 1].body;
+        Some(WallLanes {
+            count,
+            body: (0..n)
+                .map(|k| if k < count { walls[k].body } else { last })
+                .collect(),
+            local: Arrays3 {
+                x: pad(&|k| local(k).x, 0.0),
+                y: pad(&|k| local(k).y, 0.0),
+                z: pad(&|k| local(k).z, 0.0),
+            },
+            stiffness: pad(&|k| walls[k].stiffness, 0.0),
+            damping: pad(&|k| walls[k].damping, 0.0),
+            clearance: pad(&|k| walls[k].clearance, f64::INFINITY),
+            radius: pad(&|k| walls[k].radius, 0.0),
+            frictional: pad(&|k| f64::from(u8::from(walls[k].friction.is_some())), 0.0),
+            laws: (0..n)
+                .map(|k| walls.get(k).and_then(|s| s.friction).unwrap_or(NO_FRICTION))
+                .collect(),
+            rot: [Arrays3::zeros(n), Arrays3::zeros(n), Arrays3::zeros(n)],
+            x: Arrays3::zeros(n),
+            v: Arrays3::zeros(n),
+            w: Arrays3::zeros(n),
+            axis: Arrays3::zeros(n),
+            point: Arrays3::zeros(n),
+            tangent: Arrays3::zeros(n),
+            arm: Arrays3::zeros(n),
+            normal: Arrays3::zeros(n),
+            push: vec![0.0; n],
+            pushing: vec![0.0; n],
+            inv_r: vec![0.0; n],
+            wall_arm: Arrays3::zeros(n),
+            slide: Arrays3::zeros(n),
+            speed: vec![0.0; n],
+            friction: Arrays3::zeros(n),
+            g: vec![0.0; n],
+            vdg: vec![0.0; n],
+            direction: Arrays3::zeros(n),
+        })
+    }
+
+    /// Gathers each contact's body and frame (`frames`: the wall
+    /// contacts' frames, in order) and finds every contact's push and
+    /// friction.
+    pub fn evaluate(
+        &mut self,
+        rotation: &[Matrix3<f64>],
+        cfg: &Config,
+        omega: &Vec3s,
+        axis: &Vec3s,
+        frames: &[AxisFrame],
+    ) {
+        self.gather(rotation, cfg, omega, axis, frames);
+        let k = f64x4::splat;
+        let zero = k(0.0);
+        for j in (0..self.body.len()).step_by(LANES) {
+            let r = [
+                self.rot[0].load(j),
+                self.rot[1].load(j),
+                self.rot[2].load(j),
+            ];
+            let l = self.local.load(j);
+            // arm = R local, row by row as nalgebra's product.
+            let arm = [
+                r[0][0] * l[0] + r[0][1] * l[1] + r[0][2] * l[2],
+                r[1][0] * l[0] + r[1][1] * l[1] + r[1][2] * l[2],
+                r[2][0] * l[0] + r[2][1] * l[1] + r[2][2] * l[2],
+            ];
+            let (x, v, w) = (self.x.load(j), self.v.load(j), self.w.load(j));
+            let p = [x[0] + arm[0], x[1] + arm[1], x[2] + arm[2]];
+            let wa = cross(w, arm);
+            let u = [v[0] + wa[0], v[1] + wa[1], v[2] + wa[2]];
+            let (point, t) = (self.point.load(j), self.tangent.load(j));
+            let d = [p[0] - point[0], p[1] - point[1], p[2] - point[2]];
+            let td = dot(t, d);
+            let e = [d[0] - t[0] * td, d[1] - t[1] * td, d[2] - t[2] * td];
+            let r = dot(e, e).sqrt();
+            let gap = lane(&self.clearance, j);
+            let touching = r.cmp_gt(gap);
+            let inv_r = k(1.0) / r;
+            let n = [e[0] * inv_r, e[1] * inv_r, e[2] * inv_r];
+            let (stiff, damp) = (lane(&self.stiffness, j), lane(&self.damping, j));
+            let push = (stiff * (r - gap) + damp * dot(n, u)).max(zero);
+            let pushing = touching & push.cmp_gt(zero);
+            // Friction at the wall point q = arm + n radius.
+            let rad = lane(&self.radius, j);
+            let q = [
+                arm[0] + n[0] * rad,
+                arm[1] + n[1] * rad,
+                arm[2] + n[2] * rad,
+            ];
+            let wq = cross(w, q);
+            let vq = [v[0] + wq[0], v[1] + wq[1], v[2] + wq[2]];
+            let nv = dot(n, vq);
+            let slide = [vq[0] - n[0] * nv, vq[1] - n[1] * nv, vq[2] - n[2] * nv];
+            let speed = dot(slide, slide).sqrt();
+            self.arm.put(j, arm);
+            self.normal.put(j, n);
+            store(&mut self.push, j, push);
+            store(&mut self.pushing, j, pushing.blend(k(1.0), zero));
+            store(&mut self.inv_r, j, inv_r);
+            self.wall_arm.put(j, q);
+            self.slide.put(j, slide);
+            store(&mut self.speed, j, speed);
+        }
+        self.friction_laws();
+    }
+
+    /// The friction of every contact from its push and slide: the decay
+    /// (an exponential, zero without a Stribeck part) one contact at a
+    /// time, the rest in lanes, as `FrictionLaw::force_and_slope`.
+    fn friction_laws(&mut self) {
+        let k = f64x4::splat;
+        let zero = k(0.0);
+        let mut decay = [0.0; LANES];
+        let mut dynamic = [0.0; LANES];
+        let mut stribeck = [0.0; LANES];
+        let mut reg = [0.0; LANES];
+        for j in (0..self.body.len()).step_by(LANES) {
+            for l in 0..LANES {
+                let law = &self.laws[j + l];
+                decay[l] = law.decay(self.speed[j + l]);
+                dynamic[l] = law.dynamic;
+                stribeck[l] = law.stribeck_velocity;
+                reg[l] = law.regularisation;
+            }
+            let (decay, dynamic, vs, vr) = (
+                f64x4::new(decay),
+                f64x4::new(dynamic),
+                f64x4::new(stribeck),
+                f64x4::new(reg),
+            );
+            let (v, normal, slide) = (
+                lane(&self.speed, j),
+                lane(&self.push, j),
+                self.slide.load(j),
+            );
+            let inv_w = k(1.0) / (v * v + vr * vr).sqrt();
+            let g = (dynamic + decay) * normal * inv_w;
+            let inv_w2 = inv_w * inv_w;
+            let dmu = decay * (k(-2.0) * (v / vs) / vs);
+            let dg = normal * dmu * inv_w - g * v * inv_w2;
+            let sliding = !v.cmp_eq(zero);
+            let on =
+                lane(&self.frictional, j).cmp_eq(k(1.0)) & lane(&self.pushing, j).cmp_eq(k(1.0));
+            let force = neg_scaled(slide, g);
+            let inv_v = k(1.0) / v;
+            let dir = [slide[0] * inv_v, slide[1] * inv_v, slide[2] * inv_v];
+            let keep = on & sliding;
+            self.friction.put(j, force.map(|c| keep.blend(c, zero)));
+            store(&mut self.g, j, on.blend(g, zero));
+            store(&mut self.vdg, j, keep.blend(v * dg, zero));
+            self.direction.put(j, dir.map(|c| keep.blend(c, zero)));
+        }
+    }
+
+    fn gather(
+        &mut self,
+        rotation: &[Matrix3<f64>],
+        cfg: &Config,
+        omega: &Vec3s,
+        axis: &Vec3s,
+        frames: &[AxisFrame],
+    ) {
+        let put = |a: &mut Arrays3, k: usize, v: Vector3<f64>| {
+            (a.x[k], a.y[k], a.z[k]) = (v.x, v.y, v.z);
+        };
+        for (k, &i) in self.body.iter().enumerate() {
+            let r = &rotation[i];
+            for (row, a) in self.rot.iter_mut().enumerate() {
+                (a.x[k], a.y[k], a.z[k]) = (r[(row, 0)], r[(row, 1)], r[(row, 2)]);
+            }
+            put(&mut self.x, k, cfg.position[i]);
+            put(&mut self.v, k, cfg.velocity[i]);
+            put(&mut self.w, k, omega.get(i));
+            put(&mut self.axis, k, axis.get(i));
+            // The padding's frame is the last contact's (its clearance
+            // keeps it off the wall).
+            let f = &frames[k.min(self.count - 1)];
+            put(&mut self.point, k, f.point);
+            put(&mut self.tangent, k, f.tangent);
+        }
+    }
+
+    /// How many wall contacts (without the padding).
+    pub fn count(&self) -> usize {
+        self.count
+    }
+
+    /// Contact `k`'s body and whether it pushes.
+    #[inline]
+    pub fn pushing(&self, k: usize) -> Option<usize> {
+        (self.pushing[k] == 1.0).then_some(self.body[k])
+    }
+
+    /// Contact `k`'s push force on its body and the torque about the
+    /// body's centre, as `Forces::press` adds them.
+    #[inline]
+    pub fn push_load(&self, k: usize) -> (Vector3<f64>, Vector3<f64>) {
+        let n = self.normal.get(k);
+        let f = -n * self.push[k];
+        (f, self.arm.get(k).cross(&f))
+    }
+
+    /// Contact `k`'s friction force and torque (None: no friction).
+    #[inline]
+    pub fn friction_load(&self, k: usize) -> Option<(Vector3<f64>, Vector3<f64>)> {
+        (self.frictional[k] == 1.0).then(|| {
+            let ff = self.friction.get(k);
+            (ff, self.wall_arm.get(k).cross(&ff))
+        })
+    }
+
+    /// Contact `k`'s wall force (its friction torque about `axis`, the
+    /// body's axis), as `Forces::press` reports it.
+    pub fn wall_force(&self, k: usize, friction_torque: Option<Vector3<f64>>) -> WallForce {
+        if self.pushing[k] != 1.0 {
+            return WallForce::default();
+        }
+        let mut wall = WallForce {
+            normal: self.push[k],
+            in_contact: true,
+            ..WallForce::default()
+        };
+        if let Some(t) = friction_torque {
+            let (ff, n) = (self.friction.get(k), self.normal.get(k));
+            let up = -self.tangent.get(k);
+            wall.axial_friction = ff.dot(&up);
+            wall.tangential_friction = up.cross(&n).dot(&ff);
+            wall.friction_torque = t.dot(&self.axis.get(k));
+        }
+        wall
+    }
+
+    /// Contact `k`'s slopes (for a contact that pushes), as
+    /// `Forces::curved_support` records them.
+    pub fn slope(&self, k: usize) -> ContactSlope {
+        let (n, arm, push) = (self.normal.get(k), self.arm.get(k), self.push[k]);
+        let frictional = self.frictional[k] == 1.0;
+        ContactSlope {
+            body: self.body[k],
+            arm,
+            wall_arm: if frictional {
+                self.wall_arm.get(k)
+            } else {
+                arm
+            },
+            normal: n,
+            round: self.tangent.get(k).cross(&n),
+            stiffness: self.stiffness[k],
+            damping: self.damping[k],
+            geometric: push * self.inv_r[k],
+            friction_g: self.g[k],
+            friction_vdg: self.vdg[k],
+            slide_direction: self.direction.get(k),
+            friction_per_push: self.friction.get(k) * (1.0 / push),
+        }
+    }
+}
+
+/// -s g, as nalgebra's `-s * g`.
+#[inline(always)]
+fn neg_scaled(s: V3, g: f64x4) -> V3 {
+    [neg(s[0]) * g, neg(s[1]) * g, neg(s[2]) * g]
+}
