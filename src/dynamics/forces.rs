@@ -7,7 +7,7 @@
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 
 use super::contact_slopes::ContactSlope;
-use super::hinges::{self, HingeOut, HingeTable, Sides};
+use super::hinges::{self, HingeOut, HingeTable, Kinks, Sides};
 use super::soa::{cross, mat_vec, matrix, rotation};
 use super::wall_lanes::WallLanes;
 use crate::inputs::Inputs;
@@ -309,6 +309,8 @@ pub struct Forces {
     /// [`joint`]).
     hinge_table: Option<HingeTable>,
     hinge_out: HingeOut,
+    /// The mud's forces at the bends (None without hinge pressure areas).
+    kinks: Option<Kinks>,
     /// In a curved hole (empty in the vertical one): each support's frame
     /// at the foot of the perpendicular from its contact point
     /// (stabilizers, then wall contacts), until the first evaluation the
@@ -376,6 +378,8 @@ impl Forces {
             local_bottom: arms.iter().map(|a| [a.1.x, a.1.y, a.1.z]).collect(),
             hinge_table: HingeTable::new(&chain.hinges),
             hinge_out: HingeOut::new(chain.hinges.len()),
+            kinks: (!chain.hinge_pressure_area.is_empty())
+                .then(|| Kinks::new(&chain.hinge_pressure_area)),
             found_from: vec![Vector3::repeat(f64::NAN); reference_frames.len()],
             intervals,
             frames: reference_frames,
@@ -657,12 +661,19 @@ impl Forces {
             let nb = self.eval.rotation[n - 1].column(2).into_owned();
             self.point_force(n - 1, false, nb * chain.hydraulic_bottom);
         }
-        for (j, pa) in chain.hinge_pressure_area.iter().enumerate() {
+        if let Some(kinks) = self.kinks.as_mut() {
             // The cut faces at a bend of a curved hole's string: their net
-            // force, across the mean axis, half on each side's hinge point.
-            let kink = (self.axis(j) - self.axis(j + 1)) * (0.5 * pa);
-            self.point_force(j, false, kink);
-            self.point_force(j + 1, true, kink);
+            // force, across the mean axis, half on each side's hinge point
+            // (`point_force` at each, in lanes).
+            kinks.evaluate(&self.sides);
+            let ev = &mut self.eval;
+            for j in 0..chain.hinge_pressure_area.len() {
+                let f = kinks.force.get(j);
+                ev.force[j] += f;
+                ev.torque[j] += kinks.on_a.get(j);
+                ev.force[j + 1] += f;
+                ev.torque[j + 1] += kinks.on_b.get(j);
+            }
         }
         for step in &chain.hydraulic_steps {
             let axis = self.eval.rotation[step.body].column(2).into_owned();

@@ -262,3 +262,86 @@ pub fn evaluate(t: &HingeTable, s: &Sides, out: &mut HingeOut) {
         store(&mut out.torque, j, axial_torque);
     }
 }
+
+/// Each hinge's net mud force from the cut faces at a bend (see
+/// `Forces::mud_pressure`), (n_a - n_b) times half its pressure area, on
+/// both bodies at their hinge points, with the torques it puts on them
+/// about their centres of gravity: four hinges at a time, as the scalar
+/// `point_force` computes them.
+#[derive(Debug, Clone)]
+pub struct Kinks {
+    /// Half of each hinge's pressure area (padded with zeros).
+    half_area: Vec<f64>,
+    pub force: Vec3s,
+    pub on_a: Vec3s,
+    pub on_b: Vec3s,
+}
+
+impl Kinks {
+    /// For hinges of pressure areas `areas`.
+    pub fn new(areas: &[f64]) -> Kinks {
+        let m = padded(areas.len());
+        let mut half_area: Vec<f64> = areas.iter().map(|a| 0.5 * a).collect();
+        half_area.resize(m, 0.0);
+        let zero = Vec3s::filled(m, nalgebra::Vector3::zeros());
+        Kinks {
+            half_area,
+            force: zero.clone(),
+            on_a: zero.clone(),
+            on_b: zero,
+        }
+    }
+
+    /// The forces and torques for the bodies' axes and arms in `s`.
+    pub fn evaluate(&mut self, s: &Sides) {
+        for j in (0..self.half_area.len()).step_by(LANES) {
+            let b = j + 1;
+            let (an, bn) = (lanes3(&s.axis, j), lanes3(&s.axis, b));
+            let pa = lane(&self.half_area, j);
+            let f = [0, 1, 2].map(|c| (an[c] - bn[c]) * pa);
+            store3(&mut self.force, j, f);
+            store3(&mut self.on_a, j, cross(lanes3(&s.arm_bottom, j), f));
+            store3(&mut self.on_b, j, cross(lanes3(&s.arm_top, b), f));
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Vector3;
+
+    /// The bends' mud forces four at a time are the scalar arithmetic's
+    /// ((n_a - n_b) (a / 2), then each arm crossed with it, as nalgebra
+    /// does them) bit for bit, over 31 hinges (a last lane of three).
+    #[test]
+    fn the_kinks_in_lanes_are_the_scalar_point_forces() {
+        let n = 32;
+        let mut sides = Sides::new(n);
+        let wobble = |i: usize, k: usize| ((i * 7 + k * 13) as f64 * 0.37).sin();
+        for i in 0..n {
+            let axis = Vector3::new(0.1 * wobble(i, 0), 0.1 * wobble(i, 1), 1.0).normalize();
+            (sides.axis.x[i], sides.axis.y[i], sides.axis.z[i]) = (axis.x, axis.y, axis.z);
+            (sides.arm_top.x[i], sides.arm_top.y[i], sides.arm_top.z[i]) =
+                (wobble(i, 2), wobble(i, 3), 5.0 * wobble(i, 4));
+            (
+                sides.arm_bottom.x[i],
+                sides.arm_bottom.y[i],
+                sides.arm_bottom.z[i],
+            ) = (wobble(i, 5), wobble(i, 6), -5.0 * wobble(i, 7));
+        }
+        let areas: Vec<f64> = (0..n - 1).map(|j| 0.01 * (1.0 + wobble(j, 8))).collect();
+        let mut kinks = Kinks::new(&areas);
+        kinks.evaluate(&sides);
+        let bits = |v: Vector3<f64>| v.map(f64::to_bits);
+        for (j, pa) in areas.iter().enumerate() {
+            let kink = (sides.axis.get(j) - sides.axis.get(j + 1)) * (0.5 * pa);
+            assert_eq!(bits(kinks.force.get(j)), bits(kink), "hinge {j}");
+            let on_a = sides.arm_bottom.get(j).cross(&kink);
+            let on_b = sides.arm_top.get(j + 1).cross(&kink);
+            assert_eq!(bits(kinks.on_a.get(j)), bits(on_a), "hinge {j}");
+            assert_eq!(bits(kinks.on_b.get(j)), bits(on_b), "hinge {j}");
+            assert!(kink.norm() > 0.0);
+        }
+    }
+}
