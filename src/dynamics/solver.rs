@@ -730,11 +730,8 @@ impl StepSolver {
             .zip(&sc.q_commit);
         for (i, (((b, (v1, w1)), wraps), &q1)) in it.enumerate() {
             let vm = (b.velocity + v1) * 0.5;
-            let (old, new) = (
-                chain.spin_quaternion(i, &b.orientation),
-                chain.spin_quaternion(i, &q1),
-            );
-            count_wraps(old.quaternion(), new.quaternion(), wraps);
+            let (old, new) = (chain.spin_wk(i, &b.orientation), chain.spin_wk(i, &q1));
+            count_wraps(old, new, wraps);
             hv.set(i, v1 - b.velocity);
             hw.set(i, w1 - b.omega);
             b.position += vm * h;

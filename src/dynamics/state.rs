@@ -3,7 +3,7 @@
 //! the angular velocity in the body frame, plus the few scalar states of the
 //! loads (hole bottom, VARD phase) and the counters that unwrap rotation.
 
-use nalgebra::{Quaternion, UnitQuaternion, Vector3};
+use nalgebra::{UnitQuaternion, Vector3};
 
 use super::predictor::Predictor;
 use crate::model::Chain;
@@ -135,15 +135,46 @@ impl State {
     }
 }
 
-/// Updates the half-turn wrap counter after a step from quaternion `old` to
-/// `new`: the half-angle atan2(z, w) jumps by about 2 pi when it passes the
-/// negative-w half plane with z changing sign.
-pub fn count_wraps(old: &Quaternion<f64>, new: &Quaternion<f64>, wraps: &mut i64) {
-    if new.w < 0.0 && old.w < 0.0 {
-        if old.k >= 0.0 && new.k < 0.0 {
+/// Updates the half-turn wrap counter after a step from spin quaternion
+/// `old` to `new`, each given by its (w, k) (`Chain::spin_wk`): the
+/// half-angle atan2(k, w) jumps by about 2 pi when it passes the negative-w
+/// half plane with k changing sign.
+pub fn count_wraps(old: (f64, f64), new: (f64, f64), wraps: &mut i64) {
+    let ((old_w, old_k), (new_w, new_k)) = (old, new);
+    if new_w < 0.0 && old_w < 0.0 {
+        if old_k >= 0.0 && new_k < 0.0 {
             *wraps += 1;
-        } else if old.k < 0.0 && new.k >= 0.0 {
+        } else if old_k < 0.0 && new_k >= 0.0 {
             *wraps -= 1;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dynamics::Simulator;
+    use crate::params::Params;
+
+    /// `Chain::spin_wk` is the w and k of `spin_quaternion` bit for bit, in
+    /// a curved hole (each body's own reference orientation) and in the
+    /// vertical one (none), for orientations turned every way.
+    #[test]
+    fn the_spins_w_and_k_are_the_spin_quaternions() {
+        for file in ["params/wells/build_and_hold.yaml", "params/default.yaml"] {
+            let (p, _) = Params::load(file, &[]).unwrap();
+            let sim = Simulator::new(&p).unwrap();
+            let chain = &sim.model().chain;
+            for i in 0..chain.body_count() {
+                for k in 0..8 {
+                    let turn = Vector3::new(0.3 * k as f64, -0.1 * i as f64, 2.5 * k as f64 + 0.1);
+                    let q =
+                        sim.state().bodies[i].orientation * UnitQuaternion::from_scaled_axis(turn);
+                    let s = chain.spin_quaternion(i, &q);
+                    let (w, kk) = chain.spin_wk(i, &q);
+                    assert_eq!((w.to_bits(), kk.to_bits()), (s.w.to_bits(), s.k.to_bits()));
+                }
+            }
         }
     }
 }

@@ -482,6 +482,23 @@ impl Chain {
         }
     }
 
+    /// The w and k components of [`spin_quaternion`](Self::spin_quaternion)
+    /// (what counting its half-turns reads), computed as nalgebra's
+    /// product computes them, so the same bit for bit: the commit needs
+    /// them for every body at every step, and the other two components
+    /// are half the product.
+    #[inline]
+    pub fn spin_wk(&self, i: usize, q: &UnitQuaternion<f64>) -> (f64, f64) {
+        let Some(r) = self.reference.get(i) else {
+            return (q.w, q.k);
+        };
+        let (a, b) = (r.1.inverse(), q);
+        (
+            a.w * b.w - a.i * b.i - a.j * b.j - a.k * b.k,
+            a.w * b.k + a.i * b.j - a.j * b.i + a.k * b.w,
+        )
+    }
+
     /// Total mass of the string (kg).
     pub fn mass(&self) -> f64 {
         self.bodies.iter().map(|b| b.segment.mass).sum()
