@@ -6,7 +6,7 @@
 
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 
-use super::contact_slopes::ContactSlope;
+use super::contact_slopes::{ContactSlope, Slopes};
 use super::hinges::{self, HingeOut, HingeTable, Kinks, Sides};
 use super::soa::{cross, mat_vec, matrix, rotation};
 use super::wall_lanes::WallLanes;
@@ -121,7 +121,7 @@ pub struct ForceEval {
     pub stuck_torque: f64,
     /// In a curved hole, each pressing support's slopes that the iteration
     /// matrix leaves out (see `contact_slopes`).
-    pub slopes: Vec<ContactSlope>,
+    pub slopes: Slopes,
 }
 
 impl ForceEval {
@@ -145,7 +145,7 @@ impl ForceEval {
             bottom_anchor_compression: 0.0,
             surface_torque: 0.0,
             stuck_torque: 0.0,
-            slopes: Vec::new(),
+            slopes: Slopes::default(),
         }
     }
 
@@ -367,12 +367,17 @@ impl Forces {
             None => (Vec::new(), None),
         };
         let arms: Vec<_> = chain.bodies.iter().map(|b| b.hinge_arms()).collect();
+        let wall_lanes = ends.and(WallLanes::new(chain));
+        let mut eval = ForceEval::new(chain);
+        if let Some(wl) = &wall_lanes {
+            wl.prepare(&mut eval.slopes);
+        }
         let intervals = match &chain.hole {
             Some(h) => reference_frames.iter().map(|f| h.interval(f.md)).collect(),
             None => Vec::new(),
         };
         Forces {
-            eval: ForceEval::new(chain),
+            eval,
             sides: Sides::new(n),
             local_top: arms.iter().map(|a| [a.0.x, a.0.y, a.0.z]).collect(),
             local_bottom: arms.iter().map(|a| [a.1.x, a.1.y, a.1.z]).collect(),
@@ -385,7 +390,7 @@ impl Forces {
             frames: reference_frames,
             frozen: false,
             record_slopes: false,
-            wall_lanes: ends.and(WallLanes::new(chain)),
+            wall_lanes,
             ends,
         }
     }
@@ -865,17 +870,13 @@ impl Forces {
     fn wall_contacts(&mut self, chain: &Chain, cfg: &Config) {
         let first = chain.stabilizers.len();
         if let Some(wl) = self.wall_lanes.as_mut() {
-            let sd = &self.sides;
-            wl.evaluate(
-                &self.eval.rotation,
-                cfg,
-                &sd.omega,
-                &sd.axis,
-                &self.frames[first..],
-            );
-            let ev = &mut self.eval;
+            let (sd, ev) = (&self.sides, &mut self.eval);
+            let slopes = self.record_slopes.then_some(&mut ev.slopes);
+            let frames = &self.frames[first..];
+            wl.evaluate(&ev.rotation, cfg, &sd.omega, &sd.axis, frames, slopes);
             // Added to the bodies in the contacts' order, as the scalar
             // loop below adds them.
+            let mut pushing = 0;
             for k in 0..wl.count() {
                 let Some(i) = wl.pushing(k) else {
                     ev.wall[k] = WallForce::default();
@@ -890,9 +891,10 @@ impl Forces {
                     ev.torque[i] += tf;
                 }
                 ev.wall[k] = wl.wall_force(k, friction.map(|(_, tf)| tf));
-                if self.record_slopes {
-                    ev.slopes.push(wl.slope(k));
-                }
+                pushing += 1;
+            }
+            if self.record_slopes {
+                ev.slopes.walls_recorded(pushing);
             }
             return;
         }

@@ -548,7 +548,7 @@ impl StepSolver {
     /// splitting's reach (F beyond S) and is dropped.
     fn solve_with_slopes(&mut self, depth: usize, h: f64, krylov: bool) {
         let sc = &mut self.scratch;
-        let slopes = &self.forces.eval.slopes;
+        let slopes = &mut self.forces.eval.slopes;
         let matrix = &mut self.matrices[depth];
         if slopes.is_empty() {
             matrix.solve(&mut sc.rv, &mut sc.rw);
@@ -563,10 +563,7 @@ impl StepSolver {
                            ow: &mut [Vector3<f64>]| {
                 ov.fill(Vector3::zeros());
                 ow.fill(Vector3::zeros());
-                for sl in slopes {
-                    let i = sl.body;
-                    sl.add_product(&scales, &v[i], &w[i], &mut ov[i], &mut ow[i]);
-                }
+                slopes.add_products(&scales, v, w, ov, ow);
                 matrix.solve(ov, ow);
             };
             self.krylov
@@ -576,10 +573,7 @@ impl StepSolver {
         sc.tv.copy_from_slice(&sc.rv);
         sc.tw.copy_from_slice(&sc.rw);
         matrix.solve(&mut sc.rv, &mut sc.rw);
-        for sl in slopes {
-            let i = sl.body;
-            sl.add_product(&scales, &sc.rv[i], &sc.rw[i], &mut sc.tv[i], &mut sc.tw[i]);
-        }
+        slopes.add_products(&scales, &sc.rv, &sc.rw, &mut sc.tv, &mut sc.tw);
         matrix.solve(&mut sc.tv, &mut sc.tw);
         let size = largest(&sc.rv, &sc.rw);
         let change = sc

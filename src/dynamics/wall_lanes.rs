@@ -16,7 +16,7 @@
 use nalgebra::{Matrix3, Vector3};
 use wide::{f64x4, CmpEq, CmpGt};
 
-use super::contact_slopes::ContactSlope;
+use super::contact_slopes::{store3, Slopes};
 use super::forces::{Config, WallForce};
 use super::lanes::{cross, dot, lane, neg, store, LANES, V3};
 use super::soa::Vec3s;
@@ -179,6 +179,7 @@ impl WallLanes {
         omega: &Vec3s,
         axis: &Vec3s,
         frames: &[AxisFrame],
+        mut slopes: Option<&mut Slopes>,
     ) {
         self.gather(rotation, cfg, omega, axis, frames);
         let k = f64x4::splat;
@@ -232,14 +233,30 @@ impl WallLanes {
             self.wall_arm.put(j, q);
             self.slide.put(j, slide);
             store(&mut self.speed, j, speed);
+            if let Some(sl) = slopes.as_deref_mut() {
+                // As `Forces::curved_support` records them (a contact
+                // without friction: the push's arm for the wall's).
+                let w = &mut sl.walls;
+                let frictional = lane(&self.frictional, j).cmp_eq(k(1.0));
+                store3(&mut w.arm, j, arm);
+                store3(
+                    &mut w.wall_arm,
+                    j,
+                    [0, 1, 2].map(|c| frictional.blend(q[c], arm[c])),
+                );
+                store3(&mut w.normal, j, n);
+                store3(&mut w.round, j, cross(t, n));
+                store(&mut w.geometric, j, push * inv_r);
+                store(&mut sl.wall_pushing, j, pushing.blend(k(1.0), zero));
+            }
         }
-        self.friction_laws();
+        self.friction_laws(slopes);
     }
 
     /// The friction of every contact from its push and slide: the decay
     /// (an exponential, zero without a Stribeck part) one contact at a
     /// time, the rest in lanes, as `FrictionLaw::force_and_slope`.
-    fn friction_laws(&mut self) {
+    fn friction_laws(&mut self, mut slopes: Option<&mut Slopes>) {
         let k = f64x4::splat;
         let zero = k(0.0);
         let mut decay = [0.0; LANES];
@@ -277,10 +294,21 @@ impl WallLanes {
             let inv_v = k(1.0) / v;
             let dir = [slide[0] * inv_v, slide[1] * inv_v, slide[2] * inv_v];
             let keep = on & sliding;
-            self.friction.put(j, force.map(|c| keep.blend(c, zero)));
-            store(&mut self.g, j, on.blend(g, zero));
-            store(&mut self.vdg, j, keep.blend(v * dg, zero));
-            self.direction.put(j, dir.map(|c| keep.blend(c, zero)));
+            let friction = force.map(|c| keep.blend(c, zero));
+            let (g, vdg) = (on.blend(g, zero), keep.blend(v * dg, zero));
+            let dir = dir.map(|c| keep.blend(c, zero));
+            self.friction.put(j, friction);
+            store(&mut self.g, j, g);
+            store(&mut self.vdg, j, vdg);
+            self.direction.put(j, dir);
+            if let Some(sl) = slopes.as_deref_mut() {
+                let w = &mut sl.walls;
+                store(&mut w.friction_g, j, g);
+                store(&mut w.friction_vdg, j, vdg);
+                store3(&mut w.slide_direction, j, dir);
+                let per_push = k(1.0) / normal;
+                store3(&mut w.friction_per_push, j, friction.map(|c| c * per_push));
+            }
         }
     }
 
@@ -362,29 +390,9 @@ impl WallLanes {
         wall
     }
 
-    /// Contact `k`'s slopes (for a contact that pushes), as
-    /// `Forces::curved_support` records them.
-    pub fn slope(&self, k: usize) -> ContactSlope {
-        let (n, arm, push) = (self.normal.get(k), self.arm.get(k), self.push[k]);
-        let frictional = self.frictional[k] == 1.0;
-        ContactSlope {
-            body: self.body[k],
-            arm,
-            wall_arm: if frictional {
-                self.wall_arm.get(k)
-            } else {
-                arm
-            },
-            normal: n,
-            round: self.tangent.get(k).cross(&n),
-            stiffness: self.stiffness[k],
-            damping: self.damping[k],
-            geometric: push * self.inv_r[k],
-            friction_g: self.g[k],
-            friction_vdg: self.vdg[k],
-            slide_direction: self.direction.get(k),
-            friction_per_push: self.friction.get(k) * (1.0 / push),
-        }
+    /// Makes room in `slopes` for these contacts' slopes.
+    pub fn prepare(&self, slopes: &mut Slopes) {
+        slopes.prepare_walls(self.count, &self.body, &self.stiffness, &self.damping);
     }
 }
 
