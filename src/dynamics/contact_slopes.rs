@@ -25,7 +25,7 @@ use nalgebra::Vector3;
 use wide::f64x4;
 
 use super::iteration_matrix::Scales;
-use super::lanes::{cross, dot, lane, store, LANES, V3};
+use super::lanes::{cross, dot, gather, lane, store, LANES, V3};
 use super::soa::Vec3s;
 
 /// One pressing support's slopes (inertial components).
@@ -231,10 +231,9 @@ impl Table {
         for j in (0..len).step_by(LANES) {
             // A slot past the slopes multiplies whatever it holds by body
             // 0's correction; its share is not added.
-            let bodies: [usize; LANES] =
-                std::array::from_fn(|l| if j + l < len { self.body[j + l] } else { 0 });
-            let v = [0, 1, 2].map(|c| f64x4::new(bodies.map(|i| dv[i][c])));
-            let w = [0, 1, 2].map(|c| f64x4::new(bodies.map(|i| dw[i][c])));
+            let at = |l: usize| if j + l < len { self.body[j + l] } else { 0 };
+            let bodies = [at(0), at(1), at(2), at(3)];
+            let (v, w) = (gather(dv, bodies), gather(dw, bodies));
             let (arm, wall_arm) = (lanes3(&self.arm, j), lanes3(&self.wall_arm, j));
             let dp = plus(v, cross(w, arm));
             let dq = plus(v, cross(w, wall_arm));

@@ -60,6 +60,17 @@ pub fn dot(a: V3, b: V3) -> f64x4 {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 
+/// The vectors of four entries of `a` (by index) as lanes.
+#[inline(always)]
+pub fn gather(a: &[Vector3<f64>], at: [usize; LANES]) -> V3 {
+    let (p, q, r, t) = (a[at[0]], a[at[1]], a[at[2]], a[at[3]]);
+    [
+        f64x4::new([p.x, q.x, r.x, t.x]),
+        f64x4::new([p.y, q.y, r.y, t.y]),
+        f64x4::new([p.z, q.z, r.z, t.z]),
+    ]
+}
+
 /// A quaternion of four bodies: w, i, j, k.
 pub type Q4 = [f64x4; 4];
 

@@ -18,7 +18,7 @@ use wide::{f64x4, CmpEq, CmpGt};
 
 use super::contact_slopes::{store3, Slopes};
 use super::forces::{Config, WallForce};
-use super::lanes::{cross, dot, lane, neg, store, LANES, V3};
+use super::lanes::{cross, dot, gather, lane, neg, store, LANES, V3};
 use super::soa::Vec3s;
 use crate::model::hole_axis::AxisFrame;
 use crate::model::{Chain, FrictionLaw};
@@ -75,13 +75,8 @@ pub struct WallLanes {
     /// frictionless one where none).
     frictional: Vec<f64>,
     laws: Vec<FrictionLaw>,
-    // Gathered per evaluation.
-    rot: [Arrays3; 3],
-    x: Arrays3,
-    v: Arrays3,
-    w: Arrays3,
+    // Gathered per evaluation (for the wall forces).
     axis: Arrays3,
-    point: Arrays3,
     tangent: Arrays3,
     // Found per evaluation.
     arm: Arrays3,
@@ -147,12 +142,7 @@ impl WallLanes {
             laws: (0..n)
                 .map(|k| walls.get(k).and_then(|s| s.friction).unwrap_or(NO_FRICTION))
                 .collect(),
-            rot: [Arrays3::zeros(n), Arrays3::zeros(n), Arrays3::zeros(n)],
-            x: Arrays3::zeros(n),
-            v: Arrays3::zeros(n),
-            w: Arrays3::zeros(n),
             axis: Arrays3::zeros(n),
-            point: Arrays3::zeros(n),
             tangent: Arrays3::zeros(n),
             arm: Arrays3::zeros(n),
             normal: Arrays3::zeros(n),
@@ -181,14 +171,34 @@ impl WallLanes {
         frames: &[AxisFrame],
         mut slopes: Option<&mut Slopes>,
     ) {
-        self.gather(rotation, cfg, omega, axis, frames);
         let k = f64x4::splat;
         let zero = k(0.0);
+        let last = self.count - 1;
         for j in (0..self.body.len()).step_by(LANES) {
+            let bodies = [
+                self.body[j],
+                self.body[j + 1],
+                self.body[j + 2],
+                self.body[j + 3],
+            ];
+            let rm = [
+                &rotation[bodies[0]],
+                &rotation[bodies[1]],
+                &rotation[bodies[2]],
+                &rotation[bodies[3]],
+            ];
+            let e = |row: usize, col: usize| {
+                f64x4::new([
+                    rm[0][(row, col)],
+                    rm[1][(row, col)],
+                    rm[2][(row, col)],
+                    rm[3][(row, col)],
+                ])
+            };
             let r = [
-                self.rot[0].load(j),
-                self.rot[1].load(j),
-                self.rot[2].load(j),
+                [e(0, 0), e(0, 1), e(0, 2)],
+                [e(1, 0), e(1, 1), e(1, 2)],
+                [e(2, 0), e(2, 1), e(2, 2)],
             ];
             let l = self.local.load(j);
             // arm = R local, row by row as nalgebra's product.
@@ -197,11 +207,35 @@ impl WallLanes {
                 r[1][0] * l[0] + r[1][1] * l[1] + r[1][2] * l[2],
                 r[2][0] * l[0] + r[2][1] * l[1] + r[2][2] * l[2],
             ];
-            let (x, v, w) = (self.x.load(j), self.v.load(j), self.w.load(j));
+            let [b0, b1, b2, b3] = bodies;
+            let soa = |a: &Vec3s| {
+                let c = |c: &[f64]| f64x4::new([c[b0], c[b1], c[b2], c[b3]]);
+                [c(&a.x), c(&a.y), c(&a.z)]
+            };
+            let (x, v, w) = (
+                gather(cfg.position, bodies),
+                gather(cfg.velocity, bodies),
+                soa(omega),
+            );
+            self.axis.put(j, soa(axis));
+            // The padding's frame is the last contact's (its clearance
+            // keeps it off the wall).
+            let fr = |l: usize| &frames[(j + l).min(last)];
+            let (f0, f1, f2, f3) = (fr(0), fr(1), fr(2), fr(3));
+            let point = [
+                f64x4::new([f0.point.x, f1.point.x, f2.point.x, f3.point.x]),
+                f64x4::new([f0.point.y, f1.point.y, f2.point.y, f3.point.y]),
+                f64x4::new([f0.point.z, f1.point.z, f2.point.z, f3.point.z]),
+            ];
+            let t = [
+                f64x4::new([f0.tangent.x, f1.tangent.x, f2.tangent.x, f3.tangent.x]),
+                f64x4::new([f0.tangent.y, f1.tangent.y, f2.tangent.y, f3.tangent.y]),
+                f64x4::new([f0.tangent.z, f1.tangent.z, f2.tangent.z, f3.tangent.z]),
+            ];
+            self.tangent.put(j, t);
             let p = [x[0] + arm[0], x[1] + arm[1], x[2] + arm[2]];
             let wa = cross(w, arm);
             let u = [v[0] + wa[0], v[1] + wa[1], v[2] + wa[2]];
-            let (point, t) = (self.point.load(j), self.tangent.load(j));
             let d = [p[0] - point[0], p[1] - point[1], p[2] - point[2]];
             let td = dot(t, d);
             let e = [d[0] - t[0] * td, d[1] - t[1] * td, d[2] - t[2] * td];
@@ -309,34 +343,6 @@ impl WallLanes {
                 let per_push = k(1.0) / normal;
                 store3(&mut w.friction_per_push, j, friction.map(|c| c * per_push));
             }
-        }
-    }
-
-    fn gather(
-        &mut self,
-        rotation: &[Matrix3<f64>],
-        cfg: &Config,
-        omega: &Vec3s,
-        axis: &Vec3s,
-        frames: &[AxisFrame],
-    ) {
-        let put = |a: &mut Arrays3, k: usize, v: Vector3<f64>| {
-            (a.x[k], a.y[k], a.z[k]) = (v.x, v.y, v.z);
-        };
-        for (k, &i) in self.body.iter().enumerate() {
-            let r = &rotation[i];
-            for (row, a) in self.rot.iter_mut().enumerate() {
-                (a.x[k], a.y[k], a.z[k]) = (r[(row, 0)], r[(row, 1)], r[(row, 2)]);
-            }
-            put(&mut self.x, k, cfg.position[i]);
-            put(&mut self.v, k, cfg.velocity[i]);
-            put(&mut self.w, k, omega.get(i));
-            put(&mut self.axis, k, axis.get(i));
-            // The padding's frame is the last contact's (its clearance
-            // keeps it off the wall).
-            let f = &frames[k.min(self.count - 1)];
-            put(&mut self.point, k, f.point);
-            put(&mut self.tangent, k, f.tangent);
         }
     }
 
