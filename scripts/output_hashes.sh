@@ -16,7 +16,13 @@
 # correction's rate (the starts of eight scenarios); and again that day
 # for the predictor's per-component choice among four models (every
 # scenario, each output within the Newton tolerance's own effect: see
-# docs/performance.md, "2026-12-22 (second sitting)").
+# docs/performance.md, "2026-12-22 (second sitting)"); and on 2026-12-22
+# (third sitting) for two lines: thesis_spin_up, whose spin passes the
+# exponential map's short series at 1 ms (63 rad/s) and now takes the long
+# one instead of sin_cos, and backward_whirl, whose wall friction's weight
+# is now a product with 1 / w instead of a quotient (each output within
+# 3.2e-7 of its range of the runs before; docs/performance.md, "2026-12-22
+# (third sitting)").
 # Usage: scripts/output_hashes.sh [BINARY]
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
