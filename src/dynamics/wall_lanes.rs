@@ -84,14 +84,10 @@ pub struct WallLanes {
     push: Vec<f64>,
     /// 1 where the contact pushes.
     pushing: Vec<f64>,
-    inv_r: Vec<f64>,
     wall_arm: Arrays3,
     slide: Arrays3,
     speed: Vec<f64>,
     friction: Arrays3,
-    g: Vec<f64>,
-    vdg: Vec<f64>,
-    direction: Arrays3,
 }
 
 /// A frictionless law for the padding and for contacts without friction
@@ -148,14 +144,10 @@ impl WallLanes {
             normal: Arrays3::zeros(n),
             push: vec![0.0; n],
             pushing: vec![0.0; n],
-            inv_r: vec![0.0; n],
             wall_arm: Arrays3::zeros(n),
             slide: Arrays3::zeros(n),
             speed: vec![0.0; n],
             friction: Arrays3::zeros(n),
-            g: vec![0.0; n],
-            vdg: vec![0.0; n],
-            direction: Arrays3::zeros(n),
         })
     }
 
@@ -263,7 +255,6 @@ impl WallLanes {
             self.normal.put(j, n);
             store(&mut self.push, j, push);
             store(&mut self.pushing, j, pushing.blend(k(1.0), zero));
-            store(&mut self.inv_r, j, inv_r);
             self.wall_arm.put(j, q);
             self.slide.put(j, slide);
             store(&mut self.speed, j, speed);
@@ -332,9 +323,6 @@ impl WallLanes {
             let (g, vdg) = (on.blend(g, zero), keep.blend(v * dg, zero));
             let dir = dir.map(|c| keep.blend(c, zero));
             self.friction.put(j, friction);
-            store(&mut self.g, j, g);
-            store(&mut self.vdg, j, vdg);
-            self.direction.put(j, dir);
             if let Some(sl) = slopes.as_deref_mut() {
                 let w = &mut sl.walls;
                 store(&mut w.friction_g, j, g);
