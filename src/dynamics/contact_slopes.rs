@@ -25,7 +25,7 @@ use nalgebra::Vector3;
 use wide::f64x4;
 
 use super::iteration_matrix::Scales;
-use super::lanes::{cross, dot, gather, lane, store, LANES, V3};
+use super::lanes::{cross, dot, gather, lane, load3, store3, LANES, V3};
 use super::soa::Vec3s;
 
 /// One pressing support's slopes (inertial components).
@@ -137,18 +137,6 @@ fn resize3(a: &mut Vec3s, n: usize) {
 }
 
 #[inline(always)]
-pub(crate) fn lanes3(a: &Vec3s, j: usize) -> V3 {
-    [lane(&a.x, j), lane(&a.y, j), lane(&a.z, j)]
-}
-
-#[inline(always)]
-pub(crate) fn store3(a: &mut Vec3s, j: usize, v: V3) {
-    store(&mut a.x, j, v[0]);
-    store(&mut a.y, j, v[1]);
-    store(&mut a.z, j, v[2]);
-}
-
-#[inline(always)]
 fn scaled(a: V3, s: f64x4) -> V3 {
     [a[0] * s, a[1] * s, a[2] * s]
 }
@@ -234,23 +222,23 @@ impl Table {
             let at = |l: usize| if j + l < len { self.body[j + l] } else { 0 };
             let bodies = [at(0), at(1), at(2), at(3)];
             let (v, w) = (gather(dv, bodies), gather(dw, bodies));
-            let (arm, wall_arm) = (lanes3(&self.arm, j), lanes3(&self.wall_arm, j));
+            let (arm, wall_arm) = (load3(&self.arm, j), load3(&self.wall_arm, j));
             let dp = plus(v, cross(w, arm));
             let dq = plus(v, cross(w, wall_arm));
             let (stiff, damp) = (lane(&self.stiffness, j), lane(&self.damping, j));
             let round = ss * (lane(&self.geometric, j) - stiff) - sd * damp;
-            let t = lanes3(&self.round, j);
+            let t = load3(&self.round, j);
             let g_p = scaled(t, round * dot(t, dp));
-            let n = lanes3(&self.normal, j);
+            let n = load3(&self.normal, j);
             let dn = (ss * stiff + sd * damp) * dot(n, dp);
-            let sdir = lanes3(&self.slide_direction, j);
+            let sdir = load3(&self.slide_direction, j);
             let slope = plus(
                 scaled(minus(dq, scaled(n, dot(n, dq))), lane(&self.friction_g, j)),
                 scaled(sdir, lane(&self.friction_vdg, j) * dot(sdir, dq)),
             );
             let g_q = minus(
                 scaled(slope, sd),
-                scaled(lanes3(&self.friction_per_push, j), dn),
+                scaled(load3(&self.friction_per_push, j), dn),
             );
             store3(&mut self.gv, j, plus(g_p, g_q));
             store3(&mut self.gw, j, plus(cross(arm, g_p), cross(wall_arm, g_q)));

@@ -10,7 +10,7 @@
 
 use wide::{f64x4, CmpLt};
 
-use super::lanes::{cross, dot, lane, mul, neg, store, LANES, V3};
+use super::lanes::{cross, dot, lane, load3, mul, neg, store, store3, LANES};
 use super::soa::{Quats, Vec3s};
 use crate::model::Joint;
 
@@ -137,18 +137,6 @@ impl HingeOut {
     }
 }
 
-#[inline(always)]
-fn lanes3(v: &Vec3s, j: usize) -> V3 {
-    [lane(&v.x, j), lane(&v.y, j), lane(&v.z, j)]
-}
-
-#[inline(always)]
-fn store3(v: &mut Vec3s, j: usize, x: V3) {
-    store(&mut v.x, j, x[0]);
-    store(&mut v.y, j, x[1]);
-    store(&mut v.z, j, x[2]);
-}
-
 /// Every hinge j, between body j (its bottom side) and body j + 1 (its top
 /// side), as `forces::joint` computes it, four at a time.
 pub fn evaluate(t: &HingeTable, s: &Sides, out: &mut HingeOut) {
@@ -158,10 +146,10 @@ pub fn evaluate(t: &HingeTable, s: &Sides, out: &mut HingeOut) {
     let zero = f64x4::splat(0.0);
     for j in (0..t.hinges).step_by(LANES) {
         let b = j + 1;
-        let (ap, au) = (lanes3(&s.bottom_p, j), lanes3(&s.bottom_u, j));
-        let (bp, bu) = (lanes3(&s.top_p, b), lanes3(&s.top_u, b));
-        let (an, bn) = (lanes3(&s.axis, j), lanes3(&s.axis, b));
-        let (aw, bw) = (lanes3(&s.omega, j), lanes3(&s.omega, b));
+        let (ap, au) = (load3(&s.bottom_p, j), load3(&s.bottom_u, j));
+        let (bp, bu) = (load3(&s.top_p, b), load3(&s.top_u, b));
+        let (an, bn) = (load3(&s.axis, j), load3(&s.axis, b));
+        let (aw, bw) = (load3(&s.omega, j), load3(&s.omega, b));
         let n = [
             (an[0] + bn[0]) * half,
             (an[1] + bn[1]) * half,
@@ -251,10 +239,10 @@ pub fn evaluate(t: &HingeTable, s: &Sides, out: &mut HingeOut) {
         }
         // The torques on the two bodies, as `Forces::apply_joint` sums them.
         let arm_a = cross(
-            lanes3(&s.arm_bottom, j),
+            load3(&s.arm_bottom, j),
             [neg(f_b[0]), neg(f_b[1]), neg(f_b[2])],
         );
-        let arm_b = cross(lanes3(&s.arm_top, b), f_b);
+        let arm_b = cross(load3(&s.arm_top, b), f_b);
         store3(&mut out.f_b, j, f_b);
         store3(&mut out.on_a, j, [0, 1, 2].map(|c| arm_a[c] + t_a[c]));
         store3(&mut out.on_b, j, [0, 1, 2].map(|c| arm_b[c] + t_b[c]));
@@ -296,12 +284,12 @@ impl Kinks {
     pub fn evaluate(&mut self, s: &Sides) {
         for j in (0..self.half_area.len()).step_by(LANES) {
             let b = j + 1;
-            let (an, bn) = (lanes3(&s.axis, j), lanes3(&s.axis, b));
+            let (an, bn) = (load3(&s.axis, j), load3(&s.axis, b));
             let pa = lane(&self.half_area, j);
             let f = [0, 1, 2].map(|c| (an[c] - bn[c]) * pa);
             store3(&mut self.force, j, f);
-            store3(&mut self.on_a, j, cross(lanes3(&s.arm_bottom, j), f));
-            store3(&mut self.on_b, j, cross(lanes3(&s.arm_top, b), f));
+            store3(&mut self.on_a, j, cross(load3(&s.arm_bottom, j), f));
+            store3(&mut self.on_b, j, cross(load3(&s.arm_top, b), f));
         }
     }
 }

@@ -15,6 +15,7 @@ use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 use wide::{f64x4, CmpLt};
 
 use super::rotation::{expmap, LONG_RANGE, SHORT_RANGE};
+use super::soa::Vec3s;
 
 /// Bodies (or hinges) per SIMD vector.
 pub const LANES: usize = 4;
@@ -58,6 +59,19 @@ pub fn cross(a: V3, b: V3) -> V3 {
 #[inline(always)]
 pub fn dot(a: V3, b: V3) -> f64x4 {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+/// Entries j..j+4 of per-component arrays as lanes.
+#[inline(always)]
+pub fn load3(v: &Vec3s, j: usize) -> V3 {
+    [lane(&v.x, j), lane(&v.y, j), lane(&v.z, j)]
+}
+
+#[inline(always)]
+pub fn store3(v: &mut Vec3s, j: usize, x: V3) {
+    store(&mut v.x, j, x[0]);
+    store(&mut v.y, j, x[1]);
+    store(&mut v.z, j, x[2]);
 }
 
 /// The vectors of four entries of `a` (by index) as lanes.

@@ -16,47 +16,12 @@
 use nalgebra::{Matrix3, Vector3};
 use wide::{f64x4, CmpEq, CmpGt};
 
-use super::contact_slopes::{store3, Slopes};
+use super::contact_slopes::Slopes;
 use super::forces::{Config, WallForce};
-use super::lanes::{cross, dot, gather, lane, neg, store, LANES, V3};
+use super::lanes::{cross, dot, gather, lane, load3, neg, store, store3, LANES, V3};
 use super::soa::Vec3s;
 use crate::model::hole_axis::AxisFrame;
 use crate::model::{Chain, FrictionLaw};
-
-/// Three arrays of per-contact components.
-#[derive(Debug, Clone, Default)]
-struct Arrays3 {
-    x: Vec<f64>,
-    y: Vec<f64>,
-    z: Vec<f64>,
-}
-
-impl Arrays3 {
-    fn zeros(n: usize) -> Arrays3 {
-        Arrays3 {
-            x: vec![0.0; n],
-            y: vec![0.0; n],
-            z: vec![0.0; n],
-        }
-    }
-
-    #[inline(always)]
-    fn load(&self, j: usize) -> V3 {
-        [lane(&self.x, j), lane(&self.y, j), lane(&self.z, j)]
-    }
-
-    #[inline(always)]
-    fn put(&mut self, j: usize, v: V3) {
-        store(&mut self.x, j, v[0]);
-        store(&mut self.y, j, v[1]);
-        store(&mut self.z, j, v[2]);
-    }
-
-    #[inline(always)]
-    fn get(&self, k: usize) -> Vector3<f64> {
-        Vector3::new(self.x[k], self.y[k], self.z[k])
-    }
-}
 
 /// The wall contacts' fixed data (padded to whole lanes with contacts
 /// that never touch: infinite clearance) and what an evaluation found.
@@ -66,7 +31,7 @@ pub struct WallLanes {
     body: Vec<usize>,
     /// The contact point's arm from its body's centre of gravity in the
     /// body's frame.
-    local: Arrays3,
+    local: Vec3s,
     stiffness: Vec<f64>,
     damping: Vec<f64>,
     clearance: Vec<f64>,
@@ -76,18 +41,18 @@ pub struct WallLanes {
     frictional: Vec<f64>,
     laws: Vec<FrictionLaw>,
     // Gathered per evaluation (for the wall forces).
-    axis: Arrays3,
-    tangent: Arrays3,
+    axis: Vec3s,
+    tangent: Vec3s,
     // Found per evaluation.
-    arm: Arrays3,
-    normal: Arrays3,
+    arm: Vec3s,
+    normal: Vec3s,
     push: Vec<f64>,
     /// 1 where the contact pushes.
     pushing: Vec<f64>,
-    wall_arm: Arrays3,
-    slide: Arrays3,
+    wall_arm: Vec3s,
+    slide: Vec3s,
     speed: Vec<f64>,
-    friction: Arrays3,
+    friction: Vec3s,
 }
 
 /// A frictionless law for the padding and for contacts without friction
@@ -125,7 +90,7 @@ impl WallLanes {
             body: (0..n)
                 .map(|k| if k < count { walls[k].body } else { last })
                 .collect(),
-            local: Arrays3 {
+            local: Vec3s {
                 x: pad(&|k| local(k).x, 0.0),
                 y: pad(&|k| local(k).y, 0.0),
                 z: pad(&|k| local(k).z, 0.0),
@@ -138,16 +103,16 @@ impl WallLanes {
             laws: (0..n)
                 .map(|k| walls.get(k).and_then(|s| s.friction).unwrap_or(NO_FRICTION))
                 .collect(),
-            axis: Arrays3::zeros(n),
-            tangent: Arrays3::zeros(n),
-            arm: Arrays3::zeros(n),
-            normal: Arrays3::zeros(n),
+            axis: Vec3s::filled(n, Vector3::zeros()),
+            tangent: Vec3s::filled(n, Vector3::zeros()),
+            arm: Vec3s::filled(n, Vector3::zeros()),
+            normal: Vec3s::filled(n, Vector3::zeros()),
             push: vec![0.0; n],
             pushing: vec![0.0; n],
-            wall_arm: Arrays3::zeros(n),
-            slide: Arrays3::zeros(n),
+            wall_arm: Vec3s::filled(n, Vector3::zeros()),
+            slide: Vec3s::filled(n, Vector3::zeros()),
             speed: vec![0.0; n],
-            friction: Arrays3::zeros(n),
+            friction: Vec3s::filled(n, Vector3::zeros()),
         })
     }
 
@@ -192,7 +157,7 @@ impl WallLanes {
                 [e(1, 0), e(1, 1), e(1, 2)],
                 [e(2, 0), e(2, 1), e(2, 2)],
             ];
-            let l = self.local.load(j);
+            let l = load3(&self.local, j);
             // arm = R local, row by row as nalgebra's product.
             let arm = [
                 r[0][0] * l[0] + r[0][1] * l[1] + r[0][2] * l[2],
@@ -209,7 +174,7 @@ impl WallLanes {
                 gather(cfg.velocity, bodies),
                 soa(omega),
             );
-            self.axis.put(j, soa(axis));
+            store3(&mut self.axis, j, soa(axis));
             // The padding's frame is the last contact's (its clearance
             // keeps it off the wall).
             let fr = |l: usize| &frames[(j + l).min(last)];
@@ -224,7 +189,7 @@ impl WallLanes {
                 f64x4::new([f0.tangent.y, f1.tangent.y, f2.tangent.y, f3.tangent.y]),
                 f64x4::new([f0.tangent.z, f1.tangent.z, f2.tangent.z, f3.tangent.z]),
             ];
-            self.tangent.put(j, t);
+            store3(&mut self.tangent, j, t);
             let p = [x[0] + arm[0], x[1] + arm[1], x[2] + arm[2]];
             let wa = cross(w, arm);
             let u = [v[0] + wa[0], v[1] + wa[1], v[2] + wa[2]];
@@ -251,12 +216,12 @@ impl WallLanes {
             let nv = dot(n, vq);
             let slide = [vq[0] - n[0] * nv, vq[1] - n[1] * nv, vq[2] - n[2] * nv];
             let speed = dot(slide, slide).sqrt();
-            self.arm.put(j, arm);
-            self.normal.put(j, n);
+            store3(&mut self.arm, j, arm);
+            store3(&mut self.normal, j, n);
             store(&mut self.push, j, push);
             store(&mut self.pushing, j, pushing.blend(k(1.0), zero));
-            self.wall_arm.put(j, q);
-            self.slide.put(j, slide);
+            store3(&mut self.wall_arm, j, q);
+            store3(&mut self.slide, j, slide);
             store(&mut self.speed, j, speed);
             if let Some(sl) = slopes.as_deref_mut() {
                 // As `Forces::curved_support` records them (a contact
@@ -305,7 +270,7 @@ impl WallLanes {
             let (v, normal, slide) = (
                 lane(&self.speed, j),
                 lane(&self.push, j),
-                self.slide.load(j),
+                load3(&self.slide, j),
             );
             let inv_w = k(1.0) / (v * v + vr * vr).sqrt();
             let g = (dynamic + decay) * normal * inv_w;
@@ -322,7 +287,7 @@ impl WallLanes {
             let friction = force.map(|c| keep.blend(c, zero));
             let (g, vdg) = (on.blend(g, zero), keep.blend(v * dg, zero));
             let dir = dir.map(|c| keep.blend(c, zero));
-            self.friction.put(j, friction);
+            store3(&mut self.friction, j, friction);
             if let Some(sl) = slopes.as_deref_mut() {
                 let w = &mut sl.walls;
                 store(&mut w.friction_g, j, g);

@@ -210,14 +210,14 @@ impl Survey {
         &self.stations
     }
 
-    /// The interval holding `md`: the index of its upper station and the
-    /// fraction of the way to the next (beyond the last station the hole
-    /// goes straight on in the last direction).
     /// The interval (its top station's index) that holds `md`.
     pub fn interval(&self, md: f64) -> usize {
         self.locate(md).0
     }
 
+    /// The interval holding `md`: the index of its upper station and the
+    /// fraction of the way to the next (beyond the last station the hole
+    /// goes straight on in the last direction).
     fn locate(&self, md: f64) -> (usize, f64) {
         let i = self
             .stations
