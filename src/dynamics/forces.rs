@@ -8,7 +8,9 @@ use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 
 use super::contact_slopes::{ContactSlope, Slopes};
 use super::hinges::{self, HingeOut, HingeTable, Kinks, Sides};
-use super::soa::{cross, mat_vec, matrix, rotation};
+use super::lanes::{self, load3, store3, LANES};
+use super::soa::{cross, mat_vec, matrix, rotation, Num, Quats, Vec3s};
+use super::state::BodyState;
 use super::wall_lanes::WallLanes;
 use crate::inputs::Inputs;
 use crate::loads::rock::{thesis_torque, BitRockState};
@@ -16,14 +18,92 @@ use crate::model::{AxisFrame, Chain, Joint, LoadSetup, Support};
 use crate::params::BitAxial;
 use crate::rig::IncidentState;
 
-/// A configuration with velocities: where the forces are evaluated.
+/// A configuration with velocities: where the forces are evaluated. Each
+/// quantity is one array per component ([`Configuration`] owns them), so
+/// that the bodies' frames are computed four bodies at a time.
 #[derive(Debug, Clone, Copy)]
 pub struct Config<'a> {
-    pub position: &'a [Vector3<f64>],
-    pub velocity: &'a [Vector3<f64>],
-    pub orientation: &'a [UnitQuaternion<f64>],
+    pub position: &'a Vec3s,
+    pub velocity: &'a Vec3s,
+    pub orientation: &'a Quats,
     /// Angular velocity in the body frame.
-    pub omega: &'a [Vector3<f64>],
+    pub omega: &'a Vec3s,
+}
+
+impl Config<'_> {
+    /// The number of bodies.
+    pub fn len(&self) -> usize {
+        self.position.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.position.is_empty()
+    }
+}
+
+/// An owned [`Config`].
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Configuration {
+    pub position: Vec3s,
+    pub velocity: Vec3s,
+    pub orientation: Quats,
+    pub omega: Vec3s,
+}
+
+impl Configuration {
+    /// `n` bodies at the origin, at rest, unrotated.
+    pub fn new(n: usize) -> Configuration {
+        let zero = Vec3s::filled(n, Vector3::zeros());
+        Configuration {
+            position: zero.clone(),
+            velocity: zero.clone(),
+            orientation: Quats::identity(n),
+            omega: zero,
+        }
+    }
+
+    /// The configuration of the bodies of `state`.
+    pub fn of_bodies(bodies: &[BodyState]) -> Configuration {
+        let mut c = Configuration::new(bodies.len());
+        c.set_bodies(bodies);
+        c
+    }
+
+    /// Overwrites the first bodies with those of `state`.
+    pub fn set_bodies(&mut self, bodies: &[BodyState]) {
+        for (i, b) in bodies.iter().enumerate() {
+            self.position.set(i, b.position);
+            self.velocity.set(i, b.velocity);
+            self.orientation.set(i, &b.orientation);
+            self.omega.set(i, b.omega);
+        }
+    }
+
+    /// The configuration of bodies given by their positions, velocities,
+    /// orientations and angular velocities (body frame).
+    pub fn from_slices(
+        position: &[Vector3<f64>],
+        velocity: &[Vector3<f64>],
+        orientation: &[UnitQuaternion<f64>],
+        omega: &[Vector3<f64>],
+    ) -> Configuration {
+        let n = position.len();
+        Configuration {
+            position: Vec3s::from_fn(n, |i| position[i]),
+            velocity: Vec3s::from_fn(n, |i| velocity[i]),
+            orientation: Quats::from_fn(n, |i| orientation[i]),
+            omega: Vec3s::from_fn(n, |i| omega[i]),
+        }
+    }
+
+    pub fn view(&self) -> Config<'_> {
+        Config {
+            position: &self.position,
+            velocity: &self.velocity,
+            orientation: &self.orientation,
+            omega: &self.omega,
+        }
+    }
 }
 
 /// Time-dependent context of one evaluation.
@@ -302,8 +382,8 @@ pub struct Forces {
     sides: Sides,
     /// Each body's arms from its centre of gravity to its top and bottom
     /// hinge points in its own frame (fixed; `sides` has them inertial).
-    local_top: Vec<[f64; 3]>,
-    local_bottom: Vec<[f64; 3]>,
+    local_top: Vec3s,
+    local_bottom: Vec3s,
     /// The hinges as arrays, and what they did (None: a hinge without
     /// rotational stiffness or damping; each hinge then goes through
     /// [`joint`]).
@@ -335,6 +415,57 @@ pub struct Forces {
     /// The hole's frames at the top and at the bottom of the string in its
     /// reference configuration, and the anchors' reference orientations.
     ends: Option<Ends>,
+}
+
+/// The first `m` entries of each component.
+#[inline]
+fn first(v: &Vec3s, m: usize) -> (&[f64], &[f64], &[f64]) {
+    (&v.x[..m], &v.y[..m], &v.z[..m])
+}
+
+/// One body's frame at a configuration (or four bodies', in lanes): its
+/// rotation, inertial angular velocity, arms to its hinge points and
+/// their positions and velocities.
+struct BodyFrame<T> {
+    r: [[T; 3]; 3],
+    omega: [T; 3],
+    arm_top: [T; 3],
+    arm_bottom: [T; 3],
+    top_p: [T; 3],
+    top_u: [T; 3],
+    bottom_p: [T; 3],
+    bottom_u: [T; 3],
+}
+
+/// The frame of a body at orientation `q` (w, i, j, k), position `x`,
+/// velocity `v`, angular velocity `w` (body frame), with arms `lt`, `lb`
+/// (body frame): nalgebra's arithmetic, component by component (`soa`),
+/// so that a lane is the scalar body bit for bit.
+#[inline(always)]
+fn body_frame<T: Num>(
+    q: [T; 4],
+    x: [T; 3],
+    v: [T; 3],
+    w: [T; 3],
+    lt: [T; 3],
+    lb: [T; 3],
+) -> BodyFrame<T> {
+    let r = rotation(q[0], q[1], q[2], q[3]);
+    let omega = mat_vec(&r, w);
+    let arm_top = mat_vec(&r, lt);
+    let arm_bottom = mat_vec(&r, lb);
+    let (ut, ub) = (cross(omega, arm_top), cross(omega, arm_bottom));
+    let add = |a: [T; 3], b: [T; 3]| [a[0] + b[0], a[1] + b[1], a[2] + b[2]];
+    BodyFrame {
+        r,
+        omega,
+        arm_top,
+        arm_bottom,
+        top_p: add(x, arm_top),
+        top_u: add(v, ut),
+        bottom_p: add(x, arm_bottom),
+        bottom_u: add(v, ub),
+    }
 }
 
 /// Where a curved hole's string is anchored and what its bit drills along.
@@ -379,8 +510,8 @@ impl Forces {
         Forces {
             eval,
             sides: Sides::new(n),
-            local_top: arms.iter().map(|a| [a.0.x, a.0.y, a.0.z]).collect(),
-            local_bottom: arms.iter().map(|a| [a.1.x, a.1.y, a.1.z]).collect(),
+            local_top: Vec3s::from_fn(n, |i| arms[i].0),
+            local_bottom: Vec3s::from_fn(n, |i| arms[i].1),
             hinge_table: HingeTable::new(&chain.hinges),
             hinge_out: HingeOut::new(chain.hinges.len()),
             kinks: (!chain.hinge_pressure_area.is_empty())
@@ -443,53 +574,69 @@ impl Forces {
     /// `soa`).
     fn kinematics(&mut self, cfg: &Config) {
         let n = self.local_top.len();
+        let full = n / LANES * LANES;
+        let (lt, lb) = (&self.local_top, &self.local_bottom);
         let sd = &mut self.sides;
-        // Every array cut to n entries, so that the loop indexes without
-        // bounds checks.
-        let (cq, cx, cv, cw) = (
-            &cfg.orientation[..n],
-            &cfg.position[..n],
-            &cfg.velocity[..n],
-            &cfg.omega[..n],
-        );
-        let (lt, lb, rot) = (
-            &self.local_top[..n],
-            &self.local_bottom[..n],
-            &mut self.eval.rotation[..n],
-        );
-        let (tpx, tpy, tpz) = sd.top_p.first_mut(n);
-        let (tux, tuy, tuz) = sd.top_u.first_mut(n);
-        let (bpx, bpy, bpz) = sd.bottom_p.first_mut(n);
-        let (bux, buy, buz) = sd.bottom_u.first_mut(n);
-        let (nx, ny, nz) = sd.axis.first_mut(n);
-        let (ox, oy, oz) = sd.omega.first_mut(n);
-        let (atx, aty, atz) = sd.arm_top.first_mut(n);
-        let (abx, aby, abz) = sd.arm_bottom.first_mut(n);
-        let (qw, qi, qj, qk) = (
-            &mut sd.q.w[..n],
-            &mut sd.q.i[..n],
-            &mut sd.q.j[..n],
-            &mut sd.q.k[..n],
-        );
-        for i in 0..n {
-            let q = &cq[i];
-            let r = rotation(q.w, q.i, q.j, q.k);
-            rot[i] = matrix(&r);
-            let (x, v, w) = (cx[i], cv[i], cw[i]);
-            let om = mat_vec(&r, [w.x, w.y, w.z]);
-            let at = mat_vec(&r, lt[i]);
-            let ab = mat_vec(&r, lb[i]);
-            let (ut, ub) = (cross(om, at), cross(om, ab));
-            (tpx[i], tpy[i], tpz[i]) = (x.x + at[0], x.y + at[1], x.z + at[2]);
-            (tux[i], tuy[i], tuz[i]) = (v.x + ut[0], v.y + ut[1], v.z + ut[2]);
-            (bpx[i], bpy[i], bpz[i]) = (x.x + ab[0], x.y + ab[1], x.z + ab[2]);
-            (bux[i], buy[i], buz[i]) = (v.x + ub[0], v.y + ub[1], v.z + ub[2]);
-            (nx[i], ny[i], nz[i]) = (r[0][2], r[1][2], r[2][2]);
-            (ox[i], oy[i], oz[i]) = (om[0], om[1], om[2]);
-            (qw[i], qi[i], qj[i], qk[i]) = (q.w, q.i, q.j, q.k);
-            (atx[i], aty[i], atz[i]) = (at[0], at[1], at[2]);
-            (abx[i], aby[i], abz[i]) = (ab[0], ab[1], ab[2]);
+        let rot = &mut self.eval.rotation[..n];
+        let o = cfg.orientation;
+        for j in (0..full).step_by(LANES) {
+            let q = [
+                lanes::lane(&o.w, j),
+                lanes::lane(&o.i, j),
+                lanes::lane(&o.j, j),
+                lanes::lane(&o.k, j),
+            ];
+            let (x, v, w) = (
+                load3(cfg.position, j),
+                load3(cfg.velocity, j),
+                load3(cfg.omega, j),
+            );
+            let f = body_frame(q, x, v, w, load3(lt, j), load3(lb, j));
+            store3(&mut sd.top_p, j, f.top_p);
+            store3(&mut sd.top_u, j, f.top_u);
+            store3(&mut sd.bottom_p, j, f.bottom_p);
+            store3(&mut sd.bottom_u, j, f.bottom_u);
+            store3(&mut sd.axis, j, [f.r[0][2], f.r[1][2], f.r[2][2]]);
+            store3(&mut sd.omega, j, f.omega);
+            store3(&mut sd.arm_top, j, f.arm_top);
+            store3(&mut sd.arm_bottom, j, f.arm_bottom);
+            let r = f.r;
+            let (r0, r1, r2) = (
+                [r[0][0].to_array(), r[0][1].to_array(), r[0][2].to_array()],
+                [r[1][0].to_array(), r[1][1].to_array(), r[1][2].to_array()],
+                [r[2][0].to_array(), r[2][1].to_array(), r[2][2].to_array()],
+            );
+            for l in 0..LANES {
+                rot[j + l] = Matrix3::new(
+                    r0[0][l], r0[1][l], r0[2][l], r1[0][l], r1[1][l], r1[2][l], r2[0][l], r2[1][l],
+                    r2[2][l],
+                );
+            }
         }
+        let get = |a: &Vec3s, i: usize| [a.x[i], a.y[i], a.z[i]];
+        for (i, rot) in rot.iter_mut().enumerate().skip(full) {
+            let q = [o.w[i], o.i[i], o.j[i], o.k[i]];
+            let (x, v, w) = (
+                get(cfg.position, i),
+                get(cfg.velocity, i),
+                get(cfg.omega, i),
+            );
+            let f = body_frame(q, x, v, w, get(lt, i), get(lb, i));
+            *rot = matrix(&f.r);
+            let set = |a: &mut Vec3s, v: [f64; 3]| (a.x[i], a.y[i], a.z[i]) = (v[0], v[1], v[2]);
+            set(&mut sd.top_p, f.top_p);
+            set(&mut sd.top_u, f.top_u);
+            set(&mut sd.bottom_p, f.bottom_p);
+            set(&mut sd.bottom_u, f.bottom_u);
+            set(&mut sd.axis, [f.r[0][2], f.r[1][2], f.r[2][2]]);
+            set(&mut sd.omega, f.omega);
+            set(&mut sd.arm_top, f.arm_top);
+            set(&mut sd.arm_bottom, f.arm_bottom);
+        }
+        sd.q.w[..n].copy_from_slice(&o.w[..n]);
+        sd.q.i[..n].copy_from_slice(&o.i[..n]);
+        sd.q.j[..n].copy_from_slice(&o.j[..n]);
+        sd.q.k[..n].copy_from_slice(&o.k[..n]);
     }
 
     #[inline]
@@ -524,7 +671,7 @@ impl Forces {
             p,
             u,
             n: self.axis(i),
-            q: cfg.orientation[i],
+            q: cfg.orientation.get(i),
             w: self.omega_world(i),
         }
     }
@@ -541,7 +688,7 @@ impl Forces {
         cfg: &Config,
     ) {
         if self.ends.is_some() && !self.frozen {
-            self.locate(chain, |i| (cfg.position[i], cfg.orientation[i]));
+            self.locate(chain, |i| (cfg.position.get(i), cfg.orientation.get(i)));
         }
         self.eval.slopes.clear();
         self.kinematics(cfg);
@@ -563,7 +710,7 @@ impl Forces {
         if self.ends.is_some() {
             // In a curved hole the drag splits along each body's own axis.
             for (i, body) in chain.bodies.iter().enumerate() {
-                let (a, v, w) = (self.axis(i), cfg.velocity[i], self.omega_world(i));
+                let (a, v, w) = (self.axis(i), cfg.velocity.get(i), self.omega_world(i));
                 let va = a.dot(&v);
                 self.eval.force[i] = -(v - a * va) * body.drag_lateral
                     - a * (body.drag_axial * va)
@@ -572,15 +719,21 @@ impl Forces {
             }
             return;
         }
+        let n = chain.bodies.len();
+        let (force, torque) = (&mut self.eval.force[..n], &mut self.eval.torque[..n]);
+        let (vx, vy, vz) = (
+            &cfg.velocity.x[..n],
+            &cfg.velocity.y[..n],
+            &cfg.velocity.z[..n],
+        );
+        let wz = &self.sides.omega.z[..n];
         for (i, body) in chain.bodies.iter().enumerate() {
-            let w = self.omega_world(i);
-            let v = cfg.velocity[i];
-            self.eval.force[i] = Vector3::new(
-                -body.drag_lateral * v.x,
-                -body.drag_lateral * v.y,
-                -body.drag_axial * v.z - body.segment.mass * setup.gravity,
+            force[i] = Vector3::new(
+                -body.drag_lateral * vx[i],
+                -body.drag_lateral * vy[i],
+                -body.drag_axial * vz[i] - body.segment.mass * setup.gravity,
             );
-            self.eval.torque[i] = Vector3::new(0.0, 0.0, -body.drag_torsional * w.z);
+            torque[i] = Vector3::new(0.0, 0.0, -body.drag_torsional * wz[i]);
         }
     }
 
@@ -730,18 +883,18 @@ impl Forces {
         if setup.bit_axial == BitAxial::Load {
             bit_force += setup.bit_load;
         }
-        let bit_omega = cfg.omega[n - 1].z;
+        let bit_omega = cfg.omega.get(n - 1).z;
         self.eval.bit = match &setup.bit_rock {
             Some(law) => {
                 let arm = self.arm_bot(n - 1);
                 let (z_bit, v_bit) = match &self.ends {
                     Some(e) => e.bottom.along(
-                        &(cfg.position[n - 1] + arm),
-                        &(cfg.velocity[n - 1] + self.omega_world(n - 1).cross(&arm)),
+                        &(cfg.position.get(n - 1) + arm),
+                        &(cfg.velocity.get(n - 1) + self.omega_world(n - 1).cross(&arm)),
                     ),
                     None => (
-                        cfg.position[n - 1].z + arm.z,
-                        cfg.velocity[n - 1].z + self.omega_world(n - 1).cross(&arm).z,
+                        cfg.position.get(n - 1).z + arm.z,
+                        cfg.velocity.get(n - 1).z + self.omega_world(n - 1).cross(&arm).z,
                     ),
                 };
                 let inc = &ctx.incidents;
@@ -918,8 +1071,8 @@ impl Forces {
         let i = sup.body;
         let local = Vector3::new(0.0, 0.0, sup.axial_offset) - chain.bodies[i].cg_offset;
         let arm = self.eval.rotation[i] * local;
-        let p = cfg.position[i] + arm;
-        let u = cfg.velocity[i] + self.omega_world(i).cross(&arm);
+        let p = cfg.position.get(i) + arm;
+        let u = cfg.velocity.get(i) + self.omega_world(i).cross(&arm);
         if let Some(frame) = self.frames.get(index).copied() {
             return self.curved_support(sup, &frame, i, arm, p, u, cfg);
         }
@@ -974,7 +1127,7 @@ impl Forces {
         let mut rub = None;
         if let Some(law) = &sup.friction {
             let q = arm + n * sup.radius;
-            let v = cfg.velocity[i] + self.omega_world(i).cross(&q);
+            let v = cfg.velocity.get(i) + self.omega_world(i).cross(&q);
             let slide = v - n * n.dot(&v);
             let (ff, g, vdg, direction) = if self.record_slopes {
                 law.force_and_slope(push, &slide)
@@ -1078,12 +1231,19 @@ impl Forces {
     fn apply_hinges(&mut self) {
         let out = &self.hinge_out;
         let m = self.eval.hinge_torque.len();
+        // Every array cut first (addresses in registers, no bounds checks).
+        let (force, torque) = (
+            &mut self.eval.force[..m + 1],
+            &mut self.eval.torque[..m + 1],
+        );
+        let ((fx, fy, fz), (ax, ay, az), (bx, by, bz)) =
+            (first(&out.f_b, m), first(&out.on_a, m), first(&out.on_b, m));
         for j in 0..m {
-            let f = out.f_b.get(j);
-            self.eval.force[j] -= f;
-            self.eval.torque[j] += out.on_a.get(j);
-            self.eval.force[j + 1] += f;
-            self.eval.torque[j + 1] += out.on_b.get(j);
+            let f = Vector3::new(fx[j], fy[j], fz[j]);
+            force[j] -= f;
+            torque[j] += Vector3::new(ax[j], ay[j], az[j]);
+            force[j + 1] += f;
+            torque[j + 1] += Vector3::new(bx[j], by[j], bz[j]);
         }
         self.eval
             .hinge_compression
@@ -1154,17 +1314,17 @@ pub fn energy(chain: &Chain, setup: &LoadSetup, cfg: &Config, hole_bottom: f64) 
     let n = chain.body_count();
     let mut f = Forces::new(chain);
     f.kinematics(cfg);
-    f.locate(chain, |i| (cfg.position[i], cfg.orientation[i]));
+    f.locate(chain, |i| (cfg.position.get(i), cfg.orientation.get(i)));
     let [(top_ground, top_axis), (bottom_ground, bottom_axis)] = f.grounds(chain);
     let mut e = 0.0;
     for (i, body) in chain.bodies.iter().enumerate() {
         let seg = &body.segment;
-        let w = cfg.omega[i];
-        e += 0.5 * seg.mass * cfg.velocity[i].norm_squared()
+        let w = cfg.omega.get(i);
+        e += 0.5 * seg.mass * cfg.velocity.get(i).norm_squared()
             + 0.5
                 * (seg.transverse_inertia * (w.x * w.x + w.y * w.y)
                     + seg.polar_inertia * w.z * w.z)
-            + seg.mass * setup.gravity * cfg.position[i].z;
+            + seg.mass * setup.gravity * cfg.position.get(i).z;
     }
     for (j, hinge) in chain.hinges.iter().enumerate() {
         e += joint_energy(hinge, &f.side(cfg, j, false), &f.side(cfg, j + 1, true));
@@ -1193,7 +1353,7 @@ pub fn energy(chain: &Chain, setup: &LoadSetup, cfg: &Config, hole_bottom: f64) 
     {
         let i = sup.body;
         let local = Vector3::new(0.0, 0.0, sup.axial_offset) - chain.bodies[i].cg_offset;
-        let p = cfg.position[i] + f.eval.rotation[i] * local;
+        let p = cfg.position.get(i) + f.eval.rotation[i] * local;
         let r = match f.frames.get(k) {
             Some(frame) => frame.across(&(p - frame.point)).norm(),
             None => p.x.hypot(p.y),
@@ -1202,7 +1362,7 @@ pub fn energy(chain: &Chain, setup: &LoadSetup, cfg: &Config, hole_bottom: f64) 
         e += 0.5 * sup.stiffness * over * over;
     }
     // The bit's coordinate along the hole (its z in the vertical hole).
-    let bottom = cfg.position[n - 1] + f.arm_bot(n - 1);
+    let bottom = cfg.position.get(n - 1) + f.arm_bot(n - 1);
     let z_bit = match &f.ends {
         Some(e) => e.bottom.along(&bottom, &Vector3::zeros()).0,
         None => bottom.z,
@@ -1260,12 +1420,8 @@ mod tests {
             let omega: Vec<_> = (0..n)
                 .map(|i| Vector3::new(wobble(i, 9), wobble(i, 10), 5.0 + wobble(i, 11)))
                 .collect();
-            let cfg = Config {
-                position: &position,
-                velocity: &velocity,
-                orientation: &orientation,
-                omega: &omega,
-            };
+            let owned = Configuration::from_slices(&position, &velocity, &orientation, &omega);
+            let cfg = owned.view();
             let ctx = StepContext::quiet(p.simulation.time_step, state.hole_bottom);
             let mut at_once = Forces::new(&model.chain);
             assert!(at_once.hinge_table.is_some());
@@ -1289,6 +1445,65 @@ mod tests {
                 "{segments} bodies"
             );
             assert!(at_once.eval.hinge_torque.iter().any(|t| t.abs() > 1.0));
+        }
+    }
+
+    /// The bodies' frames, four at a time with the rest one by one
+    /// (`kinematics`), are nalgebra's own arithmetic on each body bit for
+    /// bit: the rotation matrix, the inertial angular velocity, the arms,
+    /// and the hinge points' positions and velocities, at 30 and 31
+    /// bodies (the last lane partial), every body turned and moving
+    /// differently.
+    #[test]
+    fn the_frames_in_lanes_are_nalgebras_body_by_body() {
+        for segments in [30usize, 31] {
+            let set = [format!("string.segments={segments}")];
+            let (p, _) = Params::load("params/default.yaml", &set).unwrap();
+            let sim = Simulator::new(&p).unwrap();
+            let chain = &sim.model().chain;
+            let n = chain.body_count();
+            let wobble = |i: usize, k: usize| ((i * 7 + k * 13) as f64 * 0.37).sin();
+            let v3 =
+                |i: usize, k: usize| Vector3::new(wobble(i, k), wobble(i, k + 1), wobble(i, k + 2));
+            let position: Vec<_> = (0..n).map(|i| v3(i, 0) * 10.0).collect();
+            let velocity: Vec<_> = (0..n).map(|i| v3(i, 3)).collect();
+            let orientation: Vec<_> = (0..n)
+                .map(|i| expmap(Vector3::new(wobble(i, 6), wobble(i, 7), 3.0 * wobble(i, 8))))
+                .collect();
+            let omega: Vec<_> = (0..n).map(|i| v3(i, 9) * 20.0).collect();
+            let owned = Configuration::from_slices(&position, &velocity, &orientation, &omega);
+            let mut f = Forces::new(chain);
+            f.kinematics(&owned.view());
+            let bits = |v: &Vector3<f64>| v.map(f64::to_bits);
+            for i in 0..n {
+                let r = orientation[i].to_rotation_matrix().into_inner();
+                assert_eq!(
+                    f.eval.rotation[i].map(f64::to_bits),
+                    r.map(f64::to_bits),
+                    "{i}"
+                );
+                let (lt, lb) = chain.bodies[i].hinge_arms();
+                let (om, at, ab) = (r * omega[i], r * lt, r * lb);
+                let cfg = owned.view();
+                let side = |top| f.side(&cfg, i, top);
+                assert_eq!(bits(&f.omega_world(i)), bits(&om), "{i}");
+                assert_eq!(bits(&f.arm_top(i)), bits(&at), "{i}");
+                assert_eq!(bits(&f.arm_bot(i)), bits(&ab), "{i}");
+                assert_eq!(bits(&f.axis(i)), bits(&r.column(2).into_owned()), "{i}");
+                assert_eq!(bits(&side(true).p), bits(&(position[i] + at)), "{i}");
+                assert_eq!(
+                    bits(&side(true).u),
+                    bits(&(velocity[i] + om.cross(&at))),
+                    "{i}"
+                );
+                assert_eq!(bits(&side(false).p), bits(&(position[i] + ab)), "{i}");
+                assert_eq!(
+                    bits(&side(false).u),
+                    bits(&(velocity[i] + om.cross(&ab))),
+                    "{i}"
+                );
+                assert_eq!(side(true).q, orientation[i], "{i}");
+            }
         }
     }
 
@@ -1330,12 +1545,8 @@ mod tests {
                     _ => Vector3::new(wobble(i, 9), wobble(i, 10), 10.0 * wobble(i, 11)),
                 })
                 .collect();
-            let cfg = Config {
-                position: &position,
-                velocity: &velocity,
-                orientation: &orientation,
-                omega: &omega,
-            };
+            let owned = Configuration::from_slices(&position, &velocity, &orientation, &omega);
+            let cfg = owned.view();
             let ctx = StepContext::quiet(0.006, state.hole_bottom);
             for record in [false, true] {
                 let mut at_once = Forces::new(&model.chain);

@@ -15,7 +15,7 @@ use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 use wide::{f64x4, CmpLt};
 
 use super::rotation::{expmap, LONG_RANGE, SHORT_RANGE};
-use super::soa::Vec3s;
+use super::soa::{Quats, Vec3s};
 
 /// Bodies (or hinges) per SIMD vector.
 pub const LANES: usize = 4;
@@ -156,20 +156,21 @@ fn series_long(x2: f64x4) -> (f64x4, f64x4) {
     (c, sinc)
 }
 
-/// For every body i, `out[i] = q(i) exp(w[i] s)`, renormalised as the
+/// For every body i < n, `out[i] = q(i) exp(w[i] s)`, renormalised as the
 /// step's commit does (q (3 - |q|^2) / 2) when `renormalise`; four bodies
 /// at a time, the rest (and any lane whose rotation is beyond the long series'
 /// range) one at a time through `rotation::expmap`.
 pub fn turn_all(
     q: impl Fn(usize) -> UnitQuaternion<f64>,
-    w: &[Vector3<f64>],
+    w: &Vec3s,
+    n: usize,
     s: f64,
     renormalise: bool,
-    out: &mut [UnitQuaternion<f64>],
+    out: &mut Quats,
 ) {
-    let n = w.len().min(out.len());
+    let n = n.min(w.len()).min(out.len());
     let one_by_one = |i: usize| {
-        let q1 = q(i) * expmap(w[i] * s);
+        let q1 = q(i) * expmap(w.get(i) * s);
         if renormalise {
             let q1 = q1.into_inner();
             UnitQuaternion::new_unchecked(q1 * (0.5 * (3.0 - q1.norm_squared())))
@@ -180,13 +181,11 @@ pub fn turn_all(
     let full = n / LANES * LANES;
     let sv = f64x4::splat(s);
     for j in (0..full).step_by(LANES) {
-        let get = |f: &dyn Fn(&Vector3<f64>) -> f64| {
-            f64x4::new([f(&w[j]), f(&w[j + 1]), f(&w[j + 2]), f(&w[j + 3])])
-        };
-        let th = [get(&|v| v.x) * sv, get(&|v| v.y) * sv, get(&|v| v.z) * sv];
+        let wl = load3(w, j);
+        let th = [wl[0] * sv, wl[1] * sv, wl[2] * sv];
         let Some(e) = expmap_series(th) else {
-            for (i, o) in out.iter_mut().enumerate().skip(j).take(LANES) {
-                *o = one_by_one(i);
+            for i in j..j + LANES {
+                out.set(i, &one_by_one(i));
             }
             continue;
         };
@@ -207,13 +206,13 @@ pub fn turn_all(
             let f = f64x4::splat(0.5) * (f64x4::splat(3.0) - n2);
             r = [r[0] * f, r[1] * f, r[2] * f, r[3] * f];
         }
-        let [rw, ri, rj, rk] = r.map(|x| x.to_array());
-        for l in 0..LANES {
-            out[j + l] = UnitQuaternion::new_unchecked(Quaternion::new(rw[l], ri[l], rj[l], rk[l]));
-        }
+        store(&mut out.w, j, r[0]);
+        store(&mut out.i, j, r[1]);
+        store(&mut out.j, j, r[2]);
+        store(&mut out.k, j, r[3]);
     }
-    for (i, o) in out.iter_mut().enumerate().take(n).skip(full) {
-        *o = one_by_one(i);
+    for i in full..n {
+        out.set(i, &one_by_one(i));
     }
 }
 
@@ -244,14 +243,21 @@ mod tests {
                 .collect();
             for renormalise in [false, true] {
                 let s = 5e-4;
-                let mut out = vec![UnitQuaternion::identity(); n];
-                turn_all(|i| q[i], &w, s, renormalise, &mut out);
+                let mut out = Quats::identity(n);
+                turn_all(
+                    |i| q[i],
+                    &Vec3s::from_fn(n, |i| w[i]),
+                    n,
+                    s,
+                    renormalise,
+                    &mut out,
+                );
                 for i in 0..n {
                     let mut want = (q[i] * expmap(w[i] * s)).into_inner();
                     if renormalise {
                         want = want * (0.5 * (3.0 - want.norm_squared()));
                     }
-                    let got = out[i].into_inner();
+                    let got = out.get(i).into_inner();
                     let bits = |q: &Quaternion<f64>| q.coords.map(f64::to_bits);
                     assert_eq!(
                         bits(&got),

@@ -119,6 +119,21 @@ impl Predictor {
         Vector3::new(d1[0][i], d1[1][i], d1[2][i])
     }
 
+    /// The predicted changes of the first `n` bodies, by component.
+    #[inline]
+    pub fn next(&self, n: usize) -> [&[f64]; 3] {
+        let [x, y, z] = &self.next;
+        [&x[..n], &y[..n], &z[..n]]
+    }
+
+    /// Where the first `n` bodies' changes of the step just taken are
+    /// written, by component (as [`set`](Self::set) writes one body's).
+    #[inline]
+    pub fn actual_mut(&mut self, n: usize) -> [&mut [f64]; 3] {
+        let [x, y, z] = &mut self.actual;
+        [&mut x[..n], &mut y[..n], &mut z[..n]]
+    }
+
     /// Writes body `i`'s velocity change over the step just taken (all
     /// bodies', then [`push`](Self::push)).
     #[inline]

@@ -5,7 +5,7 @@
 
 use nalgebra::Vector3;
 
-use super::forces::{Config, ForceEval};
+use super::forces::{Configuration, ForceEval};
 use super::solver::{SolverSettings, SolverStats, StepError, StepSolver};
 use super::state::State;
 use crate::inputs::Inputs;
@@ -160,12 +160,8 @@ impl Simulator {
         let vel: Vec<_> = b.iter().map(|x| x.velocity).collect();
         let ori: Vec<_> = b.iter().map(|x| x.orientation).collect();
         let om: Vec<_> = b.iter().map(|x| x.omega).collect();
-        let cfg = Config {
-            position: &pos,
-            velocity: &vel,
-            orientation: &ori,
-            omega: &om,
-        };
+        let owned = Configuration::from_slices(&pos, &vel, &ori, &om);
+        let cfg = owned.view();
         super::forces::energy(
             &self.model.chain,
             &self.model.setup,

@@ -11,7 +11,21 @@
 //! random inputs. (Rust contracts no multiply
 //! and add into a fused one unless asked, with or without the FMA unit.)
 
-use nalgebra::{Matrix3, Vector3};
+use std::ops::{Add, Mul, Sub};
+
+use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
+
+/// What the helpers below compute with: `f64`, or `wide::f64x4` for four
+/// bodies at a time (each lane rounds as the scalar does).
+pub trait Num:
+    Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Mul<f64, Output = Self>
+{
+}
+
+impl<T> Num for T where
+    T: Copy + Add<Output = T> + Sub<Output = T> + Mul<Output = T> + Mul<f64, Output = T>
+{
+}
 
 /// Vectors of many bodies, one array per component.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -41,6 +55,28 @@ impl Vec3s {
     pub fn get(&self, i: usize) -> Vector3<f64> {
         Vector3::new(self.x[i], self.y[i], self.z[i])
     }
+
+    #[inline]
+    pub fn set(&mut self, i: usize, v: Vector3<f64>) {
+        (self.x[i], self.y[i], self.z[i]) = (v.x, v.y, v.z);
+    }
+
+    pub fn len(&self) -> usize {
+        self.x.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.x.is_empty()
+    }
+
+    /// The vectors `v(0)..v(n-1)`.
+    pub fn from_fn(n: usize, v: impl Fn(usize) -> Vector3<f64>) -> Vec3s {
+        let mut out = Vec3s::filled(n, Vector3::zeros());
+        for i in 0..n {
+            out.set(i, v(i));
+        }
+        out
+    }
 }
 
 /// Unit quaternions of many bodies, one array per component.
@@ -61,11 +97,39 @@ impl Quats {
             k: vec![0.0; n],
         }
     }
+
+    #[inline]
+    pub fn get(&self, n: usize) -> UnitQuaternion<f64> {
+        let q = Quaternion::new(self.w[n], self.i[n], self.j[n], self.k[n]);
+        UnitQuaternion::new_unchecked(q)
+    }
+
+    #[inline]
+    pub fn set(&mut self, n: usize, q: &UnitQuaternion<f64>) {
+        (self.w[n], self.i[n], self.j[n], self.k[n]) = (q.w, q.i, q.j, q.k);
+    }
+
+    pub fn len(&self) -> usize {
+        self.w.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.w.is_empty()
+    }
+
+    /// The quaternions `q(0)..q(n-1)`.
+    pub fn from_fn(n: usize, q: impl Fn(usize) -> UnitQuaternion<f64>) -> Quats {
+        let mut out = Quats::identity(n);
+        for i in 0..n {
+            out.set(i, &q(i));
+        }
+        out
+    }
 }
 
 /// a x b, as nalgebra's `cross`.
 #[inline(always)]
-pub fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+pub fn cross<T: Num>(a: [T; 3], b: [T; 3]) -> [T; 3] {
     [
         a[1] * b[2] - a[2] * b[1],
         a[2] * b[0] - a[0] * b[2],
@@ -76,7 +140,7 @@ pub fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
 /// The rotation matrix of the unit quaternion (w, i, j, k), rows first,
 /// as nalgebra's `to_rotation_matrix`.
 #[inline(always)]
-pub fn rotation(w: f64, i: f64, j: f64, k: f64) -> [[f64; 3]; 3] {
+pub fn rotation<T: Num>(w: T, i: T, j: T, k: T) -> [[T; 3]; 3] {
     let ww = w * w;
     let ii = i * i;
     let jj = j * j;
@@ -96,7 +160,7 @@ pub fn rotation(w: f64, i: f64, j: f64, k: f64) -> [[f64; 3]; 3] {
 
 /// r v, as nalgebra's matrix-vector product (column by column).
 #[inline(always)]
-pub fn mat_vec(r: &[[f64; 3]; 3], v: [f64; 3]) -> [f64; 3] {
+pub fn mat_vec<T: Num>(r: &[[T; 3]; 3], v: [T; 3]) -> [T; 3] {
     [
         r[0][0] * v[0] + r[0][1] * v[1] + r[0][2] * v[2],
         r[1][0] * v[0] + r[1][1] * v[1] + r[1][2] * v[2],
@@ -115,7 +179,6 @@ pub fn matrix(r: &[[f64; 3]; 3]) -> Matrix3<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use nalgebra::{Quaternion, UnitQuaternion};
 
     /// A small deterministic generator of numbers in (-2, 2) with varied
     /// exponents, so that the rounding of each operation is exercised.

@@ -19,15 +19,16 @@
 //! linear part and has no numerical damping, so energy oscillates without
 //! drift when the dampers are off.
 
-use nalgebra::{UnitQuaternion, Vector3};
+use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 use thiserror::Error;
 
 use super::anderson::{self, Anderson};
-use super::forces::{Config, ForceEval, Forces, StepContext};
+use super::forces::{Config, Configuration, ForceEval, Forces, StepContext};
 use super::iteration_matrix::{BitState, Scales, Singular};
 use super::krylov::Krylov;
 use super::lanes;
 use super::predictor::amax;
+use super::soa::{Quats, Vec3s};
 use super::state::{count_wraps, State};
 use super::step_matrix::StepMatrix;
 use crate::inputs::Inputs;
@@ -119,17 +120,15 @@ struct Iteration {
 struct Scratch {
     v1: Vec<Vector3<f64>>,
     w1: Vec<Vector3<f64>>,
-    xm: Vec<Vector3<f64>>,
-    vm: Vec<Vector3<f64>>,
-    qm: Vec<UnitQuaternion<f64>>,
-    wm: Vec<Vector3<f64>>,
+    /// The midpoint configuration (per component: see `Config`).
+    mid: Configuration,
     rv: Vec<Vector3<f64>>,
     rw: Vec<Vector3<f64>>,
     x_flat: Vec<f64>,
     f_flat: Vec<f64>,
     /// The commit's mean angular velocities and end orientations.
-    w_commit: Vec<Vector3<f64>>,
-    q_commit: Vec<UnitQuaternion<f64>>,
+    w_commit: Vec3s,
+    q_commit: Quats,
     /// Working memory of the linear solve with the contacts' slopes (see
     /// `solve_with_slopes`).
     tv: Vec<Vector3<f64>>,
@@ -141,28 +140,20 @@ impl Scratch {
         Scratch {
             v1: vec![Vector3::zeros(); n],
             w1: vec![Vector3::zeros(); n],
-            xm: vec![Vector3::zeros(); n],
-            vm: vec![Vector3::zeros(); n],
-            qm: vec![UnitQuaternion::identity(); n],
-            wm: vec![Vector3::zeros(); n],
+            mid: Configuration::new(n),
             rv: vec![Vector3::zeros(); n],
             rw: vec![Vector3::zeros(); n],
             x_flat: vec![0.0; 6 * n],
             f_flat: vec![0.0; 6 * n],
-            w_commit: vec![Vector3::zeros(); n],
-            q_commit: vec![UnitQuaternion::identity(); n],
+            w_commit: Vec3s::filled(n, Vector3::zeros()),
+            q_commit: Quats::identity(n),
             tv: vec![Vector3::zeros(); n],
             tw: vec![Vector3::zeros(); n],
         }
     }
 
     fn config(&self) -> Config<'_> {
-        Config {
-            position: &self.xm,
-            velocity: &self.vm,
-            orientation: &self.qm,
-            omega: &self.wm,
-        }
+        self.mid.view()
     }
 }
 
@@ -329,12 +320,7 @@ impl StepSolver {
     pub fn evaluate_at(&mut self, model: &Model, inputs: &Inputs, state: &State) {
         let n = model.chain.body_count();
         let sc = &mut self.scratch;
-        for (i, b) in state.bodies.iter().enumerate() {
-            sc.xm[i] = b.position;
-            sc.vm[i] = b.velocity;
-            sc.qm[i] = b.orientation;
-            sc.wm[i] = b.omega;
-        }
+        sc.mid.set_bodies(&state.bodies);
         let ctx = StepContext {
             t0: state.time,
             h: self.settings.time_step,
@@ -460,14 +446,17 @@ impl StepSolver {
     fn predict(&mut self, state: &State, h: f64) {
         let scale = h / state.last_step;
         let sc = &mut self.scratch;
-        let (hv, hw) = (&state.history_v, &state.history_w);
-        let it = state
-            .bodies
-            .iter()
-            .zip(sc.v1.iter_mut().zip(sc.w1.iter_mut()));
-        for (i, (b, (v1, w1))) in it.enumerate() {
-            *v1 = b.velocity + hv.predict(i) * scale;
-            *w1 = b.omega + hw.predict(i) * scale;
+        let n = state.bodies.len();
+        let [pvx, pvy, pvz] = state.history_v.next(n);
+        let [pwx, pwy, pwz] = state.history_w.next(n);
+        let (bodies, v1, w1) = (&state.bodies[..n], &mut sc.v1[..n], &mut sc.w1[..n]);
+        for i in 0..n {
+            let (pv, pw) = (
+                Vector3::new(pvx[i], pvy[i], pvz[i]),
+                Vector3::new(pwx[i], pwy[i], pwz[i]),
+            );
+            v1[i] = bodies[i].velocity + pv * scale;
+            w1[i] = bodies[i].omega + pw * scale;
         }
     }
 
@@ -621,25 +610,32 @@ impl StepSolver {
     /// Midpoint configuration for the current end-velocity guesses.
     fn midpoint(&mut self, state: &State, h: f64) {
         let sc = &mut self.scratch;
-        let it = state
-            .bodies
-            .iter()
-            .zip(sc.v1.iter().zip(&sc.w1))
-            .zip(sc.vm.iter_mut().zip(sc.wm.iter_mut()))
-            .zip(sc.xm.iter_mut());
-        for (((b, (v1, w1)), (vm, wm)), xm) in it {
-            *vm = (b.velocity + v1) * 0.5;
-            *wm = (b.omega + w1) * 0.5;
-            *xm = b.position + *vm * (0.5 * h);
+        let mid = &mut sc.mid;
+        let n = state.bodies.len();
+        // Each array cut to n entries first, so that the loop keeps their
+        // addresses in registers and indexes without bounds checks.
+        let (bodies, v1, w1) = (&state.bodies[..n], &sc.v1[..n], &sc.w1[..n]);
+        let (vx, vy, vz) = mid.velocity.first_mut(n);
+        let (wx, wy, wz) = mid.omega.first_mut(n);
+        let (xx, xy, xz) = mid.position.first_mut(n);
+        for i in 0..n {
+            let b = &bodies[i];
+            let vm = (b.velocity + v1[i]) * 0.5;
+            let wm = (b.omega + w1[i]) * 0.5;
+            let xm = b.position + vm * (0.5 * h);
+            (vx[i], vy[i], vz[i]) = (vm.x, vm.y, vm.z);
+            (wx[i], wy[i], wz[i]) = (wm.x, wm.y, wm.z);
+            (xx[i], xy[i], xz[i]) = (xm.x, xm.y, xm.z);
         }
         // qm = q exp(h wm / 2), four bodies at a time.
         let bodies = &state.bodies;
         lanes::turn_all(
             |i| bodies[i].orientation,
-            &sc.wm,
+            &mid.omega,
+            bodies.len(),
             0.5 * h,
             false,
-            &mut sc.qm,
+            &mut mid.orientation,
         );
     }
 
@@ -665,7 +661,7 @@ impl StepSolver {
         let bit = BitState {
             rotation: eval.rotation[n - 1],
             rotation_above: eval.rotation[n - 2],
-            omega: eval.rotation[n - 1] * sc.wm[n - 1],
+            omega: eval.rotation[n - 1] * sc.mid.omega.get(n - 1),
             contact_stiffness: eval.bit.contact_stiffness,
             contact_damping: eval.bit.contact_damping,
             torque_slope: eval.bit.tob_slope + eval.thesis_tob_slope,
@@ -679,10 +675,13 @@ impl StepSolver {
             .iter()
             .zip(&model.chain.bodies)
             .zip(sc.v1.iter().zip(&sc.w1))
-            .zip(sc.wm.iter().zip(eval.rotation.iter()))
+            .zip(eval.rotation.iter())
             .zip(eval.force.iter().zip(&eval.torque))
             .zip(sc.rv.iter_mut().zip(sc.rw.iter_mut()));
-        for (((((b, body), (v1, w1)), (wm, r)), (f, t)), (rv, rw)) in it {
+        let om = &sc.mid.omega;
+        let (ox, oy, oz) = (&om.x[..n], &om.y[..n], &om.z[..n]);
+        for (i, (((((b, body), (v1, w1)), r), (f, t)), (rv, rw))) in it.enumerate() {
+            let wm = Vector3::new(ox[i], oy[i], oz[i]);
             let seg = &body.segment;
             let (m, jt, jp) = (seg.mass, seg.transverse_inertia, seg.polar_inertia);
             *rv = (v1 - b.velocity) * m - f * h;
@@ -699,8 +698,12 @@ impl StepSolver {
     /// history, the hole bottom and the VARD phase.
     fn commit(&mut self, chain: &Chain, state: &mut State, h: f64, phase_end: f64) {
         let sc = &mut self.scratch;
-        for ((wm, b), w1) in sc.w_commit.iter_mut().zip(&state.bodies).zip(&sc.w1) {
-            *wm = (b.omega + w1) * 0.5;
+        let n = state.bodies.len();
+        let (bodies, w1) = (&state.bodies[..n], &sc.w1[..n]);
+        let (wx, wy, wz) = sc.w_commit.first_mut(n);
+        for i in 0..n {
+            let wm = (bodies[i].omega + w1[i]) * 0.5;
+            (wx[i], wy[i], wz[i]) = (wm.x, wm.y, wm.z);
         }
         // q1 = q exp(h wm), four bodies at a time, back to unit length: the
         // product of two unit quaternions is off by e ~ 1e-16, and
@@ -710,31 +713,38 @@ impl StepSolver {
         lanes::turn_all(
             |i| bodies[i].orientation,
             &sc.w_commit,
+            bodies.len(),
             h,
             true,
             &mut sc.q_commit,
         );
         let st = &mut *state;
-        let (hv, hw) = (&mut st.history_v, &mut st.history_w);
-        let it = st
-            .bodies
-            .iter_mut()
-            .zip(sc.v1.iter().zip(&sc.w1))
-            .zip(st.half_turn_wraps.iter_mut())
-            .zip(&sc.q_commit);
-        for (i, (((b, (v1, w1)), wraps), &q1)) in it.enumerate() {
+        // Every array cut to n entries first (addresses in registers, no
+        // bounds checks in the loop).
+        let [dvx, dvy, dvz] = st.history_v.actual_mut(n);
+        let [dwx, dwy, dwz] = st.history_w.actual_mut(n);
+        let (bodies, wraps) = (&mut st.bodies[..n], &mut st.half_turn_wraps[..n]);
+        let (v1, w1) = (&sc.v1[..n], &sc.w1[..n]);
+        let qc = &sc.q_commit;
+        let (qw, qi, qj, qk) = (&qc.w[..n], &qc.i[..n], &qc.j[..n], &qc.k[..n]);
+        for i in 0..n {
+            let b = &mut bodies[i];
+            let q1 = Quaternion::new(qw[i], qi[i], qj[i], qk[i]);
+            let q1 = UnitQuaternion::new_unchecked(q1);
+            let (v1, w1) = (v1[i], w1[i]);
             let vm = (b.velocity + v1) * 0.5;
             let (old, new) = (chain.spin_wk(i, &b.orientation), chain.spin_wk(i, &q1));
-            count_wraps(old, new, wraps);
-            hv.set(i, v1 - b.velocity);
-            hw.set(i, w1 - b.omega);
+            count_wraps(old, new, &mut wraps[i]);
+            let (dv, dw) = (v1 - b.velocity, w1 - b.omega);
+            (dvx[i], dvy[i], dvz[i]) = (dv.x, dv.y, dv.z);
+            (dwx[i], dwy[i], dwz[i]) = (dw.x, dw.y, dw.z);
             b.position += vm * h;
-            b.velocity = *v1;
+            b.velocity = v1;
             b.orientation = q1;
-            b.omega = *w1;
+            b.omega = w1;
         }
-        hv.push();
-        hw.push();
+        st.history_v.push();
+        st.history_w.push();
         state.last_step = h;
         state.hole_bottom -= h * self.forces.eval.bit.rop;
         state.vard_phase = phase_end;

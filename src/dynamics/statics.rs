@@ -7,7 +7,7 @@
 use nalgebra::Vector3;
 
 use super::anderson::{self, Anderson};
-use super::forces::{Config, ForceEval, Forces, StepContext};
+use super::forces::{Configuration, ForceEval, Forces, StepContext};
 use super::iteration_matrix::{BitState, Preload, Scales};
 use super::rotation::cayley;
 use super::solver::StepError;
@@ -91,12 +91,8 @@ pub fn equilibrium(
     anderson::pack(&mut x, |i| (pos[i], Vector3::zeros()));
     for _ in 0..MAX_ITERATIONS {
         let ctx = StepContext::quiet(h, state.hole_bottom);
-        let cfg = Config {
-            position: &pos,
-            velocity: &zeros,
-            orientation: &ori,
-            omega: &zeros,
-        };
+        let owned = Configuration::from_slices(&pos, &zeros, &ori, &zeros);
+        let cfg = owned.view();
         forces.evaluate(chain, &static_setup, &inputs, &ctx, &cfg);
         // The geometric stiffness of the current axial forces: without it a
         // string held by gravity tension alone (a pendulum) has no stiffness

@@ -18,7 +18,7 @@ use wide::{f64x4, CmpEq, CmpGt};
 
 use super::contact_slopes::Slopes;
 use super::forces::{Config, WallForce};
-use super::lanes::{cross, dot, gather, lane, load3, neg, store, store3, LANES, V3};
+use super::lanes::{cross, dot, lane, load3, neg, store, store3, LANES, V3};
 use super::soa::Vec3s;
 use crate::model::hole_axis::AxisFrame;
 use crate::model::{Chain, FrictionLaw};
@@ -169,11 +169,7 @@ impl WallLanes {
                 let c = |c: &[f64]| f64x4::new([c[b0], c[b1], c[b2], c[b3]]);
                 [c(&a.x), c(&a.y), c(&a.z)]
             };
-            let (x, v, w) = (
-                gather(cfg.position, bodies),
-                gather(cfg.velocity, bodies),
-                soa(omega),
-            );
+            let (x, v, w) = (soa(cfg.position), soa(cfg.velocity), soa(omega));
             store3(&mut self.axis, j, soa(axis));
             // The padding's frame is the last contact's (its clearance
             // keeps it off the wall).

@@ -14,7 +14,7 @@
 
 use nalgebra::{DMatrix, Matrix3, UnitQuaternion, Vector3};
 
-use crate::dynamics::forces::{Config, Forces, StepContext};
+use crate::dynamics::forces::{Configuration, Forces, StepContext};
 use crate::dynamics::rotation::cayley;
 use crate::dynamics::{State, StepError};
 use crate::inputs::Inputs;
@@ -137,12 +137,8 @@ impl OperatingPoint {
         omega_body: &[Vector3<f64>],
     ) {
         let ctx = StepContext::quiet(self.h, self.reference.hole_bottom);
-        let cfg = Config {
-            position: pos,
-            velocity: vel,
-            orientation: ori,
-            omega: omega_body,
-        };
+        let owned = Configuration::from_slices(pos, vel, ori, omega_body);
+        let cfg = owned.view();
         f.evaluate(&self.chain, &self.setup, &self.inputs, &ctx, &cfg);
     }
 
