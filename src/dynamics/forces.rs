@@ -116,7 +116,8 @@ pub struct StepContext {
     pub vard_phase: f64,
     /// Hole bottom at the start of the step (m).
     pub hole_bottom: f64,
-    /// Unwrapped rotation angle of the bit (rad) at the evaluation time.
+    /// Unwrapped rotation angle of the bit (rad) at the evaluation time
+    /// (0 where no load reads it: only the thesis's resistant torque does).
     pub bit_angle: f64,
     /// With a drawworks: the height of the drill line's drum end at the
     /// evaluation time (m) and its velocity (m/s).
@@ -837,13 +838,21 @@ impl Forces {
             let axis = self.eval.rotation[step.body].column(2).into_owned();
             self.point_force(step.body, false, axis * step.force);
         }
+        let n = chain.bodies.len();
+        let (nx, ny, nz) = first(&self.sides.axis, n);
+        let ev = &mut self.eval;
+        let (force, torque, rot) = (&mut ev.force[..n], &mut ev.torque[..n], &ev.rotation[..n]);
         for (i, body) in chain.bodies.iter().enumerate() {
             if body.lateral_pressure != 0.0 {
-                let axis = self.eval.rotation[i].column(2).into_owned();
+                let axis = Vector3::new(nx[i], ny[i], nz[i]);
                 let f = (Vector3::z() - axis * axis.z) * body.lateral_pressure;
-                let arm = -(self.eval.rotation[i] * body.cg_offset);
-                self.eval.force[i] += f;
-                self.eval.torque[i] += arm.cross(&f);
+                force[i] += f;
+                // About an offset centre of gravity (a centred body's arm
+                // is zero, and so the torque).
+                if body.cg_offset != Vector3::zeros() {
+                    let arm = -(rot[i] * body.cg_offset);
+                    torque[i] += arm.cross(&f);
+                }
             }
         }
     }

@@ -244,8 +244,16 @@ pub fn evaluate(t: &HingeTable, s: &Sides, out: &mut HingeOut) {
         );
         let arm_b = cross(load3(&s.arm_top, b), f_b);
         store3(&mut out.f_b, j, f_b);
-        store3(&mut out.on_a, j, [0, 1, 2].map(|c| arm_a[c] + t_a[c]));
-        store3(&mut out.on_b, j, [0, 1, 2].map(|c| arm_b[c] + t_b[c]));
+        store3(
+            &mut out.on_a,
+            j,
+            [arm_a[0] + t_a[0], arm_a[1] + t_a[1], arm_a[2] + t_a[2]],
+        );
+        store3(
+            &mut out.on_b,
+            j,
+            [arm_b[0] + t_b[0], arm_b[1] + t_b[1], arm_b[2] + t_b[2]],
+        );
         store(&mut out.compression, j, ka * nd + ca * nu);
         store(&mut out.torque, j, axial_torque);
     }
@@ -286,7 +294,11 @@ impl Kinks {
             let b = j + 1;
             let (an, bn) = (load3(&s.axis, j), load3(&s.axis, b));
             let pa = lane(&self.half_area, j);
-            let f = [0, 1, 2].map(|c| (an[c] - bn[c]) * pa);
+            let f = [
+                (an[0] - bn[0]) * pa,
+                (an[1] - bn[1]) * pa,
+                (an[2] - bn[2]) * pa,
+            ];
             store3(&mut self.force, j, f);
             store3(&mut self.on_a, j, cross(load3(&s.arm_bottom, j), f));
             store3(&mut self.on_b, j, cross(load3(&s.arm_top, b), f));

@@ -233,7 +233,13 @@ fn step_context(
         h,
         vard_phase: phase_mid,
         hole_bottom: state.hole_bottom,
-        bit_angle: state.spin_angle(&model.chain, n - 1) + 0.5 * h * state.bodies[n - 1].omega.z,
+        // Only the thesis's resistant torque reads the bit's angle (an
+        // atan2 each step otherwise spent for nothing).
+        bit_angle: if model.setup.thesis_torque.is_some() {
+            state.spin_angle(&model.chain, n - 1) + 0.5 * h * state.bodies[n - 1].omega.z
+        } else {
+            0.0
+        },
         // The drum moves at the step's velocity from the step's start
         // (state.time; t0 is a sub-step's start).
         drum: model.drawworks.as_ref().map(|_| {

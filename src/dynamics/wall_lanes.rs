@@ -228,7 +228,11 @@ impl WallLanes {
                 store3(
                     &mut w.wall_arm,
                     j,
-                    [0, 1, 2].map(|c| frictional.blend(q[c], arm[c])),
+                    [
+                        frictional.blend(q[0], arm[0]),
+                        frictional.blend(q[1], arm[1]),
+                        frictional.blend(q[2], arm[2]),
+                    ],
                 );
                 store3(&mut w.normal, j, n);
                 store3(&mut w.round, j, cross(t, n));
