@@ -30,17 +30,6 @@ pub struct Config<'a> {
     pub omega: &'a Vec3s,
 }
 
-impl Config<'_> {
-    /// The number of bodies.
-    pub fn len(&self) -> usize {
-        self.position.len()
-    }
-
-    pub fn is_empty(&self) -> bool {
-        self.position.is_empty()
-    }
-}
-
 /// An owned [`Config`].
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Configuration {
@@ -62,14 +51,14 @@ impl Configuration {
         }
     }
 
-    /// The configuration of the bodies of `state`.
+    /// The configuration of `bodies`.
     pub fn of_bodies(bodies: &[BodyState]) -> Configuration {
         let mut c = Configuration::new(bodies.len());
         c.set_bodies(bodies);
         c
     }
 
-    /// Overwrites the first bodies with those of `state`.
+    /// Overwrites the first `bodies.len()` bodies with `bodies`.
     pub fn set_bodies(&mut self, bodies: &[BodyState]) {
         for (i, b) in bodies.iter().enumerate() {
             self.position.set(i, b.position);

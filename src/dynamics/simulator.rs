@@ -155,12 +155,7 @@ impl Simulator {
     /// Energy of the current state (J): kinetic, elastic, gravitational and
     /// the potential of constant end forces.
     pub fn energy(&self) -> f64 {
-        let b = &self.state.bodies;
-        let pos: Vec<_> = b.iter().map(|x| x.position).collect();
-        let vel: Vec<_> = b.iter().map(|x| x.velocity).collect();
-        let ori: Vec<_> = b.iter().map(|x| x.orientation).collect();
-        let om: Vec<_> = b.iter().map(|x| x.omega).collect();
-        let owned = Configuration::from_slices(&pos, &vel, &ori, &om);
+        let owned = Configuration::of_bodies(&self.state.bodies);
         let cfg = owned.view();
         super::forces::energy(
             &self.model.chain,

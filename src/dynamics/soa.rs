@@ -3,13 +3,15 @@
 //! vectorise across bodies (an array of nalgebra vectors interleaves the
 //! components and those loops run scalar).
 //!
-//! The scalar helpers here (cross product, rotation matrix, matrix-vector
+//! The helpers here (cross product, rotation matrix, matrix-vector
 //! product) spell out nalgebra's own operations component by component in
 //! nalgebra's order, so that each body's arithmetic is the same rounded
 //! operations as before and the results are bit for bit those of the
 //! nalgebra code: the tests below check each helper against nalgebra on
-//! random inputs. (Rust contracts no multiply
-//! and add into a fused one unless asked, with or without the FMA unit.)
+//! random inputs. They are generic over [`Num`], so the same code runs on
+//! one body (`f64`) or four (`wide::f64x4`, each lane rounding as the
+//! scalar does). (Rust contracts no multiply and add into a fused one
+//! unless asked, with or without the FMA unit.)
 
 use std::ops::{Add, Mul, Sub};
 
@@ -99,14 +101,14 @@ impl Quats {
     }
 
     #[inline]
-    pub fn get(&self, n: usize) -> UnitQuaternion<f64> {
-        let q = Quaternion::new(self.w[n], self.i[n], self.j[n], self.k[n]);
+    pub fn get(&self, at: usize) -> UnitQuaternion<f64> {
+        let q = Quaternion::new(self.w[at], self.i[at], self.j[at], self.k[at]);
         UnitQuaternion::new_unchecked(q)
     }
 
     #[inline]
-    pub fn set(&mut self, n: usize, q: &UnitQuaternion<f64>) {
-        (self.w[n], self.i[n], self.j[n], self.k[n]) = (q.w, q.i, q.j, q.k);
+    pub fn set(&mut self, at: usize, q: &UnitQuaternion<f64>) {
+        (self.w[at], self.i[at], self.j[at], self.k[at]) = (q.w, q.i, q.j, q.k);
     }
 
     pub fn len(&self) -> usize {
