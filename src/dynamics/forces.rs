@@ -407,12 +407,6 @@ pub struct Forces {
     ends: Option<Ends>,
 }
 
-/// The first `m` entries of each component.
-#[inline]
-fn first(v: &Vec3s, m: usize) -> (&[f64], &[f64], &[f64]) {
-    (&v.x[..m], &v.y[..m], &v.z[..m])
-}
-
 /// One body's frame at a configuration (or four bodies', in lanes): its
 /// rotation, inertial angular velocity, arms to its hinge points and
 /// their positions and velocities.
@@ -711,11 +705,7 @@ impl Forces {
         }
         let n = chain.bodies.len();
         let (force, torque) = (&mut self.eval.force[..n], &mut self.eval.torque[..n]);
-        let (vx, vy, vz) = (
-            &cfg.velocity.x[..n],
-            &cfg.velocity.y[..n],
-            &cfg.velocity.z[..n],
-        );
+        let (vx, vy, vz) = cfg.velocity.first(n);
         let wz = &self.sides.omega.z[..n];
         for (i, body) in chain.bodies.iter().enumerate() {
             force[i] = Vector3::new(
@@ -828,7 +818,7 @@ impl Forces {
             self.point_force(step.body, false, axis * step.force);
         }
         let n = chain.bodies.len();
-        let (nx, ny, nz) = first(&self.sides.axis, n);
+        let (nx, ny, nz) = self.sides.axis.first(n);
         let ev = &mut self.eval;
         let (force, torque, rot) = (&mut ev.force[..n], &mut ev.torque[..n], &ev.rotation[..n]);
         for (i, body) in chain.bodies.iter().enumerate() {
@@ -1235,7 +1225,7 @@ impl Forces {
             &mut self.eval.torque[..m + 1],
         );
         let ((fx, fy, fz), (ax, ay, az), (bx, by, bz)) =
-            (first(&out.f_b, m), first(&out.on_a, m), first(&out.on_b, m));
+            (out.f_b.first(m), out.on_a.first(m), out.on_b.first(m));
         for j in 0..m {
             let f = Vector3::new(fx[j], fy[j], fz[j]);
             force[j] -= f;

@@ -75,7 +75,8 @@ pub struct Predictor {
     score: [[Column; 3]; MODELS],
     /// The predicted change of the next step.
     next: [Column; 3],
-    /// The step just taken, written by [`set`](Self::set) before
+    /// The step just taken, written by [`set`](Self::set) (or through
+    /// [`actual_mut`](Self::actual_mut)) before
     /// [`push`](Self::push) records it.
     actual: [Column; 3],
 }

@@ -49,6 +49,12 @@ impl Vec3s {
 
     /// The first `n` entries of each component.
     #[inline]
+    pub fn first(&self, n: usize) -> (&[f64], &[f64], &[f64]) {
+        (&self.x[..n], &self.y[..n], &self.z[..n])
+    }
+
+    /// The first `n` entries of each component, to write.
+    #[inline]
     pub fn first_mut(&mut self, n: usize) -> (&mut [f64], &mut [f64], &mut [f64]) {
         (&mut self.x[..n], &mut self.y[..n], &mut self.z[..n])
     }

@@ -685,7 +685,7 @@ impl StepSolver {
             .zip(eval.force.iter().zip(&eval.torque))
             .zip(sc.rv.iter_mut().zip(sc.rw.iter_mut()));
         let om = &sc.mid.omega;
-        let (ox, oy, oz) = (&om.x[..n], &om.y[..n], &om.z[..n]);
+        let (ox, oy, oz) = om.first(n);
         for (i, (((((b, body), (v1, w1)), r), (f, t)), (rv, rw))) in it.enumerate() {
             let wm = Vector3::new(ox[i], oy[i], oz[i]);
             let seg = &body.segment;

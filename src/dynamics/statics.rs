@@ -47,7 +47,9 @@ pub fn equilibrium(
     let inputs = Inputs::quiet(hook_load);
     let mut state = start.clone();
     let mut forces = Forces::new(chain);
-    let zeros = vec![Vector3::zeros(); n];
+    // The configuration evaluated: at rest (its velocities stay zero), its
+    // positions and orientations those of each iteration.
+    let mut at = Configuration::new(n);
     let mut pos: Vec<_> = state.bodies.iter().map(|b| b.position).collect();
     let start_ori: Vec<_> = state.bodies.iter().map(|b| b.orientation).collect();
     let mut ori = start_ori.clone();
@@ -91,8 +93,11 @@ pub fn equilibrium(
     anderson::pack(&mut x, |i| (pos[i], Vector3::zeros()));
     for _ in 0..MAX_ITERATIONS {
         let ctx = StepContext::quiet(h, state.hole_bottom);
-        let owned = Configuration::from_slices(&pos, &zeros, &ori, &zeros);
-        let cfg = owned.view();
+        for (i, (p, q)) in pos.iter().zip(&ori).enumerate() {
+            at.position.set(i, *p);
+            at.orientation.set(i, q);
+        }
+        let cfg = at.view();
         forces.evaluate(chain, &static_setup, &inputs, &ctx, &cfg);
         // The geometric stiffness of the current axial forces: without it a
         // string held by gravity tension alone (a pendulum) has no stiffness
