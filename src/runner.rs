@@ -311,7 +311,7 @@ impl Runner {
         self.sim.step()?;
         self.read_sensors(emit);
         let k = self.sim.state().steps;
-        let published = if k % self.publication.publish_every == 0 {
+        let published = if k.is_multiple_of(self.publication.publish_every) {
             Some(self.publish_state(emit)?)
         } else {
             None
@@ -319,7 +319,7 @@ impl Runner {
         if self
             .publication
             .markers
-            .is_some_and(|(every, _)| k % every == 0)
+            .is_some_and(|(every, _)| k.is_multiple_of(every))
         {
             match &published {
                 Some(s) => self.publish_markers(s, emit),
@@ -329,7 +329,7 @@ impl Runner {
                 }
             }
         }
-        if k % self.publication.clock_every == 0 {
+        if k.is_multiple_of(self.publication.clock_every) {
             self.publish_clock(emit);
         }
         Ok(published)

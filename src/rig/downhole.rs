@@ -134,7 +134,7 @@ impl DownholeSub {
         self.previous_velocity = Some(v);
         let k = state.steps;
         let mut out = DownholeOutputs::default();
-        if k % self.every == 0 || k % self.telemetry_every == 0 {
+        if k.is_multiple_of(self.every) || k.is_multiple_of(self.telemetry_every) {
             let g = Vector3::new(0.0, 0.0, -self.gravity);
             let eval = sim.last_forces();
             let (bending, compression, torque) = match self.hinge {
@@ -159,10 +159,10 @@ impl DownholeSub {
                 compression,
                 torque,
             });
-            if k % self.every == 0 {
+            if k.is_multiple_of(self.every) {
                 out.sample = Some(s);
             }
-            if k % self.telemetry_every == 0 && !lost {
+            if k.is_multiple_of(self.telemetry_every) && !lost {
                 self.in_flight.push_back((k + self.latency_steps, s));
             }
         }

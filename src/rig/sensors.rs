@@ -84,7 +84,7 @@ impl Sensor {
             None => truth,
         };
         self.filtered = Some(f);
-        if step % self.every != 0 {
+        if !step.is_multiple_of(self.every) {
             return None;
         }
         let noise: f64 = self.rng.sample(StandardNormal);

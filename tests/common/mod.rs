@@ -96,7 +96,7 @@ pub fn bit_speeds_to(sim: &mut Simulator, t: f64) -> Vec<(f64, f64)> {
     let h = sim.time_step();
     while sim.state().time < t - h / 2.0 {
         sim.step().expect("step");
-        if sim.state().steps % 10 == 0 {
+        if sim.state().steps.is_multiple_of(10) {
             let bit = sim.state().bodies.last().map_or(f64::NAN, |b| b.omega.z);
             out.push((sim.state().time, bit));
         }
