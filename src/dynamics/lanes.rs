@@ -74,6 +74,63 @@ pub fn store3(v: &mut Vec3s, j: usize, x: V3) {
     store(&mut v.z, j, x[2]);
 }
 
+/// `count` whole lanes of `a` from entry `from` (any entry: the loads
+/// need no alignment). A loop over `0..count` then indexes them without
+/// a bounds check per load, where [`lane`]'s range is checked each time
+/// (and, with many arrays, each length reloaded from the stack).
+#[inline(always)]
+pub fn window(a: &[f64], from: usize, count: usize) -> &[[f64; LANES]] {
+    &a[from..].as_chunks::<LANES>().0[..count]
+}
+
+/// [`window`], to write.
+#[inline(always)]
+pub fn window_mut(a: &mut [f64], from: usize, count: usize) -> &mut [[f64; LANES]] {
+    &mut a[from..].as_chunks_mut::<LANES>().0[..count]
+}
+
+/// The windows (see [`window`]) of a `Vec3s`'s three components.
+#[derive(Clone, Copy)]
+pub struct Window3<'a>([&'a [[f64; LANES]]; 3]);
+
+impl<'a> Window3<'a> {
+    #[inline(always)]
+    pub fn new(v: &'a Vec3s, from: usize, count: usize) -> Window3<'a> {
+        Window3([
+            window(&v.x, from, count),
+            window(&v.y, from, count),
+            window(&v.z, from, count),
+        ])
+    }
+
+    /// Lane `k` (entries from + 4k .. from + 4k + 4).
+    #[inline(always)]
+    pub fn get(&self, k: usize) -> V3 {
+        let [x, y, z] = self.0;
+        [f64x4::new(x[k]), f64x4::new(y[k]), f64x4::new(z[k])]
+    }
+}
+
+/// [`Window3`], to write.
+pub struct Window3Mut<'a>([&'a mut [[f64; LANES]]; 3]);
+
+impl<'a> Window3Mut<'a> {
+    #[inline(always)]
+    pub fn new(v: &'a mut Vec3s, from: usize, count: usize) -> Window3Mut<'a> {
+        Window3Mut([
+            window_mut(&mut v.x, from, count),
+            window_mut(&mut v.y, from, count),
+            window_mut(&mut v.z, from, count),
+        ])
+    }
+
+    #[inline(always)]
+    pub fn set(&mut self, k: usize, v: V3) {
+        let [x, y, z] = &mut self.0;
+        (x[k], y[k], z[k]) = (v[0].to_array(), v[1].to_array(), v[2].to_array());
+    }
+}
+
 /// The vectors of four entries of `a` (by index) as lanes.
 #[inline(always)]
 pub fn gather(a: &[Vector3<f64>], at: [usize; LANES]) -> V3 {
@@ -219,6 +276,32 @@ pub fn turn_all(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A window from any entry holds the entries `lane` loads from there,
+    /// lane by lane, and writes through `window_mut` land where `store`
+    /// puts them.
+    #[test]
+    fn windows_are_the_lanes_from_their_first_entry() {
+        let a: Vec<f64> = (0..13).map(|i| i as f64 * 1.5).collect();
+        for from in 0..4 {
+            let count = (a.len() - from) / LANES;
+            let w = window(&a, from, count);
+            assert_eq!(w.len(), count);
+            for (k, four) in w.iter().enumerate() {
+                assert_eq!(
+                    f64x4::new(*four).to_array(),
+                    lane(&a, from + 4 * k).to_array()
+                );
+            }
+            let (mut by_window, mut by_store) = (a.clone(), a.clone());
+            for k in 0..count {
+                let x = f64x4::splat(-(k as f64) - 0.25);
+                window_mut(&mut by_window, from, count)[k] = x.to_array();
+                store(&mut by_store, from + 4 * k, x);
+            }
+            assert_eq!(by_window, by_store);
+        }
+    }
 
     /// `turn_all` gives the scalar update bit for bit, for spins from
     /// still to beyond the series' range (where a lane falls back), with

@@ -37,7 +37,7 @@
 use nalgebra::Vector3;
 use wide::{f64x4, CmpLt};
 
-use super::lanes::{lane, store, LANES};
+use super::lanes::{window, window_mut, LANES};
 
 /// How many models a component chooses among (see the module's doc).
 const MODELS: usize = 3;
@@ -151,18 +151,28 @@ impl Predictor {
         let slot = |j: usize| (self.head + j) % 4;
         let (s1, s2, s3, s4) = (slot(0), slot(1), slot(2), slot(3));
         let (decay, floor) = (f64x4::splat(MISS_DECAY), f64x4::splat(SCORE_FLOOR));
+        // Every column as whole lanes cut to the same count first, so the
+        // loop indexes them without a bounds check per load and store
+        // (`lanes::window`; with `lanes::lane`'s range checks, a third of
+        // the loop's instructions, their lengths reloaded from the stack).
+        let count = self.actual[0].len() / LANES;
         for c in 0..3 {
-            let [d1, d2, d3, d4] = [s1, s2, s3, s4].map(|s| &self.d[s][c][..]);
-            let actual = &self.actual[c][..];
+            let [d1, d2, d3, d4] = [s1, s2, s3, s4].map(|s| window(&self.d[s][c], 0, count));
+            let actual = window(&self.actual[c], 0, count);
             let [sc0, sc1, sc2] = &mut self.score;
-            let scores = [&mut sc0[c][..], &mut sc1[c][..], &mut sc2[c][..]];
-            let next = &mut self.next[c][..];
-            for j in (0..actual.len()).step_by(LANES) {
-                let (a, p1, p2, p3) = (lane(actual, j), lane(d1, j), lane(d2, j), lane(d3, j));
-                let m = models(p1, p2, p3, lane(d4, j));
+            let scores = [
+                window_mut(&mut sc0[c], 0, count),
+                window_mut(&mut sc1[c], 0, count),
+                window_mut(&mut sc2[c], 0, count),
+            ];
+            let next = window_mut(&mut self.next[c], 0, count);
+            for j in 0..count {
+                let load = |a: &[[f64; LANES]]| f64x4::new(a[j]);
+                let (a, p1, p2, p3) = (load(actual), load(d1), load(d2), load(d3));
+                let m = models(p1, p2, p3, load(d4));
                 let mut s = [f64x4::ZERO; MODELS];
                 for k in 0..MODELS {
-                    s[k] = (lane(scores[k], j) * decay + (a - m[k]).abs()).max(floor);
+                    s[k] = (f64x4::new(scores[k][j]) * decay + (a - m[k]).abs()).max(floor);
                 }
                 let n = models(a, p1, p2, p3);
                 let (mut best, mut pick) = (s[0], n[0]);
@@ -171,9 +181,9 @@ impl Predictor {
                     best = take.blend(s[k], best);
                     pick = take.blend(n[k], pick);
                 }
-                store(next, j, pick);
+                next[j] = pick.to_array();
                 for k in 0..MODELS {
-                    store(scores[k], j, s[k]);
+                    scores[k][j] = s[k].to_array();
                 }
             }
         }
