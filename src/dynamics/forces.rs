@@ -5,10 +5,11 @@
 //! same joint geometry.
 
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
+use wide::f64x4;
 
 use super::contact_slopes::{ContactSlope, Slopes};
 use super::hinges::{self, HingeOut, HingeTable, Kinks, Sides};
-use super::lanes::{self, load3, store3, LANES};
+use super::lanes::{self, Window3, Window3Mut, LANES};
 use super::soa::{cross, mat_vec, matrix, rotation, Num, Quats, Vec3s};
 use super::state::BodyState;
 use super::wall_lanes::WallLanes;
@@ -563,38 +564,57 @@ impl Forces {
         let sd = &mut self.sides;
         let rot = &mut self.eval.rotation[..n];
         let o = cfg.orientation;
-        for j in (0..full).step_by(LANES) {
-            let q = [
-                lanes::lane(&o.w, j),
-                lanes::lane(&o.i, j),
-                lanes::lane(&o.j, j),
-                lanes::lane(&o.k, j),
-            ];
-            let (x, v, w) = (
-                load3(cfg.position, j),
-                load3(cfg.velocity, j),
-                load3(cfg.omega, j),
+        {
+            // Whole lanes cut to their count first (see `lanes::window`).
+            let count = full / LANES;
+            let rows = &mut rot.as_chunks_mut::<LANES>().0[..count];
+            let q4 = |c| lanes::window(c, 0, count);
+            let (ow, oi, oj, ok) = (q4(&o.w), q4(&o.i), q4(&o.j), q4(&o.k));
+            let w3 = |v| Window3::new(v, 0, count);
+            let (xs, vs, ws, lts, lbs) = (
+                w3(cfg.position),
+                w3(cfg.velocity),
+                w3(cfg.omega),
+                w3(lt),
+                w3(lb),
             );
-            let f = body_frame(q, x, v, w, load3(lt, j), load3(lb, j));
-            store3(&mut sd.top_p, j, f.top_p);
-            store3(&mut sd.top_u, j, f.top_u);
-            store3(&mut sd.bottom_p, j, f.bottom_p);
-            store3(&mut sd.bottom_u, j, f.bottom_u);
-            store3(&mut sd.axis, j, [f.r[0][2], f.r[1][2], f.r[2][2]]);
-            store3(&mut sd.omega, j, f.omega);
-            store3(&mut sd.arm_top, j, f.arm_top);
-            store3(&mut sd.arm_bottom, j, f.arm_bottom);
-            let r = f.r;
-            let (r0, r1, r2) = (
-                [r[0][0].to_array(), r[0][1].to_array(), r[0][2].to_array()],
-                [r[1][0].to_array(), r[1][1].to_array(), r[1][2].to_array()],
-                [r[2][0].to_array(), r[2][1].to_array(), r[2][2].to_array()],
-            );
-            for l in 0..LANES {
-                rot[j + l] = Matrix3::new(
-                    r0[0][l], r0[1][l], r0[2][l], r1[0][l], r1[1][l], r1[2][l], r2[0][l], r2[1][l],
-                    r2[2][l],
+            let out = |v| Window3Mut::new(v, 0, count);
+            let mut top_p = out(&mut sd.top_p);
+            let mut top_u = out(&mut sd.top_u);
+            let mut bottom_p = out(&mut sd.bottom_p);
+            let mut bottom_u = out(&mut sd.bottom_u);
+            let mut axis = out(&mut sd.axis);
+            let mut omega = out(&mut sd.omega);
+            let mut arm_top = out(&mut sd.arm_top);
+            let mut arm_bottom = out(&mut sd.arm_bottom);
+            for k in 0..count {
+                let q = [
+                    f64x4::new(ow[k]),
+                    f64x4::new(oi[k]),
+                    f64x4::new(oj[k]),
+                    f64x4::new(ok[k]),
+                ];
+                let f = body_frame(q, xs.get(k), vs.get(k), ws.get(k), lts.get(k), lbs.get(k));
+                top_p.set(k, f.top_p);
+                top_u.set(k, f.top_u);
+                bottom_p.set(k, f.bottom_p);
+                bottom_u.set(k, f.bottom_u);
+                axis.set(k, [f.r[0][2], f.r[1][2], f.r[2][2]]);
+                omega.set(k, f.omega);
+                arm_top.set(k, f.arm_top);
+                arm_bottom.set(k, f.arm_bottom);
+                let r = f.r;
+                let (r0, r1, r2) = (
+                    [r[0][0].to_array(), r[0][1].to_array(), r[0][2].to_array()],
+                    [r[1][0].to_array(), r[1][1].to_array(), r[1][2].to_array()],
+                    [r[2][0].to_array(), r[2][1].to_array(), r[2][2].to_array()],
                 );
+                for (l, m) in rows[k].iter_mut().enumerate() {
+                    *m = Matrix3::new(
+                        r0[0][l], r0[1][l], r0[2][l], r1[0][l], r1[1][l], r1[2][l], r2[0][l],
+                        r2[1][l], r2[2][l],
+                    );
+                }
             }
         }
         let get = |a: &Vec3s, i: usize| [a.x[i], a.y[i], a.z[i]];

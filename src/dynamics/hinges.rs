@@ -10,7 +10,7 @@
 
 use wide::{f64x4, CmpLt};
 
-use super::lanes::{cross, dot, lane, load3, mul, neg, store, store3, LANES};
+use super::lanes::{self, cross, dot, lane, load3, mul, neg, store3, Window3, Window3Mut, LANES};
 use super::soa::{Quats, Vec3s};
 use crate::model::Joint;
 
@@ -144,12 +144,61 @@ pub fn evaluate(t: &HingeTable, s: &Sides, out: &mut HingeOut) {
     let two = f64x4::splat(2.0);
     let minus_half = f64x4::splat(-0.5);
     let zero = f64x4::splat(0.0);
-    for j in (0..t.hinges).step_by(LANES) {
-        let b = j + 1;
-        let (ap, au) = (load3(&s.bottom_p, j), load3(&s.bottom_u, j));
-        let (bp, bu) = (load3(&s.top_p, b), load3(&s.top_u, b));
-        let (an, bn) = (load3(&s.axis, j), load3(&s.axis, b));
-        let (aw, bw) = (load3(&s.omega, j), load3(&s.omega, b));
+    // Every array as windows of whole lanes, cut to the lane count first:
+    // the hinges' a sides from body 0, their b sides from body 1 (see
+    // `lanes::window`: no bounds check per load or store in the loop).
+    let count = t.hinges.div_ceil(LANES);
+    let a3 = |v| Window3::new(v, 0, count);
+    let b3 = |v| Window3::new(v, 1, count);
+    let (a_p, a_u, a_n, a_w, a_arm) = (
+        a3(&s.bottom_p),
+        a3(&s.bottom_u),
+        a3(&s.axis),
+        a3(&s.omega),
+        a3(&s.arm_bottom),
+    );
+    let (b_p, b_u, b_n, b_w, b_arm) = (
+        b3(&s.top_p),
+        b3(&s.top_u),
+        b3(&s.axis),
+        b3(&s.omega),
+        b3(&s.arm_top),
+    );
+    let (a_qw, a_qi, a_qj, a_qk) = (
+        lanes::window(&s.q.w, 0, count),
+        lanes::window(&s.q.i, 0, count),
+        lanes::window(&s.q.j, 0, count),
+        lanes::window(&s.q.k, 0, count),
+    );
+    let (b_qw, b_qi, b_qj, b_qk) = (
+        lanes::window(&s.q.w, 1, count),
+        lanes::window(&s.q.i, 1, count),
+        lanes::window(&s.q.j, 1, count),
+        lanes::window(&s.q.k, 1, count),
+    );
+    let (t_ka, t_kt, t_ca, t_ct) = (
+        lanes::window(&t.k_axial, 0, count),
+        lanes::window(&t.k_transverse, 0, count),
+        lanes::window(&t.c_axial, 0, count),
+        lanes::window(&t.c_transverse, 0, count),
+    );
+    let (t_kb, t_ktor, t_cb, t_ctor) = (
+        lanes::window(&t.k_bending, 0, count),
+        lanes::window(&t.k_torsional, 0, count),
+        lanes::window(&t.c_bending, 0, count),
+        lanes::window(&t.c_torsional, 0, count),
+    );
+    let mut o_f = Window3Mut::new(&mut out.f_b, 0, count);
+    let mut o_a = Window3Mut::new(&mut out.on_a, 0, count);
+    let mut o_b = Window3Mut::new(&mut out.on_b, 0, count);
+    let o_compression = lanes::window_mut(&mut out.compression, 0, count);
+    let o_torque = lanes::window_mut(&mut out.torque, 0, count);
+    for j in 0..count {
+        let at = |c: &[[f64; LANES]]| f64x4::new(c[j]);
+        let (ap, au) = (a_p.get(j), a_u.get(j));
+        let (bp, bu) = (b_p.get(j), b_u.get(j));
+        let (an, bn) = (a_n.get(j), b_n.get(j));
+        let (aw, bw) = (a_w.get(j), b_w.get(j));
         let n = [
             (an[0] + bn[0]) * half,
             (an[1] + bn[1]) * half,
@@ -169,8 +218,8 @@ pub fn evaluate(t: &HingeTable, s: &Sides, out: &mut HingeOut) {
         ];
         let nd = dot(n, d);
         let nu = dot(n, u);
-        let (ka, kt) = (lane(&t.k_axial, j), lane(&t.k_transverse, j));
-        let (ca, ct) = (lane(&t.c_axial, j), lane(&t.c_transverse, j));
+        let (ka, kt) = (at(t_ka), at(t_kt));
+        let (ca, ct) = (at(t_ca), at(t_ct));
         let dk = ka - kt;
         let dc = ca - ct;
         let mut f_b = [zero; 3];
@@ -184,18 +233,8 @@ pub fn evaluate(t: &HingeTable, s: &Sides, out: &mut HingeOut) {
         let cb_d = cross(bn, d);
         // The relative rotation b a^-1 (see `forces::joint`): nalgebra's
         // quaternion product with the conjugate of a.
-        let qa = [
-            lane(&s.q.w, j),
-            neg(lane(&s.q.i, j)),
-            neg(lane(&s.q.j, j)),
-            neg(lane(&s.q.k, j)),
-        ];
-        let qb = [
-            lane(&s.q.w, b),
-            lane(&s.q.i, b),
-            lane(&s.q.j, b),
-            lane(&s.q.k, b),
-        ];
+        let qa = [at(a_qw), neg(at(a_qi)), neg(at(a_qj)), neg(at(a_qk))];
+        let qb = [at(b_qw), at(b_qi), at(b_qj), at(b_qk)];
         let [qw, qi, qj, qk] = mul(qb, qa);
         let flip = qw.cmp_lt(zero);
         let qw = flip.blend(neg(qw), qw);
@@ -206,7 +245,7 @@ pub fn evaluate(t: &HingeTable, s: &Sides, out: &mut HingeOut) {
         ];
         let th = [sv[0] * two, sv[1] * two, sv[2] * two];
         let th_axial = dot(th, an);
-        let (kb, ktor) = (lane(&t.k_bending, j), lane(&t.k_torsional, j));
+        let (kb, ktor) = (at(t_kb), at(t_ktor));
         let dkr = ktor - kb;
         let mut ga = [zero; 3];
         let mut gb = [zero; 3];
@@ -225,7 +264,7 @@ pub fn evaluate(t: &HingeTable, s: &Sides, out: &mut HingeOut) {
         let mut axial_torque = zero + dot(tb_world, n);
         // The dampers on the relative angular velocity.
         let wr = [bw[0] - aw[0], bw[1] - aw[1], bw[2] - aw[2]];
-        let (cb, ctor) = (lane(&t.c_bending, j), lane(&t.c_torsional, j));
+        let (cb, ctor) = (at(t_cb), at(t_ctor));
         let nwr = (ctor - cb) * dot(n, wr);
         let mut tb = [zero; 3];
         for c in 0..3 {
@@ -238,24 +277,13 @@ pub fn evaluate(t: &HingeTable, s: &Sides, out: &mut HingeOut) {
             t_a[c] -= tb[c];
         }
         // The torques on the two bodies, as `Forces::apply_joint` sums them.
-        let arm_a = cross(
-            load3(&s.arm_bottom, j),
-            [neg(f_b[0]), neg(f_b[1]), neg(f_b[2])],
-        );
-        let arm_b = cross(load3(&s.arm_top, b), f_b);
-        store3(&mut out.f_b, j, f_b);
-        store3(
-            &mut out.on_a,
-            j,
-            [arm_a[0] + t_a[0], arm_a[1] + t_a[1], arm_a[2] + t_a[2]],
-        );
-        store3(
-            &mut out.on_b,
-            j,
-            [arm_b[0] + t_b[0], arm_b[1] + t_b[1], arm_b[2] + t_b[2]],
-        );
-        store(&mut out.compression, j, ka * nd + ca * nu);
-        store(&mut out.torque, j, axial_torque);
+        let arm_a = cross(a_arm.get(j), [neg(f_b[0]), neg(f_b[1]), neg(f_b[2])]);
+        let arm_b = cross(b_arm.get(j), f_b);
+        o_f.set(j, f_b);
+        o_a.set(j, [arm_a[0] + t_a[0], arm_a[1] + t_a[1], arm_a[2] + t_a[2]]);
+        o_b.set(j, [arm_b[0] + t_b[0], arm_b[1] + t_b[1], arm_b[2] + t_b[2]]);
+        o_compression[j] = (ka * nd + ca * nu).to_array();
+        o_torque[j] = axial_torque.to_array();
     }
 }
 
