@@ -10,7 +10,7 @@
 
 use wide::{f64x4, CmpLt};
 
-use super::lanes::{self, cross, dot, lane, load3, mul, neg, store3, Window3, Window3Mut, LANES};
+use super::lanes::{self, cross, dot, mul, neg, Window3, Window3Mut, LANES};
 use super::soa::{Quats, Vec3s};
 use crate::model::Joint;
 
@@ -318,18 +318,29 @@ impl Kinks {
 
     /// The forces and torques for the bodies' axes and arms in `s`.
     pub fn evaluate(&mut self, s: &Sides) {
-        for j in (0..self.half_area.len()).step_by(LANES) {
-            let b = j + 1;
-            let (an, bn) = (load3(&s.axis, j), load3(&s.axis, b));
-            let pa = lane(&self.half_area, j);
+        // Whole lanes cut to their count first (see `lanes::window`).
+        let count = self.half_area.len() / LANES;
+        let (a_n, b_n) = (
+            Window3::new(&s.axis, 0, count),
+            Window3::new(&s.axis, 1, count),
+        );
+        let a_arm = Window3::new(&s.arm_bottom, 0, count);
+        let b_arm = Window3::new(&s.arm_top, 1, count);
+        let half_area = lanes::window(&self.half_area, 0, count);
+        let mut force = Window3Mut::new(&mut self.force, 0, count);
+        let mut on_a = Window3Mut::new(&mut self.on_a, 0, count);
+        let mut on_b = Window3Mut::new(&mut self.on_b, 0, count);
+        for (j, pa) in half_area.iter().enumerate() {
+            let (an, bn) = (a_n.get(j), b_n.get(j));
+            let pa = f64x4::new(*pa);
             let f = [
                 (an[0] - bn[0]) * pa,
                 (an[1] - bn[1]) * pa,
                 (an[2] - bn[2]) * pa,
             ];
-            store3(&mut self.force, j, f);
-            store3(&mut self.on_a, j, cross(load3(&s.arm_bottom, j), f));
-            store3(&mut self.on_b, j, cross(load3(&s.arm_top, b), f));
+            force.set(j, f);
+            on_a.set(j, cross(a_arm.get(j), f));
+            on_b.set(j, cross(b_arm.get(j), f));
         }
     }
 }

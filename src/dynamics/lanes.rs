@@ -237,12 +237,22 @@ pub fn turn_all(
     };
     let full = n / LANES * LANES;
     let sv = f64x4::splat(s);
-    for j in (0..full).step_by(LANES) {
-        let wl = load3(w, j);
+    // Whole lanes cut to their count first (see `window`).
+    let count = full / LANES;
+    let wl3 = Window3::new(w, 0, count);
+    let (ow, oi, oj, ok) = (
+        window_mut(&mut out.w, 0, count),
+        window_mut(&mut out.i, 0, count),
+        window_mut(&mut out.j, 0, count),
+        window_mut(&mut out.k, 0, count),
+    );
+    for (l, j) in (0..full).step_by(LANES).enumerate() {
+        let wl = wl3.get(l);
         let th = [wl[0] * sv, wl[1] * sv, wl[2] * sv];
         let Some(e) = expmap_series(th) else {
-            for i in j..j + LANES {
-                out.set(i, &one_by_one(i));
+            for (k, i) in (j..j + LANES).enumerate() {
+                let q1 = one_by_one(i);
+                (ow[l][k], oi[l][k], oj[l][k], ok[l][k]) = (q1.w, q1.i, q1.j, q1.k);
             }
             continue;
         };
@@ -263,10 +273,12 @@ pub fn turn_all(
             let f = f64x4::splat(0.5) * (f64x4::splat(3.0) - n2);
             r = [r[0] * f, r[1] * f, r[2] * f, r[3] * f];
         }
-        store(&mut out.w, j, r[0]);
-        store(&mut out.i, j, r[1]);
-        store(&mut out.j, j, r[2]);
-        store(&mut out.k, j, r[3]);
+        (ow[l], oi[l], oj[l], ok[l]) = (
+            r[0].to_array(),
+            r[1].to_array(),
+            r[2].to_array(),
+            r[3].to_array(),
+        );
     }
     for i in full..n {
         out.set(i, &one_by_one(i));
