@@ -257,6 +257,16 @@ fn largest(v: &[Vector3<f64>], w: &[Vector3<f64>]) -> f64 {
     v.iter().chain(w).fold(0.0_f64, |m, x| m.max(amax(x)))
 }
 
+/// Whether every component is finite. Folded without a branch per
+/// component (unlike `all`, which stops at the first non-finite one and so
+/// tests and branches 3 n times), which the compiler keeps in vector
+/// registers.
+fn all_finite(v: &[Vector3<f64>]) -> bool {
+    v.iter().fold(true, |ok, x| {
+        ok & x.x.is_finite() & x.y.is_finite() & x.z.is_finite()
+    })
+}
+
 /// Mass weights of the Newton unknowns (m for velocities, the principal
 /// inertias for body-frame angular velocities).
 fn anderson_weights(chain: &Chain) -> Vec<f64> {
@@ -424,12 +434,7 @@ impl StepSolver {
             state.newton_rate = (state.newton_rate * 1.2).min(1.0);
         }
         let sc = &self.scratch;
-        let finite = it.correction.is_finite()
-            && sc
-                .v1
-                .iter()
-                .chain(&sc.w1)
-                .all(|v| v.iter().all(|x| x.is_finite()));
+        let finite = it.correction.is_finite() && all_finite(&sc.v1) && all_finite(&sc.w1);
         if !it.converged && !commit_anyway {
             return Ok(false);
         }
@@ -761,6 +766,23 @@ impl StepSolver {
 mod tests {
     use super::*;
     use crate::dynamics::Simulator;
+
+    /// `all_finite` is false for a NaN or an infinity in any component of
+    /// any vector, true otherwise (and for none).
+    #[test]
+    fn all_finite_finds_any_non_finite_component() {
+        let v = vec![Vector3::new(1.0, -2.0, 0.0); 7];
+        assert!(all_finite(&v) && all_finite(&[]));
+        for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            for i in 0..v.len() {
+                for c in 0..3 {
+                    let mut w = v.clone();
+                    w[i][c] = bad;
+                    assert!(!all_finite(&w), "{bad} at {i}, {c}");
+                }
+            }
+        }
+    }
 
     /// The modified Newton iteration converges as fast as the iteration
     /// matrix S approximates the true Jacobian J of the step residual. For
