@@ -139,8 +139,19 @@ impl BlockTridiagonalLu {
     }
 }
 
-/// The right-hand sides of the chain's four systems: the two lateral
-/// planes (which share one block factor), axial and torsional.
+/// One body's rows of the chain's four systems: a right-hand side going
+/// in, or a solution coming out.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ChainRow {
+    pub plane_x: Vector2<f64>,
+    pub plane_y: Vector2<f64>,
+    pub axial: f64,
+    pub torsion: f64,
+}
+
+/// The forward-eliminated right-hand sides of the chain's four systems:
+/// the two lateral planes (which share one block factor), axial and
+/// torsional.
 pub struct ChainRhs<'a> {
     pub plane_x: &'a mut [Vector2<f64>],
     pub plane_y: &'a mut [Vector2<f64>],
@@ -152,6 +163,13 @@ pub struct ChainRhs<'a> {
 /// recurrence is a serial chain of dependent multiply-adds (latency bound),
 /// so running the four side by side in one loop lets the processor overlap
 /// them (the solve took half the time of four separate passes).
+///
+/// Each sweep carries its last row in registers: read back from the array
+/// it had just been stored to, every body's step waited on the store's
+/// forwarding (about 5 cycles) besides its own arithmetic. The right-hand
+/// side comes in and the solution goes out through closures, so that the
+/// caller's loading and unloading run inside the sweeps, in the latency's
+/// shadow, instead of as passes of their own.
 pub struct ChainFactors<'a> {
     pub lateral: &'a BlockTridiagonalLu,
     pub axial: &'a TridiagonalLu,
@@ -166,46 +184,95 @@ impl ChainFactors<'_> {
                 && b.plane_y.len() == n
                 && b.torsion.len() == n
                 && self.lateral.inv.len() == n
+                && self.lateral.lower.len() == n
+                && self.lateral.off.len() + 1 >= n
                 && self.axial.inv_pivot.len() == n
-                && self.torsion.inv_pivot.len() == n,
+                && self.axial.lower.len() == n
+                && self.axial.off.len() + 1 >= n
+                && self.torsion.inv_pivot.len() == n
+                && self.torsion.lower.len() == n
+                && self.torsion.off.len() + 1 >= n,
             "chain systems of different sizes"
         );
         n
     }
 
-    /// Forward elimination of all four.
-    pub fn forward(&self, b: ChainRhs) {
+    /// Forward elimination of all four, body `i`'s right-hand side from
+    /// `load(i)` (in order, 0 first); the eliminated rows are left in `b`
+    /// for [`backward`](Self::backward).
+    #[inline]
+    pub fn forward(&self, b: ChainRhs, load: impl Fn(usize) -> ChainRow) {
         let n = self.check(&b);
+        if n == 0 {
+            return;
+        }
+        // Every array cut to n first (no bounds checks in the loop).
+        let (px, py, pz, pt) = (
+            &mut b.plane_x[..n],
+            &mut b.plane_y[..n],
+            &mut b.axial[..n],
+            &mut b.torsion[..n],
+        );
+        let (lower, al, tl) = (
+            &self.lateral.lower[..n],
+            &self.axial.lower[..n],
+            &self.torsion.lower[..n],
+        );
+        let r = load(0);
+        let (mut x, mut y, mut z, mut t) = (r.plane_x, r.plane_y, r.axial, r.torsion);
+        (px[0], py[0], pz[0], pt[0]) = (x, y, z, t);
         for i in 1..n {
-            let l = self.lateral.lower[i];
-            let (px, py) = (b.plane_x[i - 1], b.plane_y[i - 1]);
-            b.plane_x[i] -= l * px;
-            b.plane_y[i] -= l * py;
-            b.axial[i] -= self.axial.lower[i] * b.axial[i - 1];
-            b.torsion[i] -= self.torsion.lower[i] * b.torsion[i - 1];
+            let r = load(i);
+            let l = lower[i];
+            x = r.plane_x - l * x;
+            y = r.plane_y - l * y;
+            z = r.axial - al[i] * z;
+            t = r.torsion - tl[i] * t;
+            (px[i], py[i], pz[i], pt[i]) = (x, y, z, t);
         }
     }
 
-    /// Back substitution of all four after [`forward`](Self::forward).
-    pub fn backward(&self, b: ChainRhs) {
+    /// Back substitution of all four after [`forward`](Self::forward):
+    /// body `i`'s solution to `store(i, row)`, the last body first.
+    #[inline]
+    pub fn backward(&self, b: ChainRhs, mut store: impl FnMut(usize, ChainRow)) {
         let n = self.check(&b);
         if n == 0 {
             return;
         }
         let k = n - 1;
-        b.plane_x[k] = self.lateral.inv[k] * b.plane_x[k];
-        b.plane_y[k] = self.lateral.inv[k] * b.plane_y[k];
-        b.axial[k] *= self.axial.inv_pivot[k];
-        b.torsion[k] *= self.torsion.inv_pivot[k];
+        let (px, py, pz, pt) = (
+            &b.plane_x[..n],
+            &b.plane_y[..n],
+            &b.axial[..n],
+            &b.torsion[..n],
+        );
+        let (inv, off) = (&self.lateral.inv[..n], &self.lateral.off[..k]);
+        let (a, tr) = (self.axial, self.torsion);
+        let (a_inv, a_off) = (&a.inv_pivot[..n], &a.off[..k]);
+        let (t_inv, t_off) = (&tr.inv_pivot[..n], &tr.off[..k]);
+        let mut x = inv[k] * px[k];
+        let mut y = inv[k] * py[k];
+        let mut z = pz[k] * a_inv[k];
+        let mut t = pt[k] * t_inv[k];
+        store(k, row(x, y, z, t));
         for i in (0..k).rev() {
-            let (inv, off) = (self.lateral.inv[i], self.lateral.off[i]);
-            let (px, py) = (b.plane_x[i + 1], b.plane_y[i + 1]);
-            b.plane_x[i] = inv * (b.plane_x[i] - off * px);
-            b.plane_y[i] = inv * (b.plane_y[i] - off * py);
-            let (a, t) = (self.axial, self.torsion);
-            b.axial[i] = (b.axial[i] - a.off[i] * b.axial[i + 1]) * a.inv_pivot[i];
-            b.torsion[i] = (b.torsion[i] - t.off[i] * b.torsion[i + 1]) * t.inv_pivot[i];
+            let (m, o) = (inv[i], off[i]);
+            x = m * (px[i] - o * x);
+            y = m * (py[i] - o * y);
+            z = (pz[i] - a_off[i] * z) * a_inv[i];
+            t = (pt[i] - t_off[i] * t) * t_inv[i];
+            store(i, row(x, y, z, t));
         }
+    }
+}
+
+fn row(plane_x: Vector2<f64>, plane_y: Vector2<f64>, axial: f64, torsion: f64) -> ChainRow {
+    ChainRow {
+        plane_x,
+        plane_y,
+        axial,
+        torsion,
     }
 }
 
@@ -296,18 +363,27 @@ mod tests {
             axial: &ax,
             torsion: &tor,
         };
-        f.forward(ChainRhs {
-            plane_x: &mut px,
-            plane_y: &mut py,
-            axial: &mut z,
-            torsion: &mut t,
-        });
-        f.backward(ChainRhs {
-            plane_x: &mut px,
-            plane_y: &mut py,
-            axial: &mut z,
-            torsion: &mut t,
-        });
+        let (bx, by, bz, bt) = (px.clone(), py.clone(), z.clone(), t.clone());
+        f.forward(
+            ChainRhs {
+                plane_x: &mut px,
+                plane_y: &mut py,
+                axial: &mut z,
+                torsion: &mut t,
+            },
+            |i| row(bx[i], by[i], bz[i], bt[i]),
+        );
+        let (mut sx, mut sy, mut sz, mut st) = (px.clone(), py.clone(), z.clone(), t.clone());
+        f.backward(
+            ChainRhs {
+                plane_x: &mut px,
+                plane_y: &mut py,
+                axial: &mut z,
+                torsion: &mut t,
+            },
+            |i, r| (sx[i], sy[i], sz[i], st[i]) = (r.plane_x, r.plane_y, r.axial, r.torsion),
+        );
+        let (px, py, z, t) = (sx, sy, sz, st);
         let got = [
             flat(&px),
             flat(&py),

@@ -21,7 +21,8 @@
 use nalgebra::{Matrix3, Matrix6, Vector2, Vector3, Vector6};
 
 use super::banded::{
-    BlockTridiagonal, BlockTridiagonalLu, ChainFactors, ChainRhs, Tridiagonal, TridiagonalLu,
+    BlockTridiagonal, BlockTridiagonalLu, ChainFactors, ChainRhs, ChainRow, Tridiagonal,
+    TridiagonalLu,
 };
 use crate::model::{Chain, Joint};
 
@@ -136,16 +137,21 @@ impl Rest {
         )
     }
 
-    /// Loads -[rv; rw] into the four systems and eliminates forward.
+    /// Loads -[rv; rw] into the four systems and eliminates forward (the
+    /// loading inside the sweep: see [`ChainFactors`]).
     fn forward(&mut self, rv: &[Vector3<f64>], rw: &[Vector3<f64>]) {
-        for (i, (v, w)) in rv.iter().zip(rw).enumerate() {
-            self.plane_x[i] = Vector2::new(-v.x, -w.y);
-            self.plane_y[i] = Vector2::new(-v.y, w.x);
-            self.line_z[i] = -v.z;
-            self.line_t[i] = -w.z;
-        }
+        let n = self.line_z.len();
+        let (rv, rw) = (&rv[..n], &rw[..n]);
         let (factors, rhs) = self.systems();
-        factors.forward(rhs);
+        factors.forward(rhs, |i| {
+            let (v, w) = (rv[i], rw[i]);
+            ChainRow {
+                plane_x: Vector2::new(-v.x, -w.y),
+                plane_y: Vector2::new(-v.y, w.x),
+                axial: -v.z,
+                torsion: -w.z,
+            }
+        });
     }
 
     /// The forward-eliminated right-hand side at the last body, as an
@@ -165,15 +171,16 @@ impl Rest {
         self.line_t[k] -= f[5];
     }
 
-    /// Back substitution, and the result into rv, rw.
+    /// Back substitution, and the result into rv, rw (inside the sweep).
     fn backward(&mut self, rv: &mut [Vector3<f64>], rw: &mut [Vector3<f64>]) {
+        let n = self.line_z.len();
+        let (rv, rw) = (&mut rv[..n], &mut rw[..n]);
         let (factors, rhs) = self.systems();
-        factors.backward(rhs);
-        for (i, (v, w)) in rv.iter_mut().zip(rw.iter_mut()).enumerate() {
-            let (px, py) = (self.plane_x[i], self.plane_y[i]);
-            *v = Vector3::new(px[0], py[0], self.line_z[i]);
-            *w = Vector3::new(-py[1], px[1], self.line_t[i]);
-        }
+        factors.backward(rhs, |i, r| {
+            let (px, py) = (r.plane_x, r.plane_y);
+            rv[i] = Vector3::new(px[0], py[0], r.axial);
+            rw[i] = Vector3::new(-py[1], px[1], r.torsion);
+        });
     }
 
     /// The last body's diagonal block of S_rr^-1 (the inverse of its last
