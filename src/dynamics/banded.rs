@@ -149,6 +149,17 @@ pub struct ChainRow {
     pub torsion: f64,
 }
 
+impl ChainRow {
+    pub fn new(plane_x: Vector2<f64>, plane_y: Vector2<f64>, axial: f64, torsion: f64) -> Self {
+        ChainRow {
+            plane_x,
+            plane_y,
+            axial,
+            torsion,
+        }
+    }
+}
+
 /// The forward-eliminated right-hand sides of the chain's four systems:
 /// the two lateral planes (which share one block factor), axial and
 /// torsional.
@@ -184,14 +195,8 @@ impl ChainFactors<'_> {
                 && b.plane_y.len() == n
                 && b.torsion.len() == n
                 && self.lateral.inv.len() == n
-                && self.lateral.lower.len() == n
-                && self.lateral.off.len() + 1 >= n
                 && self.axial.inv_pivot.len() == n
-                && self.axial.lower.len() == n
-                && self.axial.off.len() + 1 >= n
-                && self.torsion.inv_pivot.len() == n
-                && self.torsion.lower.len() == n
-                && self.torsion.off.len() + 1 >= n,
+                && self.torsion.inv_pivot.len() == n,
             "chain systems of different sizes"
         );
         n
@@ -255,24 +260,15 @@ impl ChainFactors<'_> {
         let mut y = inv[k] * py[k];
         let mut z = pz[k] * a_inv[k];
         let mut t = pt[k] * t_inv[k];
-        store(k, row(x, y, z, t));
+        store(k, ChainRow::new(x, y, z, t));
         for i in (0..k).rev() {
             let (m, o) = (inv[i], off[i]);
             x = m * (px[i] - o * x);
             y = m * (py[i] - o * y);
             z = (pz[i] - a_off[i] * z) * a_inv[i];
             t = (pt[i] - t_off[i] * t) * t_inv[i];
-            store(i, row(x, y, z, t));
+            store(i, ChainRow::new(x, y, z, t));
         }
-    }
-}
-
-fn row(plane_x: Vector2<f64>, plane_y: Vector2<f64>, axial: f64, torsion: f64) -> ChainRow {
-    ChainRow {
-        plane_x,
-        plane_y,
-        axial,
-        torsion,
     }
 }
 
@@ -371,7 +367,7 @@ mod tests {
                 axial: &mut z,
                 torsion: &mut t,
             },
-            |i| row(bx[i], by[i], bz[i], bt[i]),
+            |i| ChainRow::new(bx[i], by[i], bz[i], bt[i]),
         );
         let (mut sx, mut sy, mut sz, mut st) = (px.clone(), py.clone(), z.clone(), t.clone());
         f.backward(

@@ -145,12 +145,12 @@ impl Rest {
         let (factors, rhs) = self.systems();
         factors.forward(rhs, |i| {
             let (v, w) = (rv[i], rw[i]);
-            ChainRow {
-                plane_x: Vector2::new(-v.x, -w.y),
-                plane_y: Vector2::new(-v.y, w.x),
-                axial: -v.z,
-                torsion: -w.z,
-            }
+            ChainRow::new(
+                Vector2::new(-v.x, -w.y),
+                Vector2::new(-v.y, w.x),
+                -v.z,
+                -w.z,
+            )
         });
     }
 
