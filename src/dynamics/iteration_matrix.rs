@@ -24,6 +24,7 @@ use super::banded::{
     BlockTridiagonal, BlockTridiagonalLu, ChainFactors, ChainRhs, ChainRow, Tridiagonal,
     TridiagonalLu,
 };
+use super::lu6::Lu6;
 use crate::model::{Chain, Joint};
 
 /// Scales of mass, damping and stiffness in S.
@@ -240,17 +241,20 @@ pub struct IterationMatrix {
     /// The coupling block (rows: body N-2, columns: bit) and the factors of
     /// the bit's Schur complement.
     coupling: Matrix6<f64>,
-    schur: Option<nalgebra::LU<f64, nalgebra::U6, nalgebra::U6>>,
+    schur: Option<Lu6>,
     bit_preload: (f64, f64),
 }
 
 /// T = [I, -[a]x]: the displacement of a point at arm `a` for (dc, dth).
+/// (Negations here and in the bit's block by `map`: nalgebra's `Neg` of a
+/// matrix walks its element iterator, which does not unroll, about 450
+/// instructions a block rebuild; `map` is indexed loops, the same bits.)
 pub(super) fn point_map(a: &Vector3<f64>) -> nalgebra::Matrix3x6<f64> {
     let mut t = nalgebra::Matrix3x6::zeros();
     t.fixed_view_mut::<3, 3>(0, 0)
         .copy_from(&Matrix3::identity());
     t.fixed_view_mut::<3, 3>(0, 3)
-        .copy_from(&(-a.cross_matrix()));
+        .copy_from(&a.cross_matrix().map(|e| -e));
     t
 }
 
@@ -530,10 +534,7 @@ impl IterationMatrix {
         }
         let (sbb, coupling) = self.bit_blocks(&s);
         let schur = sbb - coupling.transpose() * self.g * coupling;
-        let lu = schur.lu();
-        if !lu.is_invertible() {
-            return Err(Singular);
-        }
+        let lu = Lu6::new(&schur).ok_or(Singular)?;
         self.coupling = coupling;
         self.schur = Some(lu);
         self.bit = Some(s);
@@ -579,7 +580,7 @@ impl IterationMatrix {
         let tb = point_map(&(r * (Vector3::new(0.0, 0.0, h2) - e)));
         let ta = point_map(&(s.rotation_above * Vector3::new(0.0, 0.0, -body.half_length_above)));
         sbb += tb.transpose() * k3 * tb;
-        let mut coupling = -(ta.transpose() * k3 * tb);
+        let mut coupling = (ta.transpose() * k3 * tb).map(|e| -e);
         rot += kr;
         let mut cr = coupling.fixed_view::<3, 3>(3, 3).into_owned();
         cr -= kr;
@@ -631,7 +632,7 @@ impl IterationMatrix {
         let f = self.rest.last_rhs();
         let rhs = -rb - self.coupling.transpose() * (self.g * f);
         let xb = match &self.schur {
-            Some(lu) => lu.solve(&rhs).unwrap_or_else(Vector6::zeros),
+            Some(lu) => lu.solve(&rhs),
             None => Vector6::zeros(),
         };
         self.rest.sub_last_rhs(&(self.coupling * xb));

@@ -11,6 +11,7 @@ pub mod hinges;
 pub mod iteration_matrix;
 pub mod krylov;
 pub mod lanes;
+pub mod lu6;
 pub mod predictor;
 pub mod rotation;
 pub mod simulator;
