@@ -22,7 +22,17 @@
 # one instead of sin_cos, and backward_whirl, whose wall friction's weight
 # is now a product with 1 / w instead of a quotient (each output within
 # 3.2e-7 of its range of the runs before; docs/performance.md, "2026-12-22
-# (third sitting)").
+# (third sitting)"); and on 2026-12-24 (second sitting) for the bit's
+# block kept while its rotation moves by up to 0.1 instead of 0.01 (every
+# scenario with a spinning bit on a straight string: seven CSV lines and
+# eight bag lines, vertical_string's bag but not its CSV). Each output
+# moves within the Newton tolerance's effect: against runs at tolerance
+# 1e-11, each scenario's largest miss (relative to the output's range) is
+# of the same size as before in six of the seven; in thesis_rock_bit it is
+# the last hinge's axial force, 0.48 N of 291 kN (0.11 N before); single
+# outputs elsewhere move further than before but stay as small, e.g.
+# thesis_unbalance's spin 5e-9 rad/s: docs/performance.md, "2026-12-24
+# (second part)".
 # Usage: scripts/output_hashes.sh [BINARY]
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"

@@ -100,12 +100,22 @@ impl BitState {
     /// True when S built for `self` still serves `s`: the rotations and
     /// the angular velocity near, and the terms (`is_near_terms`).
     fn is_near(&self, s: &BitState) -> bool {
-        (s.rotation - self.rotation).amax() < 1e-2
-            && (s.rotation_above - self.rotation_above).amax() < 1e-2
+        (s.rotation - self.rotation).amax() < BIT_TURN
+            && (s.rotation_above - self.rotation_above).amax() < BIT_TURN
             && (s.omega - self.omega).amax() < 0.05 * (1.0 + self.omega.amax())
             && self.is_near_terms(s)
     }
 }
+
+/// How far the bit's and its neighbour's rotation matrices may move (any
+/// entry) before the bit's block is rebuilt. The spin turns the block's
+/// centre-of-gravity terms with it; a block kept over a turn of 0.1 rad
+/// misses S^-1 J e_k at the bit by up to 0.04 (0.001 for a block built at
+/// the bit's own state; `solver`'s test of it), so each Newton iteration
+/// still gains more than 20x, and the iterations per step stay 1.04. At
+/// 12 rad/s it rebuilds every eighth step instead of at every evaluation
+/// (`docs/performance.md`, 2026-12-24, second part).
+pub(super) const BIT_TURN: f64 = 0.1;
 
 /// The decoupled systems of bodies 0..N-2.
 #[derive(Debug, Clone)]
@@ -526,8 +536,8 @@ impl IterationMatrix {
 
     /// Rebuilds the bit block for the bit's current state, unless it is
     /// close to the one it was built for (S is an approximation of the
-    /// Jacobian: a rotation of a hundredth of a radian, or a 5 % change of a
-    /// slope or contact term, does not need a new block).
+    /// Jacobian: a rotation of up to [`BIT_TURN`] (a tenth of a radian), or
+    /// a 5 % change of a slope or contact term, does not need a new block).
     pub fn set_bit_state(&mut self, s: BitState) -> Result<(), Singular> {
         if self.bit.is_some_and(|old| old.is_near(&s)) {
             return Ok(());

@@ -765,6 +765,7 @@ impl StepSolver {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::dynamics::iteration_matrix::BIT_TURN;
     use crate::dynamics::Simulator;
 
     /// `all_finite` is false for a NaN or an infinity in any component of
@@ -817,6 +818,34 @@ mod tests {
         for body in [0, 7, 15, 29] {
             jacobian_check_with(&set, 0.3, body, 0.05);
         }
+    }
+
+    /// The bit's block is kept while the bit turns by up to `BIT_TURN`:
+    /// a block that far behind the spinning bit (its centre-of-gravity
+    /// terms turned 0.1 rad away) still inverts the step's Jacobian at the
+    /// bit within the bound a block built for the bit's own state is held
+    /// to (0.05 at 30 bodies: each iteration gains at least 20x; seen
+    /// 0.039, against 0.0016 fresh).
+    #[test]
+    fn the_bits_block_a_tenth_of_a_radian_behind_still_inverts_the_jacobian() {
+        let set = ["string.segments=30".to_string()];
+        let fresh = jacobian_misses("params/default.yaml", &set, 2.0, usize::MAX, Linear::Plain);
+        let behind = jacobian_misses_behind(
+            "params/default.yaml",
+            &set,
+            2.0,
+            usize::MAX,
+            Linear::Plain,
+            0.0995,
+        );
+        for (dof, (miss, at)) in behind.iter().enumerate() {
+            assert!(
+                *miss < 0.05,
+                "the bit's unknown {dof}: off by {miss} at body {at}"
+            );
+        }
+        // The turn is felt: the block is not the fresh one.
+        assert!(fresh.iter().zip(&behind).any(|(a, b)| a.0 != b.0));
     }
 
     fn jacobian_check(segments: usize, bound: f64) {
@@ -1059,6 +1088,20 @@ mod tests {
         body: usize,
         solve: Linear,
     ) -> [(f64, usize); 6] {
+        jacobian_misses_behind(file, set, until, body, solve, 0.0)
+    }
+
+    /// As `jacobian_misses`, with the bit's block of S built for the bit
+    /// and the body above it turned back by `turn` rad about their axes
+    /// (as a spinning bit leaves a block it keeps).
+    fn jacobian_misses_behind(
+        file: &str,
+        set: &[String],
+        until: f64,
+        body: usize,
+        solve: Linear,
+        turn: f64,
+    ) -> [(f64, usize); 6] {
         let (model, state, inputs, mut solver, ctx) = saved_step(file, set, until);
         let n = model.chain.body_count();
         let h = ctx.h;
@@ -1071,6 +1114,32 @@ mod tests {
         solver.forces.freeze(&model.chain, |i| {
             (state.bodies[i].position, state.bodies[i].orientation)
         });
+        if turn != 0.0 {
+            solver.residual(&model, &inputs, &state, &ctx, 0).unwrap();
+            let eval = &solver.forces.eval;
+            let back = nalgebra::Rotation3::from_axis_angle(&Vector3::z_axis(), -turn);
+            let (r, above) = (eval.rotation[n - 1], eval.rotation[n - 2]);
+            let behind = BitState {
+                rotation: r * back.matrix(),
+                rotation_above: above * back.matrix(),
+                omega: r * solver.scratch.mid.omega.get(n - 1),
+                contact_stiffness: eval.bit.contact_stiffness,
+                contact_damping: eval.bit.contact_damping,
+                torque_slope: eval.bit.tob_slope + eval.thesis_tob_slope,
+                torque_per_weight: eval.bit.tob_per_wob,
+                weight_slope: eval.bit.wob_slope,
+            };
+            // The rule keeps this block at the true state: every entry of
+            // either rotation within BIT_TURN of the block's.
+            let moved = (behind.rotation - r)
+                .amax()
+                .max((behind.rotation_above - above).amax());
+            assert!(moved < BIT_TURN, "{moved}");
+            let mut m = iteration_matrix(&model.chain, h).unwrap();
+            m.update(&model.chain, &eval.rotation, eval.contacts(), behind, None)
+                .unwrap();
+            solver.matrices[0] = m;
+        }
         solver.residual(&model, &inputs, &state, &ctx, 0).unwrap();
         let (r0v, r0w) = (solver.scratch.rv.clone(), solver.scratch.rw.clone());
         let base_slopes = solver.forces.eval.slopes.clone();
