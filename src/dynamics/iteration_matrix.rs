@@ -536,7 +536,7 @@ impl IterationMatrix {
 
     /// Rebuilds the bit block for the bit's current state, unless it is
     /// close to the one it was built for (S is an approximation of the
-    /// Jacobian: a rotation of up to [`BIT_TURN`] (a tenth of a radian), or
+    /// Jacobian: a rotation of up to `BIT_TURN` (a tenth of a radian), or
     /// a 5 % change of a slope or contact term, does not need a new block).
     pub fn set_bit_state(&mut self, s: BitState) -> Result<(), Singular> {
         if self.bit.is_some_and(|old| old.is_near(&s)) {
