@@ -4,8 +4,8 @@
 //!
 //! Why not nalgebra's `LU` itself: it is written for any shape, and for a
 //! 6x6 its views, iterators, permutation sequence and bounds checks cost
-//! several times the arithmetic; a spinning bit's block is refactorized at
-//! most evaluations and solved at every one (`docs/performance.md`,
+//! several times the arithmetic; a spinning bit's block is refactorized
+//! every few steps and solved at every evaluation (`docs/performance.md`,
 //! 2026-12-24, second part). The test below holds this to nalgebra's
 //! results bit for bit, pivoting, zeros and singular matrices included.
 

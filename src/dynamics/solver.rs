@@ -251,6 +251,23 @@ fn step_context(
     (ctx, phase_end)
 }
 
+/// What the bit's block of S is built from, as a force evaluation and the
+/// bit's midpoint angular velocity (body frame) give it.
+#[inline]
+fn bit_state(eval: &ForceEval, omega: Vector3<f64>) -> BitState {
+    let n = eval.rotation.len();
+    BitState {
+        rotation: eval.rotation[n - 1],
+        rotation_above: eval.rotation[n - 2],
+        omega: eval.rotation[n - 1] * omega,
+        contact_stiffness: eval.bit.contact_stiffness,
+        contact_damping: eval.bit.contact_damping,
+        torque_slope: eval.bit.tob_slope + eval.thesis_tob_slope,
+        torque_per_weight: eval.bit.tob_per_wob,
+        weight_slope: eval.bit.wob_slope,
+    }
+}
+
 /// The largest component of a correction's two halves (velocities and
 /// angular velocities).
 fn largest(v: &[Vector3<f64>], w: &[Vector3<f64>]) -> f64 {
@@ -669,16 +686,7 @@ impl StepSolver {
             .evaluate(&model.chain, &model.setup, inputs, ctx, &sc.config());
         let eval = &self.forces.eval;
         let matrix = &mut self.matrices[depth];
-        let bit = BitState {
-            rotation: eval.rotation[n - 1],
-            rotation_above: eval.rotation[n - 2],
-            omega: eval.rotation[n - 1] * sc.mid.omega.get(n - 1),
-            contact_stiffness: eval.bit.contact_stiffness,
-            contact_damping: eval.bit.contact_damping,
-            torque_slope: eval.bit.tob_slope + eval.thesis_tob_slope,
-            torque_per_weight: eval.bit.tob_per_wob,
-            weight_slope: eval.bit.wob_slope,
-        };
+        let bit = bit_state(eval, sc.mid.omega.get(n - 1));
         matrix.update(&model.chain, &eval.rotation, eval.contacts(), bit, None)?;
         // Residuals in inertial components: R (J dw + h wm x J wm) - h T.
         let it = state
@@ -1122,12 +1130,7 @@ mod tests {
             let behind = BitState {
                 rotation: r * back.matrix(),
                 rotation_above: above * back.matrix(),
-                omega: r * solver.scratch.mid.omega.get(n - 1),
-                contact_stiffness: eval.bit.contact_stiffness,
-                contact_damping: eval.bit.contact_damping,
-                torque_slope: eval.bit.tob_slope + eval.thesis_tob_slope,
-                torque_per_weight: eval.bit.tob_per_wob,
-                weight_slope: eval.bit.wob_slope,
+                ..bit_state(eval, solver.scratch.mid.omega.get(n - 1))
             };
             // The rule keeps this block at the true state: every entry of
             // either rotation within BIT_TURN of the block's.
