@@ -114,7 +114,7 @@ impl SurfaceTruth {
     /// quill speed, the hook load and the height of the top hinge.
     pub fn capture(sim: &Simulator) -> SurfaceTruth {
         let eval = sim.last_forces();
-        let top = &sim.state().bodies[0];
+        let top = sim.state().bodies.get(0);
         SurfaceTruth {
             torque: if sim.setup().top_driven {
                 eval.surface_torque
@@ -183,7 +183,7 @@ impl Sample {
                         None => c.z - c0.z,
                     },
                     phi: state.spin_angle(chain, i),
-                    omega: state.bodies[i].omega.z,
+                    omega: state.bodies.omega.z[i],
                 }
             })
             .collect();
@@ -216,8 +216,8 @@ impl Sample {
             .collect();
         let (top_arm, _) = chain.bodies[0].hinge_arms();
         let (_, bot_arm) = chain.bodies[n - 1].hinge_arms();
-        let top = &state.bodies[0];
-        let bit = &state.bodies[n - 1];
+        let top = state.bodies.get(0);
+        let bit = state.bodies.get(n - 1);
         let top_arm_w = top.orientation * top_arm;
         let bot_arm_w = bit.orientation * bot_arm;
         let top_w = top.orientation * top.omega;

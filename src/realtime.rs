@@ -536,7 +536,7 @@ mod tests {
         let p = Params::default();
         let mut sim = Simulator::new(&p).unwrap();
         let mut broken = sim.state().clone();
-        broken.bodies[3].velocity.x = f64::NAN;
+        broken.bodies.velocity.x[3] = f64::NAN;
         sim.set_state(broken).unwrap();
         let status = Arc::new(Mutex::new(LoopStatus::new(0.0)));
         let (out_tx, out_rx) = mpsc::sync_channel(10_000);

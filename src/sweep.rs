@@ -194,7 +194,7 @@ pub fn run_point(
         }
         wob = wob.max(f.bit.wob);
         if 2 * k >= steps {
-            let w = s.bodies[n - 1].omega.z;
+            let w = s.bodies.omega.z[n - 1];
             lo = lo.min(w);
             hi = hi.max(w);
             sum += w;

@@ -7,94 +7,17 @@
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 use wide::f64x4;
 
+pub use super::configuration::{Config, Configuration};
 use super::contact_slopes::{ContactSlope, Slopes};
 use super::hinges::{self, HingeOut, HingeTable, Kinks, Sides};
 use super::lanes::{self, Window3, Window3Mut, LANES};
-use super::soa::{cross, mat_vec, matrix, rotation, Num, Quats, Vec3s};
-use super::state::BodyState;
+use super::soa::{cross, mat_vec, matrix, rotation, Num, Vec3s};
 use super::wall_lanes::WallLanes;
 use crate::inputs::Inputs;
 use crate::loads::rock::{thesis_torque, BitRockState};
 use crate::model::{AxisFrame, Chain, Joint, LoadSetup, Support};
 use crate::params::BitAxial;
 use crate::rig::IncidentState;
-
-/// A configuration with velocities: where the forces are evaluated. Each
-/// quantity is one array per component ([`Configuration`] owns them), so
-/// that the bodies' frames are computed four bodies at a time.
-#[derive(Debug, Clone, Copy)]
-pub struct Config<'a> {
-    pub position: &'a Vec3s,
-    pub velocity: &'a Vec3s,
-    pub orientation: &'a Quats,
-    /// Angular velocity in the body frame.
-    pub omega: &'a Vec3s,
-}
-
-/// An owned [`Config`].
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct Configuration {
-    pub position: Vec3s,
-    pub velocity: Vec3s,
-    pub orientation: Quats,
-    pub omega: Vec3s,
-}
-
-impl Configuration {
-    /// `n` bodies at the origin, at rest, unrotated.
-    pub fn new(n: usize) -> Configuration {
-        let zero = Vec3s::filled(n, Vector3::zeros());
-        Configuration {
-            position: zero.clone(),
-            velocity: zero.clone(),
-            orientation: Quats::identity(n),
-            omega: zero,
-        }
-    }
-
-    /// The configuration of `bodies`.
-    pub fn of_bodies(bodies: &[BodyState]) -> Configuration {
-        let mut c = Configuration::new(bodies.len());
-        c.set_bodies(bodies);
-        c
-    }
-
-    /// Overwrites the first `bodies.len()` bodies with `bodies`.
-    pub fn set_bodies(&mut self, bodies: &[BodyState]) {
-        for (i, b) in bodies.iter().enumerate() {
-            self.position.set(i, b.position);
-            self.velocity.set(i, b.velocity);
-            self.orientation.set(i, &b.orientation);
-            self.omega.set(i, b.omega);
-        }
-    }
-
-    /// The configuration of bodies given by their positions, velocities,
-    /// orientations and angular velocities (body frame).
-    pub fn from_slices(
-        position: &[Vector3<f64>],
-        velocity: &[Vector3<f64>],
-        orientation: &[UnitQuaternion<f64>],
-        omega: &[Vector3<f64>],
-    ) -> Configuration {
-        let n = position.len();
-        Configuration {
-            position: Vec3s::from_fn(n, |i| position[i]),
-            velocity: Vec3s::from_fn(n, |i| velocity[i]),
-            orientation: Quats::from_fn(n, |i| orientation[i]),
-            omega: Vec3s::from_fn(n, |i| omega[i]),
-        }
-    }
-
-    pub fn view(&self) -> Config<'_> {
-        Config {
-            position: &self.position,
-            velocity: &self.velocity,
-            orientation: &self.orientation,
-            omega: &self.omega,
-        }
-    }
-}
 
 /// Time-dependent context of one evaluation.
 #[derive(Debug, Clone, Copy)]
@@ -1412,7 +1335,8 @@ mod tests {
             let b = &state.bodies;
             let position: Vec<_> = (0..n)
                 .map(|i| {
-                    b[i].position + Vector3::new(wobble(i, 0), wobble(i, 1), wobble(i, 2)) * 1e-3
+                    b.position.get(i)
+                        + Vector3::new(wobble(i, 0), wobble(i, 1), wobble(i, 2)) * 1e-3
                 })
                 .collect();
             let velocity: Vec<_> = (0..n)
@@ -1422,7 +1346,7 @@ mod tests {
                 .map(|i| {
                     let turn =
                         Vector3::new(wobble(i, 6) * 1e-2, wobble(i, 7) * 1e-2, wobble(i, 8) * 3.0);
-                    b[i].orientation * expmap(turn)
+                    b.orientation.get(i) * expmap(turn)
                 })
                 .collect();
             let omega: Vec<_> = (0..n)
@@ -1537,7 +1461,8 @@ mod tests {
             let b = &state.bodies;
             let position: Vec<_> = (0..n)
                 .map(|i| {
-                    b[i].position + Vector3::new(wobble(i, 0), wobble(i, 1), wobble(i, 2)) * 0.03
+                    b.position.get(i)
+                        + Vector3::new(wobble(i, 0), wobble(i, 1), wobble(i, 2)) * 0.03
                 })
                 .collect();
             let velocity: Vec<_> = (0..n)
@@ -1546,7 +1471,7 @@ mod tests {
                     _ => Vector3::new(wobble(i, 3), wobble(i, 4), wobble(i, 5)) * 0.2,
                 })
                 .collect();
-            let orientation: Vec<_> = (0..n).map(|i| b[i].orientation).collect();
+            let orientation: Vec<_> = (0..n).map(|i| b.orientation.get(i)).collect();
             let omega: Vec<_> = (0..n)
                 .map(|i| match i % 9 {
                     0 => Vector3::zeros(),

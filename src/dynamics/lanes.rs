@@ -89,6 +89,59 @@ pub fn window_mut(a: &mut [f64], from: usize, count: usize) -> &mut [[f64; LANES
     &mut a[from..].as_chunks_mut::<LANES>().0[..count]
 }
 
+/// For every entry i < n: `outs[..][i] = f(ins[..][i], outs[..][i])`,
+/// four entries at a time, the last partial four through a copy padded
+/// with zeros (its padding lanes are computed and dropped). Each lane
+/// rounds as the scalar code does, so this is the scalar loop bit for
+/// bit; what it buys is the vector lanes for any n (the compiler's own
+/// vectorisation of such loops does 16 entries a turn and leaves up to 15
+/// to a scalar tail, most of a 30-body chain). `f` may ignore the old
+/// outputs (their loads are then dropped).
+#[inline(always)]
+pub fn map_lanes<const A: usize, const B: usize>(
+    n: usize,
+    ins: [&[f64]; A],
+    mut outs: [&mut [f64]; B],
+    f: impl Fn([f64x4; A], [f64x4; B]) -> [f64x4; B],
+) {
+    let n = ins
+        .iter()
+        .map(|a| a.len())
+        .chain(outs.iter().map(|a| a.len()))
+        .fold(n, usize::min);
+    let count = n / LANES;
+    {
+        let ins = ins.map(|a| window(a, 0, count));
+        let mut outs = outs.each_mut().map(|a| window_mut(a, 0, count));
+        for l in 0..count {
+            let r = f(
+                ins.map(|a| f64x4::new(a[l])),
+                std::array::from_fn(|k| f64x4::new(outs[k][l])),
+            );
+            for (o, r) in outs.iter_mut().zip(r) {
+                o[l] = r.to_array();
+            }
+        }
+    }
+    let from = count * LANES;
+    if from < n {
+        // Entry by entry (a copy of a run-time length is a call to memcpy).
+        let pad =
+            |a: &[f64]| f64x4::new(std::array::from_fn(|k| a.get(from + k).map_or(0.0, |x| *x)));
+        let r = f(
+            ins.map(|a| pad(&a[..n])),
+            std::array::from_fn(|k| pad(&outs[k][..n])),
+        );
+        for (o, r) in outs.iter_mut().zip(r) {
+            for (k, x) in r.to_array().into_iter().enumerate() {
+                if from + k < n {
+                    o[from + k] = x;
+                }
+            }
+        }
+    }
+}
+
 /// The windows (see [`window`]) of a `Vec3s`'s three components.
 #[derive(Clone, Copy)]
 pub struct Window3<'a>([&'a [[f64; LANES]]; 3]);
@@ -213,21 +266,14 @@ fn series_long(x2: f64x4) -> (f64x4, f64x4) {
     (c, sinc)
 }
 
-/// For every body i < n, `out[i] = q(i) exp(w[i] s)`, renormalised as the
+/// For every body i < n, `out[i] = q[i] exp(w[i] s)`, renormalised as the
 /// step's commit does (q (3 - |q|^2) / 2) when `renormalise`; four bodies
 /// at a time, the rest (and any lane whose rotation is beyond the long series'
 /// range) one at a time through `rotation::expmap`.
-pub fn turn_all(
-    q: impl Fn(usize) -> UnitQuaternion<f64>,
-    w: &Vec3s,
-    n: usize,
-    s: f64,
-    renormalise: bool,
-    out: &mut Quats,
-) {
-    let n = n.min(w.len()).min(out.len());
+pub fn turn_all(q: &Quats, w: &Vec3s, n: usize, s: f64, renormalise: bool, out: &mut Quats) {
+    let n = n.min(w.len()).min(out.len()).min(q.len());
     let one_by_one = |i: usize| {
-        let q1 = q(i) * expmap(w.get(i) * s);
+        let q1 = q.get(i) * expmap(w.get(i) * s);
         if renormalise {
             let q1 = q1.into_inner();
             UnitQuaternion::new_unchecked(q1 * (0.5 * (3.0 - q1.norm_squared())))
@@ -235,37 +281,11 @@ pub fn turn_all(
             q1
         }
     };
-    let full = n / LANES * LANES;
     let sv = f64x4::splat(s);
-    // Whole lanes cut to their count first (see `window`).
-    let count = full / LANES;
-    let wl3 = Window3::new(w, 0, count);
-    let (ow, oi, oj, ok) = (
-        window_mut(&mut out.w, 0, count),
-        window_mut(&mut out.i, 0, count),
-        window_mut(&mut out.j, 0, count),
-        window_mut(&mut out.k, 0, count),
-    );
-    for (l, j) in (0..full).step_by(LANES).enumerate() {
-        let wl = wl3.get(l);
-        let th = [wl[0] * sv, wl[1] * sv, wl[2] * sv];
-        let Some(e) = expmap_series(th) else {
-            for (k, i) in (j..j + LANES).enumerate() {
-                let q1 = one_by_one(i);
-                (ow[l][k], oi[l][k], oj[l][k], ok[l][k]) = (q1.w, q1.i, q1.j, q1.k);
-            }
-            continue;
-        };
-        let qs = [q(j), q(j + 1), q(j + 2), q(j + 3)];
-        let comp = |f: &dyn Fn(&Quaternion<f64>) -> f64| {
-            f64x4::new([f(&qs[0]), f(&qs[1]), f(&qs[2]), f(&qs[3])])
-        };
-        let a = [
-            comp(&|q| q.w),
-            comp(&|q| q.i),
-            comp(&|q| q.j),
-            comp(&|q| q.k),
-        ];
+    // q a exp(w s) for four bodies (None where a lane is beyond the
+    // series' range: those bodies then turn one at a time).
+    let turn = |w: V3, a: Q4| {
+        let e = expmap_series([w[0] * sv, w[1] * sv, w[2] * sv])?;
         let mut r = mul(a, e);
         if renormalise {
             // nalgebra's |q|^2 over (i, j, k, w): (i i + k k) + (j j + w w).
@@ -273,15 +293,68 @@ pub fn turn_all(
             let f = f64x4::splat(0.5) * (f64x4::splat(3.0) - n2);
             r = [r[0] * f, r[1] * f, r[2] * f, r[3] * f];
         }
-        (ow[l], oi[l], oj[l], ok[l]) = (
-            r[0].to_array(),
-            r[1].to_array(),
-            r[2].to_array(),
-            r[3].to_array(),
-        );
+        Some(r)
+    };
+    // Whole lanes cut to their count first (see `window`).
+    let count = n / LANES;
+    let wl3 = Window3::new(w, 0, count);
+    let (qw, qi, qj, qk) = (
+        window(&q.w, 0, count),
+        window(&q.i, 0, count),
+        window(&q.j, 0, count),
+        window(&q.k, 0, count),
+    );
+    let (ow, oi, oj, ok) = (
+        window_mut(&mut out.w, 0, count),
+        window_mut(&mut out.i, 0, count),
+        window_mut(&mut out.j, 0, count),
+        window_mut(&mut out.k, 0, count),
+    );
+    for l in 0..count {
+        let a = [qw[l], qi[l], qj[l], qk[l]].map(f64x4::new);
+        let r = match turn(wl3.get(l), a) {
+            Some(r) => r.map(|x| x.to_array()),
+            None => {
+                let q1: [UnitQuaternion<f64>; LANES] =
+                    std::array::from_fn(|k| one_by_one(l * LANES + k));
+                [q1.map(|q| q.w), q1.map(|q| q.i), q1.map(|q| q.j), q1.map(|q| q.k)]
+            }
+        };
+        (ow[l], oi[l], oj[l], ok[l]) = (r[0], r[1], r[2], r[3]);
     }
-    for i in full..n {
-        out.set(i, &one_by_one(i));
+    // The last partial lane, padded with still bodies (w = 0, q = 1; each
+    // lane's arithmetic is its own, so the padding changes nothing in
+    // the others), rather than each body through the scalar map.
+    let from = count * LANES;
+    if from < n {
+        let pad = |a: &[f64], fill: f64| {
+            let mut four = [fill; LANES];
+            for (k, x) in a[from..n].iter().enumerate() {
+                four[k] = *x;
+            }
+            f64x4::new(four)
+        };
+        let wl = [pad(&w.x, 0.0), pad(&w.y, 0.0), pad(&w.z, 0.0)];
+        let a = [
+            pad(&q.w, 1.0),
+            pad(&q.i, 0.0),
+            pad(&q.j, 0.0),
+            pad(&q.k, 0.0),
+        ];
+        match turn(wl, a) {
+            Some(r) => {
+                let r = r.map(|x| x.to_array());
+                for (k, i) in (from..n).enumerate() {
+                    let q1 = Quaternion::new(r[0][k], r[1][k], r[2][k], r[3][k]);
+                    out.set(i, &UnitQuaternion::new_unchecked(q1));
+                }
+            }
+            None => {
+                for i in from..n {
+                    out.set(i, &one_by_one(i));
+                }
+            }
+        }
     }
 }
 
@@ -315,6 +388,31 @@ mod tests {
         }
     }
 
+    /// `map_lanes` computes every entry as the scalar loop does, bit for
+    /// bit, reads the old outputs, and writes nothing beyond n, for counts
+    /// from none through several whole lanes and a partial one.
+    #[test]
+    fn the_lanes_map_is_the_scalar_loop() {
+        for n in 0..11 {
+            let a: Vec<f64> = (0..12).map(|i| (i as f64 * 0.37).sin() * 1e3).collect();
+            let b: Vec<f64> = (0..12).map(|i| (i as f64 * 1.1).cos() / 7.0).collect();
+            let (mut x, mut y) = (vec![-1.5; 12], vec![f64::NAN; 12]);
+            let x0 = x.clone();
+            map_lanes(n, [&a, &b], [&mut x, &mut y], |[a, b], [x, _]| {
+                [x + (a + b) * f64x4::splat(0.5), a * b - a]
+            });
+            for i in 0..12 {
+                let (want_x, want_y) = if i < n {
+                    (x0[i] + (a[i] + b[i]) * 0.5, a[i] * b[i] - a[i])
+                } else {
+                    (-1.5, f64::NAN)
+                };
+                assert_eq!(x[i].to_bits(), want_x.to_bits(), "n {n}, entry {i}");
+                assert_eq!(y[i].to_bits(), want_y.to_bits(), "n {n}, entry {i}");
+            }
+        }
+    }
+
     /// `turn_all` gives the scalar update bit for bit, for spins from
     /// still to beyond the series' range (where a lane falls back), with
     /// and without the renormalisation, over a count of bodies that leaves
@@ -340,7 +438,7 @@ mod tests {
                 let s = 5e-4;
                 let mut out = Quats::identity(n);
                 turn_all(
-                    |i| q[i],
+                    &Quats::from_fn(n, |i| q[i]),
                     &Vec3s::from_fn(n, |i| w[i]),
                     n,
                     s,

@@ -4,6 +4,7 @@
 
 pub mod anderson;
 pub mod banded;
+pub mod configuration;
 pub mod contact_slopes;
 pub mod curved_matrix;
 pub mod forces;

@@ -5,7 +5,8 @@
 
 use nalgebra::Vector3;
 
-use super::forces::{Configuration, ForceEval};
+use super::forces::ForceEval;
+use super::soa::Vec3s;
 use super::solver::{SolverSettings, SolverStats, StepError, StepSolver};
 use super::state::State;
 use crate::inputs::Inputs;
@@ -74,10 +75,9 @@ impl Simulator {
             // does, at rest (turning, the rock law's cutting over the
             // step already eases the bit's load).
             let mut at_rest = sim.state.clone();
-            for b in &mut at_rest.bodies {
-                b.omega = Vector3::zeros();
-                b.velocity = Vector3::zeros();
-            }
+            let n = at_rest.bodies.len();
+            at_rest.bodies.omega = Vec3s::filled(n, Vector3::zeros());
+            at_rest.bodies.velocity = Vec3s::filled(n, Vector3::zeros());
             sim.solver.evaluate_at(&sim.model, &inputs, &at_rest);
             let eval = sim.solver.last_forces();
             let tare = eval.top_axial_force + eval.bit_axial_load(&sim.model.setup);
@@ -155,8 +155,7 @@ impl Simulator {
     /// Energy of the current state (J): kinetic, elastic, gravitational and
     /// the potential of constant end forces.
     pub fn energy(&self) -> f64 {
-        let owned = Configuration::of_bodies(&self.state.bodies);
-        let cfg = owned.view();
+        let cfg = self.state.bodies.view();
         super::forces::energy(
             &self.model.chain,
             &self.model.setup,
@@ -188,7 +187,7 @@ impl Simulator {
     pub(crate) fn update_rig(&mut self) -> Inputs {
         if let Some(td) = &self.model.top_drive {
             let h = self.solver.settings().time_step;
-            let omega = self.state.bodies[0].omega.z;
+            let omega = self.state.bodies.omega.z[0];
             let string_torque = self
                 .solver
                 .last_forces()
@@ -242,8 +241,8 @@ impl Simulator {
             Incident::FrictionChange { factor } => inc.bit_friction = factor,
             Incident::StuckBit { holding_torque } => {
                 // Stuck where it is; already stuck, only the hold changes.
-                let bit = &self.state.bodies[chain.body_count() - 1];
-                let orientation = inc.stuck.map_or(bit.orientation, |s| s.orientation);
+                let bit = self.state.bodies.orientation.get(chain.body_count() - 1);
+                let orientation = inc.stuck.map_or(bit, |s| s.orientation);
                 inc.stuck = Some(StuckBit {
                     orientation,
                     holding_torque,
@@ -279,9 +278,11 @@ pub fn set_spin(chain: &Chain, state: &mut State, spin: f64) {
     if spin == 0.0 {
         return;
     }
-    for (b, body) in state.bodies.iter_mut().zip(&chain.bodies) {
+    for (i, body) in chain.bodies.iter().enumerate() {
+        let mut b = state.bodies.get(i);
         b.omega = Vector3::new(0.0, 0.0, spin);
         let e = b.orientation * body.cg_offset;
         b.velocity = (b.orientation * b.omega).cross(&e);
+        state.bodies.set(i, &b);
     }
 }

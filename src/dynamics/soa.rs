@@ -77,6 +77,22 @@ impl Vec3s {
         self.x.is_empty()
     }
 
+    /// Whether every component is finite. Folded without a branch per
+    /// entry (unlike `all`, which stops at the first non-finite one and
+    /// so tests and branches each time), which the compiler keeps in
+    /// vector registers.
+    pub fn is_finite(&self) -> bool {
+        let finite = |a: &[f64]| a.iter().fold(true, |ok, x| ok & x.is_finite());
+        finite(&self.x) & finite(&self.y) & finite(&self.z)
+    }
+
+    /// Appends `v`.
+    pub fn push(&mut self, v: Vector3<f64>) {
+        self.x.push(v.x);
+        self.y.push(v.y);
+        self.z.push(v.z);
+    }
+
     /// The vectors `v(0)..v(n-1)`.
     pub fn from_fn(n: usize, v: impl Fn(usize) -> Vector3<f64>) -> Vec3s {
         let mut out = Vec3s::filled(n, Vector3::zeros());
@@ -121,8 +137,28 @@ impl Quats {
         self.w.len()
     }
 
+    /// The first `n` entries of each component (`QuatsView::get` then
+    /// indexes them without a bounds check per component).
+    #[inline]
+    pub fn first(&self, n: usize) -> QuatsView<'_> {
+        QuatsView {
+            w: &self.w[..n],
+            i: &self.i[..n],
+            j: &self.j[..n],
+            k: &self.k[..n],
+        }
+    }
+
     pub fn is_empty(&self) -> bool {
         self.w.is_empty()
+    }
+
+    /// Appends `q`.
+    pub fn push(&mut self, q: &UnitQuaternion<f64>) {
+        self.w.push(q.w);
+        self.i.push(q.i);
+        self.j.push(q.j);
+        self.k.push(q.k);
     }
 
     /// The quaternions `q(0)..q(n-1)`.
@@ -132,6 +168,23 @@ impl Quats {
             out.set(i, &q(i));
         }
         out
+    }
+}
+
+/// The first entries of a [`Quats`], each component cut to the same count.
+#[derive(Debug, Clone, Copy)]
+pub struct QuatsView<'a> {
+    w: &'a [f64],
+    i: &'a [f64],
+    j: &'a [f64],
+    k: &'a [f64],
+}
+
+impl QuatsView<'_> {
+    #[inline]
+    pub fn get(&self, at: usize) -> UnitQuaternion<f64> {
+        let q = Quaternion::new(self.w[at], self.i[at], self.j[at], self.k[at]);
+        UnitQuaternion::new_unchecked(q)
     }
 }
 

@@ -19,8 +19,9 @@
 //! linear part and has no numerical damping, so energy oscillates without
 //! drift when the dampers are off.
 
-use nalgebra::{Quaternion, UnitQuaternion, Vector3};
+use nalgebra::Vector3;
 use thiserror::Error;
+use wide::f64x4;
 
 use super::anderson::{self, Anderson};
 use super::forces::{Config, Configuration, ForceEval, Forces, StepContext};
@@ -118,8 +119,10 @@ struct Iteration {
 /// Per-body unknowns, midpoint configuration and residual of a step.
 #[derive(Debug, Clone)]
 struct Scratch {
-    v1: Vec<Vector3<f64>>,
-    w1: Vec<Vector3<f64>>,
+    /// The unknowns, per component like the state's bodies, so that the
+    /// predictor, the midpoint and the commit run in vector lanes.
+    v1: Vec3s,
+    w1: Vec3s,
     /// The midpoint configuration (per component: see `Config`).
     mid: Configuration,
     rv: Vec<Vector3<f64>>,
@@ -138,8 +141,8 @@ struct Scratch {
 impl Scratch {
     fn new(n: usize) -> Scratch {
         Scratch {
-            v1: vec![Vector3::zeros(); n],
-            w1: vec![Vector3::zeros(); n],
+            v1: Vec3s::filled(n, Vector3::zeros()),
+            w1: Vec3s::filled(n, Vector3::zeros()),
             mid: Configuration::new(n),
             rv: vec![Vector3::zeros(); n],
             rw: vec![Vector3::zeros(); n],
@@ -236,7 +239,7 @@ fn step_context(
         // Only the thesis's resistant torque reads the bit's angle (an
         // atan2 each step otherwise spent for nothing).
         bit_angle: if model.setup.thesis_torque.is_some() {
-            state.spin_angle(&model.chain, n - 1) + 0.5 * h * state.bodies[n - 1].omega.z
+            state.spin_angle(&model.chain, n - 1) + 0.5 * h * state.bodies.omega.z[n - 1]
         } else {
             0.0
         },
@@ -272,16 +275,6 @@ fn bit_state(eval: &ForceEval, omega: Vector3<f64>) -> BitState {
 /// angular velocities).
 fn largest(v: &[Vector3<f64>], w: &[Vector3<f64>]) -> f64 {
     v.iter().chain(w).fold(0.0_f64, |m, x| m.max(amax(x)))
-}
-
-/// Whether every component is finite. Folded without a branch per
-/// component (unlike `all`, which stops at the first non-finite one and so
-/// tests and branches 3 n times), which the compiler keeps in vector
-/// registers.
-fn all_finite(v: &[Vector3<f64>]) -> bool {
-    v.iter().fold(true, |ok, x| {
-        ok & x.x.is_finite() & x.y.is_finite() & x.z.is_finite()
-    })
 }
 
 /// Mass weights of the Newton unknowns (m for velocities, the principal
@@ -353,7 +346,7 @@ impl StepSolver {
     pub fn evaluate_at(&mut self, model: &Model, inputs: &Inputs, state: &State) {
         let n = model.chain.body_count();
         let sc = &mut self.scratch;
-        sc.mid.set_bodies(&state.bodies);
+        sc.mid.clone_from(&state.bodies);
         let ctx = StepContext {
             t0: state.time,
             h: self.settings.time_step,
@@ -436,8 +429,9 @@ impl StepSolver {
         let (ctx, phase_end) = step_context(model, inputs, state, t0, h);
         self.predict(state, h);
         self.forces.record_slopes = self.carry_slopes[depth];
+        let bodies = &state.bodies;
         self.forces.freeze(&model.chain, |i| {
-            (state.bodies[i].position, state.bodies[i].orientation)
+            (bodies.position.get(i), bodies.orientation.get(i))
         });
         let it = self.iterate(model, inputs, state, &ctx, depth);
         self.forces.thaw();
@@ -451,7 +445,7 @@ impl StepSolver {
             state.newton_rate = (state.newton_rate * 1.2).min(1.0);
         }
         let sc = &self.scratch;
-        let finite = it.correction.is_finite() && all_finite(&sc.v1) && all_finite(&sc.w1);
+        let finite = it.correction.is_finite() && sc.v1.is_finite() && sc.w1.is_finite();
         if !it.converged && !commit_anyway {
             return Ok(false);
         }
@@ -475,16 +469,18 @@ impl StepSolver {
         let scale = h / state.last_step;
         let sc = &mut self.scratch;
         let n = state.bodies.len();
-        let [pvx, pvy, pvz] = state.history_v.next(n);
-        let [pwx, pwy, pwz] = state.history_w.next(n);
-        let (bodies, v1, w1) = (&state.bodies[..n], &mut sc.v1[..n], &mut sc.w1[..n]);
-        for i in 0..n {
-            let (pv, pw) = (
-                Vector3::new(pvx[i], pvy[i], pvz[i]),
-                Vector3::new(pwx[i], pwy[i], pwz[i]),
-            );
-            v1[i] = bodies[i].velocity + pv * scale;
-            w1[i] = bodies[i].omega + pw * scale;
+        let b = &state.bodies;
+        let pairs = [
+            (&mut sc.v1, &b.velocity, state.history_v.next(n)),
+            (&mut sc.w1, &b.omega, state.history_w.next(n)),
+        ];
+        let scale4 = f64x4::splat(scale);
+        for (unknown, start, change) in pairs {
+            let (ux, uy, uz) = unknown.first_mut(n);
+            let (sx, sy, sz) = start.first(n);
+            for ((u, s), d) in [(ux, sx), (uy, sy), (uz, sz)].into_iter().zip(change) {
+                lanes::map_lanes(n, [s, d], [u], |[s, d], _| [s + d * scale4]);
+            }
         }
     }
 
@@ -608,15 +604,14 @@ impl StepSolver {
     /// Adds the Newton correction (rv, rw) to the unknowns.
     fn correct(&mut self) {
         let sc = &mut self.scratch;
-        let it = sc
-            .v1
-            .iter_mut()
-            .zip(sc.w1.iter_mut())
-            .zip(sc.rv.iter().zip(&sc.rw))
-            .zip(&self.forces.eval.rotation);
-        for (((v1, w1), (dv, dw)), r) in it {
-            *v1 += dv;
-            *w1 += r.tr_mul(dw);
+        let n = sc.rv.len();
+        let (rv, rw, rot) = (&sc.rv[..n], &sc.rw[..n], &self.forces.eval.rotation[..n]);
+        let (vx, vy, vz) = sc.v1.first_mut(n);
+        let (wx, wy, wz) = sc.w1.first_mut(n);
+        for i in 0..n {
+            let (dv, dw) = (rv[i], rot[i].tr_mul(&rw[i]));
+            (vx[i], vy[i], vz[i]) = (vx[i] + dv.x, vy[i] + dv.y, vz[i] + dv.z);
+            (wx[i], wy[i], wz[i]) = (wx[i] + dw.x, wy[i] + dw.y, wz[i] + dw.z);
         }
     }
 
@@ -625,13 +620,13 @@ impl StepSolver {
         let sc = &mut self.scratch;
         let rot = &self.forces.eval.rotation;
         let (v1, w1, rv, rw) = (&sc.v1, &sc.w1, &sc.rv, &sc.rw);
-        anderson::pack(&mut sc.x_flat, |i| (v1[i], w1[i]));
+        anderson::pack(&mut sc.x_flat, |i| (v1.get(i), w1.get(i)));
         anderson::pack(&mut sc.f_flat, |i| (rv[i], rot[i].transpose() * rw[i]));
         self.anderson.update(&mut sc.x_flat, &sc.f_flat);
         let (v1, w1) = (&mut sc.v1, &mut sc.w1);
         anderson::unpack(&sc.x_flat, |i, v, w| {
-            v1[i] = v;
-            w1[i] = w;
+            v1.set(i, v);
+            w1.set(i, w);
         });
     }
 
@@ -640,27 +635,25 @@ impl StepSolver {
         let sc = &mut self.scratch;
         let mid = &mut sc.mid;
         let n = state.bodies.len();
-        // Each array cut to n entries first, so that the loop keeps their
-        // addresses in registers and indexes without bounds checks.
-        let (bodies, v1, w1) = (&state.bodies[..n], &sc.v1[..n], &sc.w1[..n]);
-        let (vx, vy, vz) = mid.velocity.first_mut(n);
-        let (wx, wy, wz) = mid.omega.first_mut(n);
-        let (xx, xy, xz) = mid.position.first_mut(n);
-        for i in 0..n {
-            let b = &bodies[i];
-            let vm = (b.velocity + v1[i]) * 0.5;
-            let wm = (b.omega + w1[i]) * 0.5;
-            let xm = b.position + vm * (0.5 * h);
-            (vx[i], vy[i], vz[i]) = (vm.x, vm.y, vm.z);
-            (wx[i], wy[i], wz[i]) = (wm.x, wm.y, wm.z);
-            (xx[i], xy[i], xz[i]) = (xm.x, xm.y, xm.z);
+        let b = &state.bodies;
+        // vm = (v + v1) / 2, xm = x + h/2 vm, wm = (w + w1) / 2, component
+        // by component (in vector lanes).
+        let (vm, xm) = (mid.velocity.first_mut(n), mid.position.first_mut(n));
+        let (v, x, v1) = (b.velocity.first(n), b.position.first(n), sc.v1.first(n));
+        let velocity = [(vm.0, xm.0, v.0, x.0, v1.0), (vm.1, xm.1, v.1, x.1, v1.1)];
+        let (half, half_h) = (f64x4::splat(0.5), f64x4::splat(0.5 * h));
+        for (vm, xm, v, x, v1) in velocity.into_iter().chain([(vm.2, xm.2, v.2, x.2, v1.2)]) {
+            lanes::map_lanes(n, [v, x, v1], [vm, xm], |[v, x, v1], _| {
+                let vm = (v + v1) * half;
+                [vm, x + vm * half_h]
+            });
         }
+        mean(&mut mid.omega, &b.omega, &sc.w1, n);
         // qm = q exp(h wm / 2), four bodies at a time.
-        let bodies = &state.bodies;
         lanes::turn_all(
-            |i| bodies[i].orientation,
+            &b.orientation,
             &mid.omega,
-            bodies.len(),
+            n,
             0.5 * h,
             false,
             &mut mid.orientation,
@@ -689,25 +682,22 @@ impl StepSolver {
         let bit = bit_state(eval, sc.mid.omega.get(n - 1));
         matrix.update(&model.chain, &eval.rotation, eval.contacts(), bit, None)?;
         // Residuals in inertial components: R (J dw + h wm x J wm) - h T.
-        let it = state
-            .bodies
-            .iter()
-            .zip(&model.chain.bodies)
-            .zip(sc.v1.iter().zip(&sc.w1))
-            .zip(eval.rotation.iter())
-            .zip(eval.force.iter().zip(&eval.torque))
-            .zip(sc.rv.iter_mut().zip(sc.rw.iter_mut()));
-        let om = &sc.mid.omega;
-        let (ox, oy, oz) = om.first(n);
-        for (i, (((((b, body), (v1, w1)), r), (f, t)), (rv, rw))) in it.enumerate() {
-            let wm = Vector3::new(ox[i], oy[i], oz[i]);
-            let seg = &body.segment;
+        // Every array cut to n first (no bounds checks in the loop).
+        let b = &state.bodies;
+        let (v, w) = (b.velocity.first(n), b.omega.first(n));
+        let (v1, w1, wm) = (sc.v1.first(n), sc.w1.first(n), sc.mid.omega.first(n));
+        let (rot, force, torque) = (&eval.rotation[..n], &eval.force[..n], &eval.torque[..n]);
+        let (rv, rw, bodies) = (&mut sc.rv[..n], &mut sc.rw[..n], &model.chain.bodies[..n]);
+        let at = |a: (&[f64], &[f64], &[f64]), i: usize| Vector3::new(a.0[i], a.1[i], a.2[i]);
+        for i in 0..n {
+            let wm = at(wm, i);
+            let seg = &bodies[i].segment;
             let (m, jt, jp) = (seg.mass, seg.transverse_inertia, seg.polar_inertia);
-            *rv = (v1 - b.velocity) * m - f * h;
+            rv[i] = (at(v1, i) - at(v, i)) * m - force[i] * h;
             let jwm = Vector3::new(jt * wm.x, jt * wm.y, jp * wm.z);
-            let dw = w1 - b.omega;
+            let dw = at(w1, i) - at(w, i);
             let body = Vector3::new(jt * dw.x, jt * dw.y, jp * dw.z) + wm.cross(&jwm) * h;
-            *rw = r * body - t * h;
+            rw[i] = rot[i] * body - torque[i] * h;
         }
         Ok(())
     }
@@ -718,55 +708,64 @@ impl StepSolver {
     fn commit(&mut self, chain: &Chain, state: &mut State, h: f64, phase_end: f64) {
         let sc = &mut self.scratch;
         let n = state.bodies.len();
-        let (bodies, w1) = (&state.bodies[..n], &sc.w1[..n]);
-        let (wx, wy, wz) = sc.w_commit.first_mut(n);
-        for i in 0..n {
-            let wm = (bodies[i].omega + w1[i]) * 0.5;
-            (wx[i], wy[i], wz[i]) = (wm.x, wm.y, wm.z);
-        }
+        mean(&mut sc.w_commit, &state.bodies.omega, &sc.w1, n);
         // q1 = q exp(h wm), four bodies at a time, back to unit length: the
         // product of two unit quaternions is off by e ~ 1e-16, and
         // q (3 - |q|^2) / 2 has norm 1 - O(e^2), without the square root
         // and division of a full normalisation.
-        let bodies = &state.bodies;
+        let st = &mut *state;
         lanes::turn_all(
-            |i| bodies[i].orientation,
+            &st.bodies.orientation,
             &sc.w_commit,
-            bodies.len(),
+            n,
             h,
             true,
             &mut sc.q_commit,
         );
-        let st = &mut *state;
-        // Every array cut to n entries first (addresses in registers, no
-        // bounds checks in the loop).
-        let [dvx, dvy, dvz] = st.history_v.actual_mut(n);
-        let [dwx, dwy, dwz] = st.history_w.actual_mut(n);
-        let (bodies, wraps) = (&mut st.bodies[..n], &mut st.half_turn_wraps[..n]);
-        let (v1, w1) = (&sc.v1[..n], &sc.w1[..n]);
-        let qc = &sc.q_commit;
-        let (qw, qi, qj, qk) = (&qc.w[..n], &qc.i[..n], &qc.j[..n], &qc.k[..n]);
-        for i in 0..n {
-            let b = &mut bodies[i];
-            let q1 = Quaternion::new(qw[i], qi[i], qj[i], qk[i]);
-            let q1 = UnitQuaternion::new_unchecked(q1);
-            let (v1, w1) = (v1[i], w1[i]);
-            let vm = (b.velocity + v1) * 0.5;
-            let (old, new) = (chain.spin_wk(i, &b.orientation), chain.spin_wk(i, &q1));
-            count_wraps(old, new, &mut wraps[i]);
-            let (dv, dw) = (v1 - b.velocity, w1 - b.omega);
-            (dvx[i], dvy[i], dvz[i]) = (dv.x, dv.y, dv.z);
-            (dwx[i], dwy[i], dwz[i]) = (dw.x, dw.y, dw.z);
-            b.position += vm * h;
-            b.velocity = v1;
-            b.orientation = q1;
-            b.omega = w1;
+        // Every array cut to n first (no bounds checks in the loop).
+        let (old, new) = (st.bodies.orientation.first(n), sc.q_commit.first(n));
+        for (i, wraps) in st.half_turn_wraps[..n].iter_mut().enumerate() {
+            let (a, b) = (chain.spin_wk(i, &old.get(i)), chain.spin_wk(i, &new.get(i)));
+            count_wraps(a, b, wraps);
         }
+        // The predictor's history (v1 - v), and x1 = x + h (v + v1) / 2,
+        // component by component (in vector lanes).
+        let b = &mut st.bodies;
+        let (x, v, v1) = (b.position.first_mut(n), b.velocity.first(n), sc.v1.first(n));
+        let dv = st.history_v.actual_mut(n);
+        let velocity = [(x.0, v.0, v1.0), (x.1, v.1, v1.1), (x.2, v.2, v1.2)];
+        let (half, h4) = (f64x4::splat(0.5), f64x4::splat(h));
+        for ((x, v, v1), dv) in velocity.into_iter().zip(dv) {
+            lanes::map_lanes(n, [v, v1], [x, dv], |[v, v1], [x, _]| {
+                [x + ((v + v1) * half) * h4, v1 - v]
+            });
+        }
+        let (w, w1) = (b.omega.first(n), sc.w1.first(n));
+        let dw = st.history_w.actual_mut(n);
+        for ((w, w1), dw) in [(w.0, w1.0), (w.1, w1.1), (w.2, w1.2)].into_iter().zip(dw) {
+            lanes::map_lanes(n, [w, w1], [dw], |[w, w1], _| [w1 - w]);
+        }
+        // The end velocities and orientations become the state's: the
+        // arrays trade places (the scratch's are written afresh by the
+        // next step's predictor and turn).
+        std::mem::swap(&mut b.velocity, &mut sc.v1);
+        std::mem::swap(&mut b.omega, &mut sc.w1);
+        std::mem::swap(&mut b.orientation, &mut sc.q_commit);
         st.history_v.push();
         st.history_w.push();
         state.last_step = h;
         state.hole_bottom -= h * self.forces.eval.bit.rop;
         state.vard_phase = phase_end;
+    }
+}
+
+/// out = (a + b) / 2 for the first `n` vectors, component by component.
+#[inline(always)]
+fn mean(out: &mut Vec3s, a: &Vec3s, b: &Vec3s, n: usize) {
+    let (o, a, b) = (out.first_mut(n), a.first(n), b.first(n));
+    let half = f64x4::splat(0.5);
+    for (o, a, b) in [(o.0, a.0, b.0), (o.1, a.1, b.1), (o.2, a.2, b.2)] {
+        lanes::map_lanes(n, [a, b], [o], |[a, b], _| [(a + b) * half]);
     }
 }
 
@@ -776,18 +775,21 @@ mod tests {
     use crate::dynamics::iteration_matrix::BIT_TURN;
     use crate::dynamics::Simulator;
 
-    /// `all_finite` is false for a NaN or an infinity in any component of
-    /// any vector, true otherwise (and for none).
+    /// `Vec3s::is_finite` (the check of a step's unknowns) is false for a
+    /// NaN or an infinity in any component of any vector, true otherwise
+    /// (and for none).
     #[test]
-    fn all_finite_finds_any_non_finite_component() {
-        let v = vec![Vector3::new(1.0, -2.0, 0.0); 7];
-        assert!(all_finite(&v) && all_finite(&[]));
+    fn the_unknowns_finiteness_finds_any_non_finite_component() {
+        let v = Vec3s::filled(7, Vector3::new(1.0, -2.0, 0.0));
+        assert!(v.is_finite() && Vec3s::default().is_finite());
         for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
             for i in 0..v.len() {
                 for c in 0..3 {
                     let mut w = v.clone();
-                    w[i][c] = bad;
-                    assert!(!all_finite(&w), "{bad} at {i}, {c}");
+                    let mut x = w.get(i);
+                    x[c] = bad;
+                    w.set(i, x);
+                    assert!(!w.is_finite(), "{bad} at {i}, {c}");
                 }
             }
         }
@@ -1006,7 +1008,10 @@ mod tests {
         let h = ctx.h;
         solver.forces.record_slopes = true;
         solver.forces.freeze(&model.chain, |i| {
-            (state.bodies[i].position, state.bodies[i].orientation)
+            (
+                state.bodies.position.get(i),
+                state.bodies.orientation.get(i),
+            )
         });
         solver.predict(&state, h);
         for _ in 0..30 {
@@ -1024,15 +1029,15 @@ mod tests {
             .enumerate()
             .map(|(i, b)| {
                 (
-                    b.velocity + state.history_v.predict(i) - sc.v1[i],
-                    b.omega + state.history_w.predict(i) - sc.w1[i],
+                    b.velocity + state.history_v.predict(i) - sc.v1.get(i),
+                    b.omega + state.history_w.predict(i) - sc.w1.get(i),
                 )
             })
             .unzip();
         let scale = 1e-5 / largest(&ev, &ew);
         for i in 0..ev.len() {
-            sc.v1[i] += ev[i] * scale;
-            sc.w1[i] += ew[i] * scale;
+            sc.v1.set(i, sc.v1.get(i) + ev[i] * scale);
+            sc.w1.set(i, sc.w1.get(i) + ew[i] * scale);
         }
         solver.residual(&model, &inputs, &state, &ctx, 0).unwrap();
         solver.solve_with_slopes(0, h, false);
@@ -1114,13 +1119,18 @@ mod tests {
         let n = model.chain.body_count();
         let h = ctx.h;
         for i in 0..n {
-            solver.scratch.v1[i] = state.bodies[i].velocity + state.history_v.last(i);
-            solver.scratch.w1[i] = state.bodies[i].omega + state.history_w.last(i);
+            let b = state.bodies.get(i);
+            let sc = &mut solver.scratch;
+            sc.v1.set(i, b.velocity + state.history_v.last(i));
+            sc.w1.set(i, b.omega + state.history_w.last(i));
         }
         let k = body.min(n - 1);
         solver.forces.record_slopes = solve != Linear::Plain;
         solver.forces.freeze(&model.chain, |i| {
-            (state.bodies[i].position, state.bodies[i].orientation)
+            (
+                state.bodies.position.get(i),
+                state.bodies.orientation.get(i),
+            )
         });
         if turn != 0.0 {
             solver.residual(&model, &inputs, &state, &ctx, 0).unwrap();
@@ -1153,8 +1163,9 @@ mod tests {
             let eps = 1e-6;
             let mut unit = [Vector3::zeros(), Vector3::zeros()];
             unit[dof / 3][dof % 3] = 1.0;
-            solver.scratch.v1[k] += unit[0] * eps;
-            solver.scratch.w1[k] += r.transpose() * unit[1] * eps;
+            let sc = &mut solver.scratch;
+            sc.v1.set(k, sc.v1.get(k) + unit[0] * eps);
+            sc.w1.set(k, sc.w1.get(k) + r.transpose() * unit[1] * eps);
             solver.residual(&model, &inputs, &state, &ctx, 0).unwrap();
             let sc = &mut solver.scratch;
             for i in 0..n {
@@ -1175,8 +1186,9 @@ mod tests {
                     }
                 }
             }
-            solver.scratch.v1[k] -= unit[0] * eps;
-            solver.scratch.w1[k] -= r.transpose() * unit[1] * eps;
+            let sc = &mut solver.scratch;
+            sc.v1.set(k, sc.v1.get(k) - unit[0] * eps);
+            sc.w1.set(k, sc.w1.get(k) - r.transpose() * unit[1] * eps);
         }
         misses
     }

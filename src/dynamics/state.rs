@@ -5,12 +5,14 @@
 
 use nalgebra::{UnitQuaternion, Vector3};
 
+use super::configuration::Configuration;
 use super::predictor::Predictor;
 use crate::model::Chain;
 use crate::params::{DriveController, HoistMode};
 use crate::rig::{DriveState, HoistState, IncidentState};
 
-/// One rigid body's state.
+/// One rigid body's state (the state holds them per component: see
+/// [`Configuration`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BodyState {
     /// Centre of gravity, inertial frame (m).
@@ -30,7 +32,8 @@ pub struct State {
     /// Sim time (s) = steps * time_step, computed, never accumulated.
     pub time: f64,
     pub steps: u64,
-    pub bodies: Vec<BodyState>,
+    /// Every body's position, velocity, orientation and angular velocity.
+    pub bodies: Configuration,
     /// Per body, the number of times the quaternion's half-angle
     /// atan2(q_z, q_w) has wrapped past +-pi: rotation about the axis is
     /// 2 atan2(q_z, q_w) + 4 pi * wraps, exact however many turns.
@@ -104,25 +107,20 @@ impl State {
         self.time.is_finite()
             && self.hole_bottom.is_finite()
             && self.vard_phase.is_finite()
-            && self.bodies.iter().all(|b| {
-                b.position.iter().all(|x| x.is_finite())
-                    && b.velocity.iter().all(|x| x.is_finite())
-                    && b.orientation.coords.iter().all(|x| x.is_finite())
-                    && b.omega.iter().all(|x| x.is_finite())
-            })
+            && self.bodies.is_finite()
     }
 
     /// Unwrapped rotation of body i about its axis (rad), from its
     /// reference orientation (`half_turn_wraps` counts the same).
     pub fn spin_angle(&self, chain: &Chain, i: usize) -> f64 {
-        let spin = chain.spin_quaternion(i, &self.bodies[i].orientation);
+        let spin = chain.spin_quaternion(i, &self.bodies.orientation.get(i));
         let q = spin.quaternion();
         2.0 * q.k.atan2(q.w) + 4.0 * std::f64::consts::PI * self.half_turn_wraps[i] as f64
     }
 
     /// Geometric centre of body i (m, inertial).
     pub fn centre(&self, chain: &Chain, i: usize) -> Vector3<f64> {
-        let b = &self.bodies[i];
+        let b = self.bodies.get(i);
         b.position - b.orientation * chain.bodies[i].cg_offset
     }
 
@@ -130,7 +128,7 @@ impl State {
     /// hold the string.
     pub fn top_hinge_height(&self, chain: &Chain) -> f64 {
         let (arm, _) = chain.bodies[0].hinge_arms();
-        let top = &self.bodies[0];
+        let top = self.bodies.get(0);
         top.position.z + (top.orientation * arm).z
     }
 }
@@ -168,8 +166,8 @@ mod tests {
             for i in 0..chain.body_count() {
                 for k in 0..8 {
                     let turn = Vector3::new(0.3 * k as f64, -0.1 * i as f64, 2.5 * k as f64 + 0.1);
-                    let q =
-                        sim.state().bodies[i].orientation * UnitQuaternion::from_scaled_axis(turn);
+                    let q = sim.state().bodies.orientation.get(i)
+                        * UnitQuaternion::from_scaled_axis(turn);
                     let s = chain.spin_quaternion(i, &q);
                     let (w, kk) = chain.spin_wk(i, &q);
                     assert_eq!((w.to_bits(), kk.to_bits()), (s.w.to_bits(), s.k.to_bits()));

@@ -11,7 +11,7 @@ use super::forces::{Configuration, ForceEval, Forces, StepContext};
 use super::iteration_matrix::{BitState, Preload, Scales};
 use super::rotation::cayley;
 use super::solver::StepError;
-use super::state::State;
+use super::state::{BodyState, State};
 use super::step_matrix::StepMatrix;
 use crate::inputs::Inputs;
 use crate::model::{LoadSetup, Model};
@@ -174,10 +174,13 @@ pub fn equilibrium(
         }
         if largest < 1.0e-13 * chain.length() {
             for i in 0..n {
-                state.bodies[i].position = pos[i];
-                state.bodies[i].orientation = ori[i];
-                state.bodies[i].velocity = Vector3::zeros();
-                state.bodies[i].omega = Vector3::zeros();
+                let at_rest = BodyState {
+                    position: pos[i],
+                    velocity: Vector3::zeros(),
+                    orientation: ori[i],
+                    omega: Vector3::zeros(),
+                };
+                state.bodies.set(i, &at_rest);
             }
             return Ok(state);
         }

@@ -123,7 +123,7 @@ impl DownholeSub {
         let chain = sim.chain();
         let state = sim.state();
         let h = sim.time_step();
-        let b = &state.bodies[self.body];
+        let b = state.bodies.get(self.body);
         let r = b.orientation;
         // The sub sits on the string's axis, at the body's geometric centre.
         let arm = r * (-chain.bodies[self.body].cg_offset);
@@ -139,8 +139,8 @@ impl DownholeSub {
             let eval = sim.last_forces();
             let (bending, compression, torque) = match self.hinge {
                 Some(j) => {
-                    let rel =
-                        state.bodies[j].orientation.inverse() * state.bodies[j + 1].orientation;
+                    let rel = state.bodies.orientation.get(j).inverse()
+                        * state.bodies.orientation.get(j + 1);
                     let theta = rel.scaled_axis();
                     (
                         chain.hinges[j].k_bending * theta.x.hypot(theta.y),

@@ -100,7 +100,7 @@ fn a_stuck_bit_stops_turning_and_breaks_free_above_its_holding_torque() {
         holding_torque: 0.0,
     });
     let stuck = means_to(&mut sim, 4.0, 0.5);
-    let top = sim.state().bodies[0].omega.z;
+    let top = sim.state().bodies.omega.z[0];
     // The hold's torque resists the turning: negative about +Z.
     let held = -sim.last_forces().stuck_torque;
     println!(

@@ -233,7 +233,7 @@ fn rotation_stays_exact_over_thousands_of_turns() {
         assert!(rel(b.phi, 12_000.0) < 1e-11, "body {i}: phi {}", b.phi);
         assert!(rel(b.omega, 100.0) < 1e-12, "body {i}: omega {}", b.omega);
         assert_eq!((b.x, b.y), (0.0, 0.0), "a true spin stays on axis");
-        let q = sim.state().bodies[i].orientation;
+        let q = sim.state().bodies.orientation.get(i);
         assert!((q.norm() - 1.0).abs() < 1e-14);
     }
     for t in &s.hinge_torque {

@@ -22,7 +22,7 @@ use std::f64::consts::PI;
 const SETPOINT: f64 = 2.0 * PI; // 60 rpm
 
 fn top_speed(sim: &Simulator) -> f64 {
-    sim.state().bodies[0].omega.z
+    sim.state().bodies.omega.z[0]
 }
 
 fn switch(sim: &mut Simulator, controller: DriveController, setpoint: f64) {
