@@ -84,9 +84,9 @@ pub struct WallForce {
 #[derive(Debug, Clone, PartialEq)]
 pub struct ForceEval {
     /// Net force on each body's centre of gravity (N, inertial).
-    pub force: Vec<Vector3<f64>>,
+    pub force: Vec3s,
     /// Net torque on each body about its centre of gravity (N m, inertial).
-    pub torque: Vec<Vector3<f64>>,
+    pub torque: Vec3s,
     /// Rotation matrix of each body (body to inertial).
     pub rotation: Vec<Matrix3<f64>>,
     /// Axial force in each hinge (N, compression positive).
@@ -122,8 +122,8 @@ impl ForceEval {
     pub fn new(chain: &Chain) -> ForceEval {
         let n = chain.body_count();
         ForceEval {
-            force: vec![Vector3::zeros(); n],
-            torque: vec![Vector3::zeros(); n],
+            force: Vec3s::filled(n, Vector3::zeros()),
+            torque: Vec3s::filled(n, Vector3::zeros()),
             rotation: vec![Matrix3::identity(); n],
             hinge_compression: vec![0.0; n - 1],
             hinge_torque: vec![0.0; n - 1],
@@ -639,24 +639,26 @@ impl Forces {
             for (i, body) in chain.bodies.iter().enumerate() {
                 let (a, v, w) = (self.axis(i), cfg.velocity.get(i), self.omega_world(i));
                 let va = a.dot(&v);
-                self.eval.force[i] = -(v - a * va) * body.drag_lateral
+                let f = -(v - a * va) * body.drag_lateral
                     - a * (body.drag_axial * va)
                     - Vector3::z() * (body.segment.mass * setup.gravity);
-                self.eval.torque[i] = -a * (body.drag_torsional * a.dot(&w));
+                self.eval.force.set(i, f);
+                self.eval
+                    .torque
+                    .set(i, -a * (body.drag_torsional * a.dot(&w)));
             }
             return;
         }
         let n = chain.bodies.len();
-        let (force, torque) = (&mut self.eval.force[..n], &mut self.eval.torque[..n]);
+        let (fx, fy, fz) = self.eval.force.first_mut(n);
+        let (tx, ty, tz) = self.eval.torque.first_mut(n);
         let (vx, vy, vz) = cfg.velocity.first(n);
         let wz = &self.sides.omega.z[..n];
-        for (i, body) in chain.bodies.iter().enumerate() {
-            force[i] = Vector3::new(
-                -body.drag_lateral * vx[i],
-                -body.drag_lateral * vy[i],
-                -body.drag_axial * vz[i] - body.segment.mass * setup.gravity,
-            );
-            torque[i] = Vector3::new(0.0, 0.0, -body.drag_torsional * wz[i]);
+        for (i, body) in chain.bodies[..n].iter().enumerate() {
+            fx[i] = -body.drag_lateral * vx[i];
+            fy[i] = -body.drag_lateral * vy[i];
+            fz[i] = -body.drag_axial * vz[i] - body.segment.mass * setup.gravity;
+            (tx[i], ty[i], tz[i]) = (0.0, 0.0, -body.drag_torsional * wz[i]);
         }
     }
 
@@ -710,8 +712,8 @@ impl Forces {
             let b = self.side(cfg, 0, true);
             let out = joint_on(&chain.top_anchor, &a, &b, top_axis);
             let arm = self.arm_top(0);
-            self.eval.force[0] += out.f_b;
-            self.eval.torque[0] += arm.cross(&out.f_b) + out.t_b;
+            self.eval.force.add(0, out.f_b);
+            self.eval.torque.add(0, arm.cross(&out.f_b) + out.t_b);
             self.eval.top_axial_force = out.f_b.z;
             self.eval.top_anchor_torque = out.torque;
             self.eval.top_anchor_compression = out.compression;
@@ -721,8 +723,10 @@ impl Forces {
             let b = bottom_ground;
             let out = joint_on(&chain.bottom_anchor, &a, &b, bottom_axis);
             let arm = self.arm_bot(n - 1);
-            self.eval.force[n - 1] -= out.f_b;
-            self.eval.torque[n - 1] += arm.cross(&(-out.f_b)) + out.t_a;
+            self.eval.force.sub(n - 1, out.f_b);
+            self.eval
+                .torque
+                .add(n - 1, arm.cross(&(-out.f_b)) + out.t_a);
             self.eval.bottom_axial_force = match &self.ends {
                 Some(e) => -out.f_b.dot(&-e.bottom.tangent),
                 None => -out.f_b.z,
@@ -750,10 +754,10 @@ impl Forces {
             let ev = &mut self.eval;
             for j in 0..chain.hinge_pressure_area.len() {
                 let f = kinks.force.get(j);
-                ev.force[j] += f;
-                ev.torque[j] += kinks.on_a.get(j);
-                ev.force[j + 1] += f;
-                ev.torque[j + 1] += kinks.on_b.get(j);
+                ev.force.add(j, f);
+                ev.torque.add(j, kinks.on_a.get(j));
+                ev.force.add(j + 1, f);
+                ev.torque.add(j + 1, kinks.on_b.get(j));
             }
         }
         for step in &chain.hydraulic_steps {
@@ -763,17 +767,17 @@ impl Forces {
         let n = chain.bodies.len();
         let (nx, ny, nz) = self.sides.axis.first(n);
         let ev = &mut self.eval;
-        let (force, torque, rot) = (&mut ev.force[..n], &mut ev.torque[..n], &ev.rotation[..n]);
-        for (i, body) in chain.bodies.iter().enumerate() {
+        let rot = &ev.rotation[..n];
+        for (i, body) in chain.bodies[..n].iter().enumerate() {
             if body.lateral_pressure != 0.0 {
                 let axis = Vector3::new(nx[i], ny[i], nz[i]);
                 let f = (Vector3::z() - axis * axis.z) * body.lateral_pressure;
-                force[i] += f;
+                ev.force.add(i, f);
                 // About an offset centre of gravity (a centred body's arm
                 // is zero, and so the torque).
                 if body.cg_offset != Vector3::zeros() {
                     let arm = -(rot[i] * body.cg_offset);
-                    torque[i] += arm.cross(&f);
+                    ev.torque.add(i, arm.cross(&f));
                 }
             }
         }
@@ -800,9 +804,9 @@ impl Forces {
         };
         if self.ends.is_some() {
             let t = self.axis(0) * self.eval.surface_torque;
-            self.eval.torque[0] += t;
+            self.eval.torque.add(0, t);
         } else {
-            self.eval.torque[0].z += self.eval.surface_torque;
+            self.eval.torque.z[0] += self.eval.surface_torque;
         }
     }
 
@@ -863,9 +867,9 @@ impl Forces {
         self.eval.thesis_tob_slope = tt_slope;
         if self.ends.is_some() {
             let t = self.axis(n - 1) * (self.eval.bit.tob + tt);
-            self.eval.torque[n - 1] -= t;
+            self.eval.torque.sub(n - 1, t);
         } else {
-            self.eval.torque[n - 1].z -= self.eval.bit.tob + tt;
+            self.eval.torque.z[n - 1] -= self.eval.bit.tob + tt;
         }
     }
 
@@ -874,7 +878,9 @@ impl Forces {
         if inputs.vard.enabled && inputs.vard.amplitude != 0.0 {
             let k = chain.vard_body;
             let axis = self.eval.rotation[k].column(2).into_owned();
-            self.eval.force[k] += axis * (inputs.vard.amplitude * ctx.vard_phase.sin());
+            self.eval
+                .force
+                .add(k, axis * (inputs.vard.amplitude * ctx.vard_phase.sin()));
         }
     }
 
@@ -886,14 +892,16 @@ impl Forces {
                 let i = l.body;
                 let axis = l.load.axis.index();
                 if l.is_torque() {
-                    self.eval.torque[i][axis] += value;
+                    let mut t = self.eval.torque.get(i);
+                    t[axis] += value;
+                    self.eval.torque.set(i, t);
                 } else {
                     let mut f = Vector3::zeros();
                     f[axis] = value;
                     let local = Vector3::new(0.0, 0.0, l.axial_offset) - chain.bodies[i].cg_offset;
                     let arm = self.eval.rotation[i] * local;
-                    self.eval.force[i] += f;
-                    self.eval.torque[i] += arm.cross(&f);
+                    self.eval.force.add(i, f);
+                    self.eval.torque.add(i, arm.cross(&f));
                 }
             }
         }
@@ -921,7 +929,7 @@ impl Forces {
                 w: Vector3::zeros(),
             };
             let out = joint(&hold, &a, &b);
-            self.eval.torque[n - 1] += out.t_a;
+            self.eval.torque.add(n - 1, out.t_a);
             // What breaks a stuck bit free is the twist it holds, not the
             // damper's share.
             let spring = Joint {
@@ -932,7 +940,7 @@ impl Forces {
             self.eval.stuck_torque = (self.eval.rotation[n - 1].transpose() * elastic).z;
         }
         if let Some((i, f)) = ctx.incidents.impulse {
-            self.eval.force[i] += f;
+            self.eval.force.add(i, f);
         }
     }
 
@@ -967,12 +975,12 @@ impl Forces {
                     continue;
                 };
                 let (f, t) = wl.push_load(k);
-                ev.force[i] += f;
-                ev.torque[i] += t;
+                ev.force.add(i, f);
+                ev.torque.add(i, t);
                 let friction = wl.friction_load(k);
                 if let Some((ff, tf)) = friction {
-                    ev.force[i] += ff;
-                    ev.torque[i] += tf;
+                    ev.force.add(i, ff);
+                    ev.torque.add(i, tf);
                 }
                 ev.wall[k] = wl.wall_force(k, friction.map(|(_, tf)| tf));
                 pushing += 1;
@@ -1010,8 +1018,8 @@ impl Forces {
         let (k, c, gap) = (sup.stiffness, sup.damping, sup.clearance);
         if gap == 0.0 {
             let f = Vector3::new(-(k * p.x + c * u.x), -(k * p.y + c * u.y), 0.0);
-            self.eval.force[i] += f;
-            self.eval.torque[i] += arm.cross(&f);
+            self.eval.force.add(i, f);
+            self.eval.torque.add(i, arm.cross(&f));
             let wall = WallForce {
                 in_contact: true,
                 ..WallForce::default()
@@ -1048,8 +1056,8 @@ impl Forces {
         cfg: &Config,
     ) -> (Vector3<f64>, WallForce, Option<Rub>) {
         let f = -n * push;
-        self.eval.force[i] += f;
-        self.eval.torque[i] += arm.cross(&f);
+        self.eval.force.add(i, f);
+        self.eval.torque.add(i, arm.cross(&f));
         let mut wall = WallForce {
             normal: push,
             in_contact: true,
@@ -1072,9 +1080,9 @@ impl Forces {
                 vdg,
                 direction,
             });
-            self.eval.force[i] += ff;
+            self.eval.force.add(i, ff);
             let t = q.cross(&ff);
-            self.eval.torque[i] += t;
+            self.eval.torque.add(i, t);
             match up {
                 Some(up) => {
                     wall.axial_friction = ff.dot(&up);
@@ -1108,8 +1116,8 @@ impl Forces {
         let e = frame.across(&(p - frame.point));
         if gap == 0.0 {
             let f = -(e * k + frame.across(&u) * c);
-            self.eval.force[i] += f;
-            self.eval.torque[i] += arm.cross(&f);
+            self.eval.force.add(i, f);
+            self.eval.torque.add(i, arm.cross(&f));
             let wall = WallForce {
                 in_contact: true,
                 ..WallForce::default()
@@ -1162,19 +1170,31 @@ impl Forces {
     fn apply_hinges(&mut self) {
         let out = &self.hinge_out;
         let m = self.eval.hinge_torque.len();
-        // Every array cut first (addresses in registers, no bounds checks).
-        let (force, torque) = (
-            &mut self.eval.force[..m + 1],
-            &mut self.eval.torque[..m + 1],
-        );
-        let ((fx, fy, fz), (ax, ay, az), (bx, by, bz)) =
-            (out.f_b.first(m), out.on_a.first(m), out.on_b.first(m));
-        for j in 0..m {
-            let f = Vector3::new(fx[j], fy[j], fz[j]);
-            force[j] -= f;
-            torque[j] += Vector3::new(ax[j], ay[j], az[j]);
-            force[j + 1] += f;
-            torque[j + 1] += Vector3::new(bx[j], by[j], bz[j]);
+        if m > 0 {
+            // Body by body in that order: the body at the top gets its
+            // hinge's a side, the last its b side, each body between
+            // (f + f_b above) - f_b below and (t + on_b above) + on_a
+            // below, those in vector lanes.
+            let ev = &mut self.eval;
+            fn parts(v: &Vec3s, m: usize) -> [&[f64]; 3] {
+                [&v.x[..m], &v.y[..m], &v.z[..m]]
+            }
+            let (f_b, on_a, on_b) = (parts(&out.f_b, m), parts(&out.on_a, m), parts(&out.on_b, m));
+            let (fx, fy, fz) = ev.force.first_mut(m + 1);
+            let (tx, ty, tz) = ev.torque.first_mut(m + 1);
+            for (c, (force, torque)) in [(fx, tx), (fy, ty), (fz, tz)].into_iter().enumerate() {
+                let (f_b, on_a, on_b) = (f_b[c], on_a[c], on_b[c]);
+                force[0] -= f_b[0];
+                torque[0] += on_a[0];
+                let (above, below) = (&f_b[..m - 1], &f_b[1..]);
+                let (f, t) = (&mut force[1..m], &mut torque[1..m]);
+                let ins = [above, below, &on_b[..m - 1], &on_a[1..]];
+                lanes::map_lanes(m - 1, ins, [f, t], |[fa, fb, ob, oa], [f, t]| {
+                    [(f + fa) - fb, (t + ob) + oa]
+                });
+                force[m] += f_b[m - 1];
+                torque[m] += on_b[m - 1];
+            }
         }
         self.eval
             .hinge_compression
@@ -1184,12 +1204,12 @@ impl Forces {
 
     fn apply_joint(&mut self, a: usize, b: Option<usize>, out: &JointOut) {
         let arm_a = self.arm_bot(a);
-        self.eval.force[a] -= out.f_b;
-        self.eval.torque[a] += arm_a.cross(&(-out.f_b)) + out.t_a;
+        self.eval.force.sub(a, out.f_b);
+        self.eval.torque.add(a, arm_a.cross(&(-out.f_b)) + out.t_a);
         if let Some(b) = b {
             let arm_b = self.arm_top(b);
-            self.eval.force[b] += out.f_b;
-            self.eval.torque[b] += arm_b.cross(&out.f_b) + out.t_b;
+            self.eval.force.add(b, out.f_b);
+            self.eval.torque.add(b, arm_b.cross(&out.f_b) + out.t_b);
         }
     }
 
@@ -1200,8 +1220,8 @@ impl Forces {
         } else {
             self.arm_bot(i)
         };
-        self.eval.force[i] += f;
-        self.eval.torque[i] += arm.cross(&f);
+        self.eval.force.add(i, f);
+        self.eval.torque.add(i, arm.cross(&f));
     }
 }
 
@@ -1362,10 +1382,11 @@ mod tests {
             one_by_one.hinge_table = None;
             one_by_one.evaluate(&model.chain, &model.setup, inputs, &ctx, &cfg);
             let bits = |e: &ForceEval| -> Vec<u64> {
-                e.force
-                    .iter()
-                    .chain(&e.torque)
-                    .flat_map(|v| v.iter().copied().collect::<Vec<_>>())
+                let (f, t) = (&e.force, &e.torque);
+                [&f.x, &f.y, &f.z, &t.x, &t.y, &t.z]
+                    .into_iter()
+                    .flatten()
+                    .copied()
                     .chain(e.hinge_compression.iter().copied())
                     .chain(e.hinge_torque.iter().copied())
                     .map(f64::to_bits)

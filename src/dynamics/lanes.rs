@@ -317,7 +317,12 @@ pub fn turn_all(q: &Quats, w: &Vec3s, n: usize, s: f64, renormalise: bool, out: 
             None => {
                 let q1: [UnitQuaternion<f64>; LANES] =
                     std::array::from_fn(|k| one_by_one(l * LANES + k));
-                [q1.map(|q| q.w), q1.map(|q| q.i), q1.map(|q| q.j), q1.map(|q| q.k)]
+                [
+                    q1.map(|q| q.w),
+                    q1.map(|q| q.i),
+                    q1.map(|q| q.j),
+                    q1.map(|q| q.k),
+                ]
             }
         };
         (ow[l], oi[l], oj[l], ok[l]) = (r[0], r[1], r[2], r[3]);

@@ -77,6 +77,18 @@ impl Vec3s {
         self.x.is_empty()
     }
 
+    /// Adds `v` to entry `i` (as nalgebra's `+=`, component by component).
+    #[inline]
+    pub fn add(&mut self, i: usize, v: Vector3<f64>) {
+        (self.x[i], self.y[i], self.z[i]) = (self.x[i] + v.x, self.y[i] + v.y, self.z[i] + v.z);
+    }
+
+    /// Subtracts `v` from entry `i` (as nalgebra's `-=`).
+    #[inline]
+    pub fn sub(&mut self, i: usize, v: Vector3<f64>) {
+        (self.x[i], self.y[i], self.z[i]) = (self.x[i] - v.x, self.y[i] - v.y, self.z[i] - v.z);
+    }
+
     /// Whether every component is finite. Folded without a branch per
     /// entry (unlike `all`, which stops at the first non-finite one and
     /// so tests and branches each time), which the compiler keeps in

@@ -686,18 +686,22 @@ impl StepSolver {
         let b = &state.bodies;
         let (v, w) = (b.velocity.first(n), b.omega.first(n));
         let (v1, w1, wm) = (sc.v1.first(n), sc.w1.first(n), sc.mid.omega.first(n));
-        let (rot, force, torque) = (&eval.rotation[..n], &eval.force[..n], &eval.torque[..n]);
+        let (rot, force, torque) = (
+            &eval.rotation[..n],
+            eval.force.first(n),
+            eval.torque.first(n),
+        );
         let (rv, rw, bodies) = (&mut sc.rv[..n], &mut sc.rw[..n], &model.chain.bodies[..n]);
         let at = |a: (&[f64], &[f64], &[f64]), i: usize| Vector3::new(a.0[i], a.1[i], a.2[i]);
         for i in 0..n {
             let wm = at(wm, i);
             let seg = &bodies[i].segment;
             let (m, jt, jp) = (seg.mass, seg.transverse_inertia, seg.polar_inertia);
-            rv[i] = (at(v1, i) - at(v, i)) * m - force[i] * h;
+            rv[i] = (at(v1, i) - at(v, i)) * m - at(force, i) * h;
             let jwm = Vector3::new(jt * wm.x, jt * wm.y, jp * wm.z);
             let dw = at(w1, i) - at(w, i);
             let body = Vector3::new(jt * dw.x, jt * dw.y, jp * dw.z) + wm.cross(&jwm) * h;
-            rw[i] = rot[i] * body - torque[i] * h;
+            rw[i] = rot[i] * body - at(torque, i) * h;
         }
         Ok(())
     }

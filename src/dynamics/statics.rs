@@ -122,8 +122,8 @@ pub fn equilibrium(
         let e = &forces.eval;
         matrix.update(chain, &e.rotation, e.contacts(), bit, Some(&preload))?;
         for i in 0..n {
-            rv[i] = -forces.eval.force[i];
-            rw[i] = -forces.eval.torque[i];
+            rv[i] = -forces.eval.force.get(i);
+            rw[i] = -forces.eval.torque.get(i);
         }
         matrix.solve(&mut rv, &mut rw);
         let mut largest = 0.0_f64;

@@ -174,11 +174,11 @@ impl OperatingPoint {
                 seg.transverse_inertia,
                 seg.polar_inertia,
             ));
-            let a = f.eval.force[i] / seg.mass;
+            let a = f.eval.force.get(i) / seg.mass;
             let r = f.eval.rotation[i];
             let iw = r * j * r.transpose();
             let w = r * omb[i];
-            let rhs = f.eval.torque[i] - w.cross(&(iw * w));
+            let rhs = f.eval.torque.get(i) - w.cross(&(iw * w));
             let alpha = iw.try_inverse().unwrap_or_else(Matrix3::identity) * rhs;
             out[6 * i..6 * i + 3].copy_from_slice(a.as_slice());
             out[6 * i + 3..6 * i + 6].copy_from_slice(alpha.as_slice());
