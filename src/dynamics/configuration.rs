@@ -43,18 +43,6 @@ impl Configuration {
         }
     }
 
-    /// The configuration of `bodies`.
-    pub fn of_bodies(bodies: &[BodyState]) -> Configuration {
-        bodies.iter().copied().collect()
-    }
-
-    /// Overwrites the first `other.len()` bodies with `other`'s.
-    pub fn set_bodies(&mut self, other: &Configuration) {
-        for i in 0..other.len() {
-            self.set(i, &other.get(i));
-        }
-    }
-
     /// The configuration of bodies given by their positions, velocities,
     /// orientations and angular velocities (body frame).
     pub fn from_slices(
@@ -108,11 +96,6 @@ impl Configuration {
         self.velocity.set(i, b.velocity);
         self.orientation.set(i, &b.orientation);
         self.omega.set(i, b.omega);
-    }
-
-    /// The first body's state (None without bodies).
-    pub fn first(&self) -> Option<BodyState> {
-        (!self.is_empty()).then(|| self.get(0))
     }
 
     /// The last body's state (None without bodies).
@@ -175,7 +158,7 @@ mod tests {
         c.set(2, &body(9));
         assert_eq!(c.get(2), body(9));
         assert_eq!((c.get(1), c.get(3)), (body(1), body(3)));
-        assert_eq!((c.first(), c.last()), (Some(body(0)), Some(body(4))));
+        assert_eq!(c.last(), Some(body(4)));
         assert!(Configuration::default().last().is_none());
         assert!(c.is_finite());
         c.orientation.k[4] = f64::NAN;
