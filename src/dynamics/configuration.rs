@@ -110,12 +110,10 @@ impl Configuration {
 
     /// True when every component of every body is finite.
     pub fn is_finite(&self) -> bool {
-        let q = &self.orientation;
-        let finite = |a: &[f64]| a.iter().fold(true, |ok, x| ok & x.is_finite());
         self.position.is_finite()
             & self.velocity.is_finite()
             & self.omega.is_finite()
-            & [&q.w, &q.i, &q.j, &q.k].iter().all(|a| finite(a))
+            & self.orientation.is_finite()
     }
 }
 

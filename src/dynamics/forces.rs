@@ -1176,10 +1176,10 @@ impl Forces {
             // (f + f_b above) - f_b below and (t + on_b above) + on_a
             // below, those in vector lanes.
             let ev = &mut self.eval;
-            fn parts(v: &Vec3s, m: usize) -> [&[f64]; 3] {
-                [&v.x[..m], &v.y[..m], &v.z[..m]]
-            }
-            let (f_b, on_a, on_b) = (parts(&out.f_b, m), parts(&out.on_a, m), parts(&out.on_b, m));
+            let [f_b, on_a, on_b] = [&out.f_b, &out.on_a, &out.on_b].map(|v| {
+                let (x, y, z) = v.first(m);
+                [x, y, z]
+            });
             let (fx, fy, fz) = ev.force.first_mut(m + 1);
             let (tx, ty, tz) = ev.torque.first_mut(m + 1);
             for (c, (force, torque)) in [(fx, tx), (fy, ty), (fz, tz)].into_iter().enumerate() {

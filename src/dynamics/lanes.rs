@@ -89,6 +89,18 @@ pub fn window_mut(a: &mut [f64], from: usize, count: usize) -> &mut [[f64; LANES
     &mut a[from..].as_chunks_mut::<LANES>().0[..count]
 }
 
+/// Entries `from..n` of `a` (at most four) as one lane, the lanes beyond
+/// `n` set to `fill`. Entry by entry: a copy of a run-time length would be
+/// a call to memcpy.
+#[inline(always)]
+pub fn padded(a: &[f64], from: usize, n: usize, fill: f64) -> f64x4 {
+    let mut four = [fill; LANES];
+    for (k, x) in a[from..n].iter().take(LANES).enumerate() {
+        four[k] = *x;
+    }
+    f64x4::new(four)
+}
+
 /// For every entry i < n: `outs[..][i] = f(ins[..][i], outs[..][i])`,
 /// four entries at a time, the last partial four through a copy padded
 /// with zeros (its padding lanes are computed and dropped). Each lane
@@ -125,13 +137,8 @@ pub fn map_lanes<const A: usize, const B: usize>(
     }
     let from = count * LANES;
     if from < n {
-        // Entry by entry (a copy of a run-time length is a call to memcpy).
-        let pad =
-            |a: &[f64]| f64x4::new(std::array::from_fn(|k| a.get(from + k).map_or(0.0, |x| *x)));
-        let r = f(
-            ins.map(|a| pad(&a[..n])),
-            std::array::from_fn(|k| pad(&outs[k][..n])),
-        );
+        let pad = |a: &[f64]| padded(a, from, n, 0.0);
+        let r = f(ins.map(pad), std::array::from_fn(|k| pad(outs[k])));
         for (o, r) in outs.iter_mut().zip(r) {
             for (k, x) in r.to_array().into_iter().enumerate() {
                 if from + k < n {
@@ -332,13 +339,7 @@ pub fn turn_all(q: &Quats, w: &Vec3s, n: usize, s: f64, renormalise: bool, out: 
     // the others), rather than each body through the scalar map.
     let from = count * LANES;
     if from < n {
-        let pad = |a: &[f64], fill: f64| {
-            let mut four = [fill; LANES];
-            for (k, x) in a[from..n].iter().enumerate() {
-                four[k] = *x;
-            }
-            f64x4::new(four)
-        };
+        let pad = |a: &[f64], fill: f64| padded(a, from, n, fill);
         let wl = [pad(&w.x, 0.0), pad(&w.y, 0.0), pad(&w.z, 0.0)];
         let a = [
             pad(&q.w, 1.0),

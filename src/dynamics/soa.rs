@@ -94,8 +94,7 @@ impl Vec3s {
     /// so tests and branches each time), which the compiler keeps in
     /// vector registers.
     pub fn is_finite(&self) -> bool {
-        let finite = |a: &[f64]| a.iter().fold(true, |ok, x| ok & x.is_finite());
-        finite(&self.x) & finite(&self.y) & finite(&self.z)
+        all_finite(&self.x) & all_finite(&self.y) & all_finite(&self.z)
     }
 
     /// Appends `v`.
@@ -165,6 +164,11 @@ impl Quats {
         self.w.is_empty()
     }
 
+    /// Whether every component is finite (as [`Vec3s::is_finite`]).
+    pub fn is_finite(&self) -> bool {
+        all_finite(&self.w) & all_finite(&self.i) & all_finite(&self.j) & all_finite(&self.k)
+    }
+
     /// Appends `q`.
     pub fn push(&mut self, q: &UnitQuaternion<f64>) {
         self.w.push(q.w);
@@ -181,6 +185,11 @@ impl Quats {
         }
         out
     }
+}
+
+/// Whether every entry is finite, folded without a branch per entry.
+fn all_finite(a: &[f64]) -> bool {
+    a.iter().fold(true, |ok, x| ok & x.is_finite())
 }
 
 /// The first entries of a [`Quats`], each component cut to the same count.

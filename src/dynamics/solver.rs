@@ -640,9 +640,13 @@ impl StepSolver {
         // by component (in vector lanes).
         let (vm, xm) = (mid.velocity.first_mut(n), mid.position.first_mut(n));
         let (v, x, v1) = (b.velocity.first(n), b.position.first(n), sc.v1.first(n));
-        let velocity = [(vm.0, xm.0, v.0, x.0, v1.0), (vm.1, xm.1, v.1, x.1, v1.1)];
+        let velocity = [
+            (vm.0, xm.0, v.0, x.0, v1.0),
+            (vm.1, xm.1, v.1, x.1, v1.1),
+            (vm.2, xm.2, v.2, x.2, v1.2),
+        ];
         let (half, half_h) = (f64x4::splat(0.5), f64x4::splat(0.5 * h));
-        for (vm, xm, v, x, v1) in velocity.into_iter().chain([(vm.2, xm.2, v.2, x.2, v1.2)]) {
+        for (vm, xm, v, x, v1) in velocity {
             lanes::map_lanes(n, [v, x, v1], [vm, xm], |[v, x, v1], _| {
                 let vm = (v + v1) * half;
                 [vm, x + vm * half_h]
